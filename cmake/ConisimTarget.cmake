@@ -1,0 +1,20 @@
+# Common compile settings for every conisim target.
+function(conisim_settings target)
+  # -Wno-array-bounds: GCC 12 false positives inside Eigen's AVX-512 loads of 3-vectors.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-array-bounds
+                         -fopenmp-simd -fno-math-errno)
+  if(CONISIM_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+# conisim_component(NAME SOURCES ... DEPENDS ...): one library target per component,
+# headers under include/conisim/<NAME>/, sources under src/<NAME>/.
+function(conisim_component name)
+  cmake_parse_arguments(C "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(conisim_${name} STATIC ${C_SOURCES})
+  add_library(conisim::${name} ALIAS conisim_${name})
+  target_include_directories(conisim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(conisim_${name} PUBLIC ${C_DEPENDS} PRIVATE ${C_PRIVATE_DEPENDS})
+  conisim_settings(conisim_${name})
+endfunction()

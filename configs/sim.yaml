@@ -1,0 +1,10 @@
+# Scheduler rates and constants (SimOptions). Every rate must divide physics_rate_hz.
+sim:
+  duration_s: 10.0            # simulated time (s)
+  physics_rate_hz: 1000.0     # RK4 step of both robots (Hz)
+  control_rate_hz: 100.0      # UAV stack: planner + controller (Hz); the paper runs CoNi-MPC at >= 100 Hz
+  ugv_control_rate_hz: 50.0   # UGV driver (Hz)
+  record_rate_hz: 100.0       # output time-series rate (Hz)
+  seed: 1                     # run seed; the noise streams imu_noise, estimate_noise derive from it
+  gravity_mps2: 9.81          # (m/s^2)
+  max_relative_distance_m: 100.0  # the run ends as `diverged` when the UAV is this far from the UGV (m)

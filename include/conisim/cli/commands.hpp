@@ -1,0 +1,14 @@
+#pragma once
+// The `conisim` command line: thin wrappers that parse, call a library function and print.
+// Exit status: 0 done (a failed trial is data, still 0), 2 bad input or a capability that is not
+// there yet, 1 an internal error.
+#include <iosfwd>
+
+namespace conisim {
+
+int cli_main(int argc, char** argv);
+
+/// `conisim bench physics`: median physics-tick cost of the default scenario.
+int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std::ostream& log);
+
+}  // namespace conisim

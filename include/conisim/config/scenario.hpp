@@ -1,0 +1,118 @@
+#pragma once
+// Everything one simulation run is configured by, as plain structs with documented defaults.
+// Filled only by the config component (load_scenario); every other component takes these structs.
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/control/command_schedule.hpp"
+#include "conisim/dynamics/quadrotor.hpp"
+#include "conisim/dynamics/relative.hpp"
+#include "conisim/dynamics/ugv.hpp"
+
+namespace conisim {
+
+/// Scheduler rates and global constants. Every rate must divide physics_rate_hz.
+struct SimOptions {
+  double duration_s = 10.0;             // simulated time (s)
+  double physics_rate_hz = 1000.0;      // RK4 step rate (Hz)
+  double control_rate_hz = 100.0;       // UAV stack (planner + controller) rate (Hz)
+  double ugv_control_rate_hz = 50.0;    // UGV driver rate (Hz)
+  double record_rate_hz = 100.0;        // time-series sample rate in the output (Hz)
+  std::uint64_t seed = 1;               // run seed; named noise streams derive from it
+  double gravity_mps2 = 9.81;           // (m/s^2)
+  double max_relative_distance_m = 100.0;  // |p_NB_N| beyond this ends the run as diverged (m)
+
+  template <class A> void visit(A& a) {
+    a("duration_s", duration_s, "s", Check::positive());
+    a("physics_rate_hz", physics_rate_hz, "Hz", Check{100.0, 1.0e6, false, false});
+    a("control_rate_hz", control_rate_hz, "Hz", Check::positive());
+    a("ugv_control_rate_hz", ugv_control_rate_hz, "Hz", Check::positive());
+    a("record_rate_hz", record_rate_hz, "Hz", Check::positive());
+    a("seed", seed, "", Check::any());
+    a("gravity_mps2", gravity_mps2, "m/s^2", Check::positive());
+    a("max_relative_distance_m", max_relative_distance_m, "m", Check::positive());
+  }
+};
+
+/// Initial conditions. The UAV starts relative to the UGV (the stack's own coordinates).
+struct InitialState {
+  Eigen::Vector3d uav_p_NB_N{1.0, 0.0, 0.5};       // (m)
+  Eigen::Vector3d uav_v_NB_N{0.0, 0.0, 0.0};       // (m/s)
+  Eigen::Vector3d uav_rpy_NB_deg{0.0, 0.0, 0.0};   // roll, pitch, yaw of B in N, Z-Y-X (deg)
+  bool uav_rotors_at_hover = true;                 // rotors spinning at hover speed, else at rest
+  Eigen::Vector2d ugv_xy_W_m{0.0, 0.0};            // (m)
+  double ugv_yaw_deg = 0.0;                        // (deg)
+  double ugv_speed_mps = 0.0;                      // (m/s)
+  double ugv_yaw_rate_radps = 0.0;                 // (rad/s)
+
+  template <class A> void visit(A& a) {
+    a("uav_p_NB_N", uav_p_NB_N, "m", Check::any());
+    a("uav_v_NB_N", uav_v_NB_N, "m/s", Check::any());
+    a("uav_rpy_NB_deg", uav_rpy_NB_deg, "deg", Check::closed(-180.0, 180.0));
+    a("uav_rotors_at_hover", uav_rotors_at_hover, "", Check::any());
+    a("ugv_xy_W_m", ugv_xy_W_m, "m", Check::any());
+    a("ugv_yaw_deg", ugv_yaw_deg, "deg", Check::closed(-360.0, 360.0));
+    a("ugv_speed_mps", ugv_speed_mps, "m/s", Check::any());
+    a("ugv_yaw_rate_radps", ugv_yaw_rate_radps, "rad/s", Check::any());
+  }
+};
+
+/// The UAV stack's controller. Later issues add `mpc`.
+enum class ControllerType { open_loop };
+inline constexpr EnumLabel<ControllerType> kControllerTypeLabels[] = {{ControllerType::open_loop, "open_loop"}};
+inline std::span<const EnumLabel<ControllerType>> enum_labels(ControllerType) { return kControllerTypeLabels; }
+
+struct ControllerConfig {
+  ControllerType type = ControllerType::open_loop;
+  CommandSchedule open_loop{Interpolation::hold, {{0.0, 9.81, 0.0, 0.0, 0.0}}};  // rows [t (s), T (m/s^2), Omega_B (rad/s)]; default hover
+
+  template <class A> void visit(A& a) {
+    a("type", type, "", Check::any());
+    a("open_loop", open_loop);
+  }
+};
+
+/// What drives the UGV. Later issues add random goals with path planning.
+enum class UgvDriverType { open_loop };
+inline constexpr EnumLabel<UgvDriverType> kUgvDriverTypeLabels[] = {{UgvDriverType::open_loop, "open_loop"}};
+inline std::span<const EnumLabel<UgvDriverType>> enum_labels(UgvDriverType) { return kUgvDriverTypeLabels; }
+
+struct UgvDriverConfig {
+  UgvDriverType type = UgvDriverType::open_loop;
+  CommandSchedule open_loop{Interpolation::hold, {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
+
+  template <class A> void visit(A& a) {
+    a("type", type, "", Check::any());
+    a("open_loop", open_loop);
+  }
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  SimOptions sim;
+  QuadrotorParams uav;
+  UgvParams ugv;
+  EstimateNoiseParams estimate;
+  InitialState initial;
+  ControllerConfig uav_controller;
+  UgvDriverConfig ugv_driver;
+
+  template <class A> void visit(A& a) {
+    a("name", name, "", Check::any());
+    a("sim", sim);
+    a("uav", uav);
+    a("ugv", ugv);
+    a("estimate", estimate);
+    a("initial", initial);
+    a("uav_controller", uav_controller);
+    a("ugv_driver", ugv_driver);
+  }
+  /// Cross-section checks (rates divide the physics rate, schedules well formed, ...);
+  /// throws ValidationError with the full key path.
+  void validate() const;
+};
+
+}  // namespace conisim

@@ -1,0 +1,23 @@
+#pragma once
+// What the UAV stack is given each control tick: relative quantities only. No type on the UAV
+// side can hold a world-frame pose; later issues add the LiDAR points in N and the task goal.
+#include <Eigen/Core>
+
+#include "conisim/dynamics/relative.hpp"
+
+namespace conisim {
+
+struct Observation {
+  double t_s = 0.0;                          // simulated time (s)
+  RelativeState x_hat;                       // estimate of B relative to N (mocap-like)
+  Eigen::Matrix<double, 9, 1> n_hat =        // measured [a_IMU_N; Omega_N; beta_N] (m/s^2, rad/s, rad/s^2)
+      Eigen::Matrix<double, 9, 1>::Zero();
+};
+
+/// The command u = [T, Omega_B] sent to the body-rate loop.
+struct ControlInput {
+  double thrust_mps2 = 0.0;                       // mass-normalised collective thrust (m/s^2)
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();  // body rate (rad/s)
+};
+
+}  // namespace conisim

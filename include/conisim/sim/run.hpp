@@ -1,0 +1,56 @@
+#pragma once
+// `conisim run`: simulate one scenario for its duration and write the HDF5 time series.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "conisim/config/scenario.hpp"
+#include "conisim/sim/simulation.hpp"
+
+namespace conisim {
+
+struct RunSummary {
+  TrialOutcome outcome = TrialOutcome::completed;
+  std::string message;
+  double outcome_time_s = 0.0;   // when the run ended (s, simulated)
+  double sim_time_s = 0.0;       // simulated time covered (s)
+  double wall_time_s = 0.0;      // (s)
+  double real_time_factor = 0.0; // sim_time / wall_time
+  std::int64_t physics_ticks = 0;
+  std::int64_t samples = 0;      // recorded rows
+  std::int64_t controller_failures = 0;
+  std::uint64_t seed = 0;
+  std::string output;            // file written ("" when none)
+};
+
+/// Time series sampled at sim.record_rate_hz: one row per sample, row-major, fixed width.
+struct RecordedChannel {
+  std::string path;   // HDF5 dataset path
+  int width;
+  std::string units, frame, description, columns;
+  std::vector<double> data;
+};
+
+class RunRecorder {
+ public:
+  /// Reserves room for `samples` rows so recording never reallocates inside the loop.
+  explicit RunRecorder(std::int64_t samples);
+  void sample(const Simulation& sim);
+  const std::vector<RecordedChannel>& channels() const { return channels_; }
+  std::int64_t rows() const { return rows_; }
+
+ private:
+  std::vector<RecordedChannel> channels_;
+  std::int64_t rows_ = 0;
+};
+
+/// Runs the scenario to its end. With a non-empty `out_h5` writes the time series, the resolved
+/// configuration and the run metadata there (atomically: temporary name, then rename).
+RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5);
+
+/// Writes a finished run's HDF5 file (layout in docs/output.md).
+void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenario, const std::string& resolved_yaml,
+                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc);
+
+}  // namespace conisim

@@ -1,0 +1,96 @@
+#pragma once
+// One run of the two robots: the truth side (world-frame UAV and UGV, IMU, relative-state
+// estimate) and the UAV stack wired together by an integer-tick scheduler. Simulated time is
+// tick / physics_rate_hz and never reads the wall clock.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "conisim/config/scenario.hpp"
+#include "conisim/control/command_schedule.hpp"
+#include "conisim/control/controller.hpp"
+#include "conisim/dynamics/quadrotor.hpp"
+#include "conisim/dynamics/relative.hpp"
+#include "conisim/dynamics/ugv.hpp"
+
+namespace conisim {
+
+enum class TrialOutcome { completed, diverged };
+inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome::completed, "completed"},
+                                                                  {TrialOutcome::diverged, "diverged"}};
+inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
+
+/// Tick divisors of the scheduler (physics ticks per event).
+struct TickPlan {
+  std::int64_t control = 1, ugv_control = 1, rate_loop = 1, imu = 1, record = 1;
+  std::int64_t total = 0;  // physics ticks in the run
+  double h = 1e-3;         // physics step (s)
+  static TickPlan from(const SimOptions& sim, const QuadrotorParams& uav, const UgvParams& ugv);
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scenario& scenario);
+
+  /// Runs the events due at the current tick (UGV driver, IMU, UAV stack, rate loop), then one
+  /// physics step. Returns false, with outcome() set, once the run has ended.
+  bool advance();
+  /// Events of the current tick without stepping (called by advance; exposed for recording).
+  void run_events();
+  void step_physics();
+
+  std::int64_t tick() const { return tick_; }
+  double time() const { return static_cast<double>(tick_) * plan_.h; }
+  const TickPlan& plan() const { return plan_; }
+  const Scenario& scenario() const { return scenario_; }
+
+  // Truth side.
+  const QuadrotorModel& uav_model() const { return uav_model_; }
+  const UgvModel& ugv_model() const { return ugv_model_; }
+  const QuadrotorState& uav() const { return uav_; }
+  const UgvState& ugv() const { return ugv_; }
+  const UgvCommand& ugv_command() const { return ugv_cmd_; }
+  FrameKinematics ugv_kinematics() const { return ugv_model_.kinematics(ugv_, ugv_cmd_); }
+  Eigen::Matrix<double, 9, 1> true_noninertial() const;
+  RelativeState true_relative() const { return relative_state(uav_, ugv_kinematics()); }
+  /// Achieved u = [collective thrust (m/s^2), Omega_B (rad/s)].
+  Eigen::Vector4d achieved_input() const;
+
+  // UAV-stack side (what it was given and what it sent).
+  const Observation& last_observation() const { return obs_; }
+  const ControlInput& command() const { return u_cmd_; }
+  std::int64_t controller_failures() const { return controller_failures_; }
+
+  TrialOutcome outcome() const { return outcome_; }
+  const std::string& outcome_message() const { return outcome_message_; }
+  double outcome_time() const { return outcome_time_; }
+  bool ended() const { return ended_; }
+
+ private:
+  void end(TrialOutcome outcome, const std::string& message);
+
+  Scenario scenario_;
+  TickPlan plan_;
+  QuadrotorModel uav_model_;
+  UgvModel ugv_model_;
+  QuadrotorState uav_;
+  UgvState ugv_;
+  UgvCommand ugv_cmd_;
+  RateController rate_loop_;
+  Eigen::Vector4d rotor_cmd_ = Eigen::Vector4d::Zero();
+  ImuSensor imu_;
+  RelativeStateEstimator estimator_;
+  std::unique_ptr<UavController> controller_;
+  Observation obs_;
+  ControlInput u_cmd_;
+  std::int64_t controller_failures_ = 0;
+  std::int64_t tick_ = 0;
+  bool events_done_ = false;
+  bool ended_ = false;
+  TrialOutcome outcome_ = TrialOutcome::completed;
+  std::string outcome_message_;
+  double outcome_time_ = 0.0;
+};
+
+}  // namespace conisim

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Builds conisim (Release, into build/) and runs the main job on the default scenario,
+# scenarios/default.yaml, printing where its output went. Idempotent; installs missing Debian
+# packages first (needs root or sudo).
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+conisim_build
+out_dir="$CONISIM_BUILD/demo"
+mkdir -p "$out_dir"
+"$CONISIM_BUILD/conisim" run "$CONISIM_ROOT/scenarios/default.yaml" --out "$out_dir/default.h5"
+echo
+echo "demo: time series of the default scenario written to $out_dir/default.h5"
+echo "demo: its layout is described in docs/output.md; read it with h5py as shown in the README."

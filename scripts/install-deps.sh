@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian packages conisim builds, tests and plots with. Idempotent: packages already
+# present are skipped, so a second run costs one dpkg query. Needs root or sudo for apt-get.
+set -euo pipefail
+
+build_pkgs=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libfcl-dev libccd-dev liboctomap-dev coinor-libipopt-dev
+  libyaml-cpp-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev liblbfgs-dev
+)
+plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib)
+
+want=("${build_pkgs[@]}")
+if [[ "${CONISIM_SKIP_PLOT_DEPS:-0}" != 1 ]]; then want+=("${plot_pkgs[@]}"); fi
+
+missing=()
+for p in "${want[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then exit 0; fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -1,0 +1,582 @@
+// YAML -> Scenario. The only translation unit family that sees yaml-cpp: files are parsed into a
+// small tree that remembers where every key and value came from (file, line, column), includes
+// and overrides are merged on that tree, and a visitor walks the Scenario's field lists to read it.
+#include "conisim/config/loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <type_traits>
+
+namespace conisim {
+namespace fs = std::filesystem;
+
+std::string SourceMark::str() const {
+  if (line <= 0) return file;
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+static std::string format_error(const SourceMark& mark, const std::string& key, const std::string& message) {
+  std::string s = mark.str();
+  if (!key.empty()) s += (s.empty() ? "" : ": ") + key;
+  return s + ": " + message;
+}
+
+ConfigError::ConfigError(Kind kind, SourceMark mark, std::string key_path, const std::string& message)
+    : std::runtime_error(format_error(mark, key_path, message)),
+      kind_(kind), mark_(std::move(mark)), key_(std::move(key_path)), message_(message) {}
+
+const char* to_string(ConfigError::Kind kind) {
+  switch (kind) {
+    case ConfigError::Kind::malformed_yaml: return "malformed_yaml";
+    case ConfigError::Kind::missing_file: return "missing_file";
+    case ConfigError::Kind::unknown_key: return "unknown_key";
+    case ConfigError::Kind::wrong_type: return "wrong_type";
+    case ConfigError::Kind::out_of_range: return "out_of_range";
+    case ConfigError::Kind::invalid: return "invalid";
+  }
+  return "?";
+}
+
+std::string Check::describe() const {
+  auto num = [](double x) {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+  };
+  if (unbounded()) return "finite";
+  if (std::isinf(hi)) return std::string(lo_open ? "> " : ">= ") + num(lo);
+  if (std::isinf(lo)) return std::string(hi_open ? "< " : "<= ") + num(hi);
+  return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+}
+
+namespace {
+
+using Kind = ConfigError::Kind;
+
+// ---------------------------------------------------------------------------------------------
+// The tree.
+struct Node {
+  enum class Type { null, scalar, sequence, map };
+  Type type = Type::null;
+  std::string scalar;
+  std::vector<Node> items;
+  std::vector<std::pair<std::string, Node>> entries;
+  SourceMark mark;      // where the value starts
+  SourceMark key_mark;  // where its key is, for map values
+
+  const Node* find(const std::string& key) const {
+    for (const auto& [k, v] : entries)
+      if (k == key) return &v;
+    return nullptr;
+  }
+  Node* find(const std::string& key) {
+    for (auto& [k, v] : entries)
+      if (k == key) return &v;
+    return nullptr;
+  }
+  const char* type_name() const {
+    switch (type) {
+      case Type::null: return "nothing (null)";
+      case Type::scalar: return "a scalar";
+      case Type::sequence: return "a list";
+      case Type::map: return "a mapping";
+    }
+    return "?";
+  }
+};
+
+SourceMark mark_of(const YAML::Mark& m, const std::string& file, int line_offset = 0, int col_offset = 0) {
+  if (m.is_null()) return {file, 0, 0};
+  return {file, m.line + 1 + line_offset, m.column + 1 + col_offset};
+}
+
+Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
+  Node n;
+  n.mark = mark_of(y.Mark(), file, 0, col_offset);
+  switch (y.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null: n.type = Node::Type::null; break;
+    case YAML::NodeType::Scalar:
+      n.type = Node::Type::scalar;
+      n.scalar = y.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      n.type = Node::Type::sequence;
+      for (const auto& item : y) n.items.push_back(convert(item, file, col_offset));
+      break;
+    case YAML::NodeType::Map:
+      n.type = Node::Type::map;
+      for (const auto& kv : y) {
+        const SourceMark km = mark_of(kv.first.Mark(), file, 0, col_offset);
+        if (!kv.first.IsScalar()) throw ConfigError(Kind::malformed_yaml, km, "", "mapping keys must be plain names");
+        const std::string key = kv.first.Scalar();
+        if (n.find(key)) throw ConfigError(Kind::malformed_yaml, km, key, "duplicate key");
+        Node child = convert(kv.second, file, col_offset);
+        child.key_mark = km;
+        if (child.mark.line == 0) child.mark = km;  // a null value has no mark of its own
+        n.entries.emplace_back(key, std::move(child));
+      }
+      break;
+  }
+  return n;
+}
+
+Node parse_yaml(const std::string& text, const std::string& file) {
+  try {
+    return convert(YAML::Load(text), file);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
+  }
+}
+
+void merge(Node& base, Node over) {
+  if (base.type == Node::Type::map && over.type == Node::Type::map) {
+    for (auto& [k, v] : over.entries) {
+      if (Node* b = base.find(k)) merge(*b, std::move(v));
+      else base.entries.emplace_back(k, std::move(v));
+    }
+    return;
+  }
+  base = std::move(over);  // scalars and lists are replaced whole
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    std::size_t d = edit_distance(word, c);
+    if (c.find(word) == 0 || word.find(c) == 0) d = std::min<std::size_t>(d, 1);  // prefix either way
+    if (d < best_d) best_d = d, best = c;
+  }
+  std::string s;
+  if (!best.empty() && best_d <= std::max<std::size_t>(2, word.size() / 3)) s = "did you mean '" + best + "'? ";
+  std::string list;
+  for (const auto& c : candidates) list += (list.empty() ? "" : ", ") + c;
+  return s + "(expected one of: " + list + ")";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading values.
+struct ReadContext {
+  std::map<std::string, SourceMark> marks;  // key path -> where its value was set
+};
+
+std::string describe_value(const Node& n) {
+  if (n.type == Node::Type::scalar) return "'" + n.scalar + "'";
+  return n.type_name();
+}
+
+[[noreturn]] void type_error(const Node& n, const std::string& path, const std::string& expected) {
+  throw ConfigError(Kind::wrong_type, n.mark, path, "expected " + expected + ", got " + describe_value(n));
+}
+
+std::string with_unit(const std::string& what, const char* unit) {
+  if (!unit || !*unit || std::string(unit) == "-") return what;
+  return what + " (" + unit + ")";
+}
+
+bool parse_number(const std::string& s0, double* out) {
+  std::string s = s0;
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  if (s.empty()) return false;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return res.ec == std::errc() && res.ptr == s.data() + s.size();
+}
+
+double read_number(const Node& n, const std::string& path, const char* unit, const Check& check) {
+  double x = 0.0;
+  const std::string expected = with_unit("a number" + (check.unbounded() ? std::string() : " " + check.describe()), unit);
+  if (n.type != Node::Type::scalar || !parse_number(n.scalar, &x)) type_error(n, path, expected);
+  if (!std::isfinite(x)) throw ConfigError(Kind::out_of_range, n.mark, path, "expected a finite number, got " + n.scalar);
+  if (!check.ok(x))
+    throw ConfigError(Kind::out_of_range, n.mark, path, "value " + n.scalar + " is out of range: expected " + expected);
+  return x;
+}
+
+template <class T> struct is_eigen_fixed_vector : std::false_type {};
+template <int R> struct is_eigen_fixed_vector<Eigen::Matrix<double, R, 1>> : std::bool_constant<(R > 0)> {};
+
+template <class T> void read_value(const Node& n, const std::string& path, T& field, const char* unit, const Check& check) {
+  if constexpr (std::is_same_v<T, double>) {
+    field = read_number(n, path, unit, check);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    static const std::set<std::string> yes{"true", "True", "TRUE"}, no{"false", "False", "FALSE"};
+    if (n.type == Node::Type::scalar && yes.count(n.scalar)) field = true;
+    else if (n.type == Node::Type::scalar && no.count(n.scalar)) field = false;
+    else type_error(n, path, "true or false");
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (n.type != Node::Type::scalar) type_error(n, path, "a string");
+    field = n.scalar;
+  } else if constexpr (std::is_integral_v<T>) {
+    T x{};
+    std::string s = n.scalar;
+    if (!s.empty() && s[0] == '+') s.erase(0, 1);
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (n.type != Node::Type::scalar || s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size())
+      type_error(n, path, std::is_signed_v<T> ? "an integer" : "a non-negative integer");
+    if (!check.ok(static_cast<double>(x)))
+      throw ConfigError(Kind::out_of_range, n.mark, path, "value " + n.scalar + " is out of range: expected " + check.describe());
+    field = x;
+  } else if constexpr (std::is_enum_v<T>) {
+    std::vector<std::string> labels;
+    for (const auto& item : enum_labels(T{})) labels.emplace_back(item.label);
+    if (n.type != Node::Type::scalar) type_error(n, path, "one of: " + did_you_mean("", labels));
+    for (const auto& item : enum_labels(T{}))
+      if (n.scalar == item.label) {
+        field = item.value;
+        return;
+      }
+    throw ConfigError(Kind::out_of_range, n.mark, path, "unknown value '" + n.scalar + "': " + did_you_mean(n.scalar, labels));
+  } else if constexpr (is_eigen_fixed_vector<T>::value) {
+    const int size = static_cast<int>(T::RowsAtCompileTime);
+    const std::string expected = with_unit("a list of " + std::to_string(size) + " numbers", unit);
+    if (n.type != Node::Type::sequence || static_cast<int>(n.items.size()) != size) type_error(n, path, expected);
+    for (int i = 0; i < size; ++i) field[i] = read_number(n.items[i], path + "[" + std::to_string(i) + "]", unit, check);
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    if (n.type != Node::Type::sequence) type_error(n, path, with_unit("a list of numbers", unit));
+    field.clear();
+    for (std::size_t i = 0; i < n.items.size(); ++i)
+      field.push_back(read_number(n.items[i], path + "[" + std::to_string(i) + "]", unit, check));
+  } else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) {
+    if (n.type != Node::Type::sequence) type_error(n, path, "a list of rows " + std::string(unit));
+    field.clear();
+    for (std::size_t i = 0; i < n.items.size(); ++i) {
+      std::vector<double> row;
+      read_value(n.items[i], path + "[" + std::to_string(i) + "]", row, "", check);
+      field.push_back(std::move(row));
+    }
+  } else {
+    static_assert(sizeof(T) == 0, "unsupported configuration field type");
+  }
+}
+
+class Reader {
+ public:
+  Reader(const Node* map, std::string prefix, ReadContext& ctx) : map_(map), prefix_(std::move(prefix)), ctx_(ctx) {}
+
+  template <class T> void operator()(const char* key, T& field, const char* unit, const Check& check) {
+    known_.emplace_back(key);
+    if (const Node* n = lookup(key)) {
+      ctx_.marks[path(key)] = n->mark;
+      for (std::size_t i = 0; i < n->items.size(); ++i)
+        ctx_.marks[path(key) + "[" + std::to_string(i) + "]"] = n->items[i].mark;
+      read_value(*n, path(key), field, unit, check);
+    }
+  }
+  template <class T> void operator()(const char* key, T& section) {
+    known_.emplace_back(key);
+    const Node* n = lookup(key);
+    if (n) {
+      ctx_.marks[path(key)] = n->mark;
+      if (n->type == Node::Type::null) n = nullptr;  // "section:" with nothing below = defaults
+      else if (n->type != Node::Type::map) type_error(*n, path(key), "a mapping of keys (a section)");
+    }
+    Reader sub(n, path(key), ctx_);
+    section.visit(sub);
+    sub.finish();
+  }
+  /// Any key in the mapping that no field claimed is an error.
+  void finish(const std::vector<std::string>& also_allowed = {}) const {
+    if (!map_) return;
+    std::vector<std::string> valid = known_;
+    valid.insert(valid.end(), also_allowed.begin(), also_allowed.end());
+    for (const auto& [k, v] : map_->entries)
+      if (std::find(valid.begin(), valid.end(), k) == valid.end())
+        throw ConfigError(Kind::unknown_key, v.key_mark, path(k), "unknown key; " + did_you_mean(k, known_));
+  }
+
+ private:
+  const Node* lookup(const char* key) const { return map_ ? map_->find(key) : nullptr; }
+  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+  const Node* map_;
+  std::string prefix_;
+  ReadContext& ctx_;
+  std::vector<std::string> known_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Writing the resolved configuration.
+std::string format_double(double x) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);  // shortest form that reads back exactly
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+class Writer {
+ public:
+  template <class T> void operator()(const char* key, T& field, const char* unit, const Check&) {
+    std::string line = pad() + key + ": " + value(field);
+    if (unit && *unit && std::string(unit) != "-") line += "  # " + std::string(unit);
+    out += line + "\n";
+    if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) {
+      for (const auto& row : field) out += pad() + "  - " + value(row) + "\n";
+    }
+  }
+  template <class T> void operator()(const char* key, T& section) {
+    out += pad() + key + ":\n";
+    indent_ += 2;
+    section.visit(*this);
+    indent_ -= 2;
+  }
+  std::string out;
+
+ private:
+  std::string pad() const { return std::string(indent_, ' '); }
+  template <class T> static std::string value(const T& field) {
+    if constexpr (std::is_same_v<T, double>) return format_double(field);
+    else if constexpr (std::is_same_v<T, bool>) return field ? "true" : "false";
+    else if constexpr (std::is_same_v<T, std::string>) return quote(field);
+    else if constexpr (std::is_integral_v<T>) return std::to_string(field);
+    else if constexpr (std::is_enum_v<T>) return to_string(field);
+    else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) return field.empty() ? "[]" : "";
+    else {
+      std::string s = "[";
+      for (int i = 0; i < static_cast<int>(field.size()); ++i) s += (i ? ", " : "") + format_double(field[i]);
+      return s + "]";
+    }
+  }
+  int indent_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Files and includes.
+struct Source {
+  std::string display;  // name used in messages
+  std::string text;
+  fs::path dir;         // base for relative includes
+  bool embedded = false;
+};
+
+const std::string kEmbeddedPrefix = "<embedded>/";
+
+const std::string* find_embedded(const std::string& name) {
+  for (const auto& [k, v] : embedded_files())
+    if (k == name) return &v;
+  return nullptr;
+}
+
+bool read_file(const fs::path& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return true;
+}
+
+Source resolve_include(const std::string& name, const Source& from, const SourceMark& mark, const LoadOptions& options) {
+  const bool is_path = name.find('/') != std::string::npos || name.ends_with(".yaml") || name.ends_with(".yml");
+  std::vector<std::string> tried;
+  if (from.embedded) {
+    const std::string key = is_path ? (from.dir / name).lexically_normal().string() : "configs/" + name + ".yaml";
+    if (const std::string* t = find_embedded(key)) return {kEmbeddedPrefix + key, *t, fs::path(key).parent_path(), true};
+    tried.push_back(kEmbeddedPrefix + key);
+  } else {
+    std::vector<fs::path> candidates;
+    if (is_path) {
+      candidates.push_back(fs::path(name).is_absolute() ? fs::path(name) : from.dir / name);
+    } else {
+      const std::string file = name + ".yaml";
+      if (!options.configs_dir.empty()) candidates.push_back(options.configs_dir / file);
+      candidates.push_back(from.dir / ".." / "configs" / file);
+      candidates.push_back(from.dir / "configs" / file);
+      candidates.push_back(from.dir / file);
+    }
+    for (const auto& c : candidates) {
+      std::string text;
+      if (read_file(c, &text)) return {c.lexically_normal().string(), text, c.parent_path(), false};
+      tried.push_back(c.lexically_normal().string());
+    }
+    if (!is_path) {
+      const std::string key = "configs/" + name + ".yaml";
+      if (const std::string* t = find_embedded(key)) return {kEmbeddedPrefix + key, *t, "configs", true};
+      tried.push_back(kEmbeddedPrefix + key);
+    }
+  }
+  std::string list;
+  for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+  throw ConfigError(Kind::missing_file, mark, "include", "parameter set '" + name + "' not found (looked for: " + list + ")");
+}
+
+Node load_tree(const Source& src, const LoadOptions& options, std::vector<std::string>& stack,
+               std::vector<std::string>& sources) {
+  sources.push_back(src.display);
+  Node root = parse_yaml(src.text, src.display);
+  if (root.type == Node::Type::null) root.type = Node::Type::map;  // an empty file
+  if (root.type != Node::Type::map)
+    throw ConfigError(Kind::wrong_type, root.mark, "", "a scenario or parameter set must be a mapping of sections");
+
+  Node merged;
+  merged.type = Node::Type::map;
+  merged.mark = root.mark;
+  auto it = std::find_if(root.entries.begin(), root.entries.end(), [](const auto& e) { return e.first == "include"; });
+  if (it != root.entries.end()) {
+    Node includes = std::move(it->second);
+    root.entries.erase(it);
+    if (includes.type == Node::Type::scalar) {
+      Node item = includes;
+      includes.type = Node::Type::sequence;
+      includes.items = {item};
+    }
+    if (includes.type != Node::Type::sequence) type_error(includes, "include", "a list of parameter-set names");
+    for (const Node& item : includes.items) {
+      if (item.type != Node::Type::scalar) type_error(item, "include", "a parameter-set name or path");
+      Source inc = resolve_include(item.scalar, src, item.mark, options);
+      if (std::find(stack.begin(), stack.end(), inc.display) != stack.end())
+        throw ConfigError(Kind::invalid, item.mark, "include", "include cycle through " + inc.display);
+      stack.push_back(inc.display);
+      merge(merged, load_tree(inc, options, stack, sources));
+      stack.pop_back();
+    }
+  }
+  merge(merged, std::move(root));
+  return merged;
+}
+
+void apply_override(Node& root, const std::string& spec, int index) {
+  const std::string where = "--set #" + std::to_string(index + 1) + " '" + spec + "'";
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(Kind::invalid, {where}, "", "expected key.path=value");
+  const std::string key = spec.substr(0, eq);
+  Node value = parse_yaml(spec.substr(eq + 1), where);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError(Kind::invalid, {where}, key, "empty component in key path");
+    parts.push_back(part);
+  }
+  Node* cur = &root;
+  std::string path;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (path.empty() ? "" : ".") + parts[i];
+    Node* next = cur->find(parts[i]);
+    if (!next) {
+      Node section;
+      section.type = Node::Type::map;
+      section.mark = section.key_mark = {where};
+      cur->entries.emplace_back(parts[i], std::move(section));
+      next = &cur->entries.back().second;
+    } else if (next->type == Node::Type::null) {
+      next->type = Node::Type::map;
+    } else if (next->type != Node::Type::map) {
+      throw ConfigError(Kind::wrong_type, {where}, path, "is not a section, so '" + key + "' cannot be set");
+    }
+    cur = next;
+  }
+  auto set_marks = [&](auto& self, Node& n) -> void {
+    n.mark = {where};
+    n.key_mark = {where};
+    for (auto& item : n.items) self(self, item);
+    for (auto& [k, v] : n.entries) self(self, v);
+  };
+  set_marks(set_marks, value);
+  if (Node* existing = cur->find(parts.back())) *existing = std::move(value);
+  else cur->entries.emplace_back(parts.back(), std::move(value));
+}
+
+LoadedScenario load(const Source& src, const LoadOptions& options) {
+  LoadedScenario out;
+  std::vector<std::string> stack{src.display};
+  Node root = load_tree(src, options, stack, out.sources);
+  for (std::size_t i = 0; i < options.overrides.size(); ++i) apply_override(root, options.overrides[i], static_cast<int>(i));
+
+  ReadContext ctx;
+  Reader reader(&root, "", ctx);
+  out.scenario.visit(reader);
+  reader.finish();
+  if (!root.find("name")) out.scenario.name = fs::path(src.display).stem().string();
+
+  try {
+    out.scenario.validate();
+  } catch (const ValidationError& e) {
+    // Point at the key itself, or at the nearest section that was set, or at the scenario file.
+    std::string probe = e.key;
+    SourceMark mark{src.display};
+    std::string note = " (default value)";
+    while (!probe.empty()) {
+      if (auto it = ctx.marks.find(probe); it != ctx.marks.end()) {
+        mark = it->second;
+        if (probe == e.key || probe == e.key.substr(0, e.key.find('['))) note.clear();
+        break;
+      }
+      const auto cut = probe.find_last_of(".[");
+      probe = cut == std::string::npos ? "" : probe.substr(0, cut);
+    }
+    throw ConfigError(Kind::invalid, mark, e.key, e.what() + note);
+  }
+  out.resolved_yaml = dump_yaml(out.scenario);
+  return out;
+}
+
+}  // namespace
+
+std::string dump_yaml(const Scenario& scenario) {
+  Scenario copy = scenario;
+  Writer w;
+  w.out = "# conisim resolved scenario: every key with its value; runs as it is.\n";
+  copy.visit(w);
+  return w.out;
+}
+
+LoadedScenario load_scenario(const fs::path& file, const LoadOptions& options) {
+  Source src;
+  src.display = file.string();
+  if (!read_file(file, &src.text)) {
+    std::error_code ec;
+    const std::string why = fs::exists(file, ec) ? "cannot be read" : "no such file";
+    throw ConfigError(Kind::missing_file, {file.string()}, "", "cannot open scenario file: " + why);
+  }
+  src.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  return load(src, options);
+}
+
+LoadedScenario load_scenario_text(const std::string& text, const std::string& name, const LoadOptions& options) {
+  Source src{name, text, fs::path(name).parent_path().empty() ? fs::path(".") : fs::path(name).parent_path(), false};
+  return load(src, options);
+}
+
+LoadedScenario load_default_scenario(const LoadOptions& options) {
+  const std::string key = "scenarios/default.yaml";
+  const std::string* text = find_embedded(key);
+  if (!text) throw ConfigError(Kind::missing_file, {kEmbeddedPrefix + key}, "", "not built into this binary");
+  return load({kEmbeddedPrefix + key, *text, "scenarios", true}, options);
+}
+
+}  // namespace conisim

@@ -1,0 +1,41 @@
+#include "conisim/config/scenario.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace conisim {
+namespace {
+
+/// Runs f; a ValidationError from it gets `prefix.` in front of its key.
+template <class F> void within(const std::string& prefix, F&& f) {
+  try {
+    f();
+  } catch (const ValidationError& e) {
+    throw ValidationError(prefix + "." + e.key, e.what());
+  }
+}
+
+void check_divides(double physics_hz, double rate_hz, const std::string& key) {
+  const double ratio = physics_hz / rate_hz;
+  if (rate_hz > physics_hz || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+    throw ValidationError(key, "rate " + std::to_string(rate_hz) + " Hz must divide sim.physics_rate_hz (" +
+                                   std::to_string(physics_hz) + " Hz) into a whole number of ticks");
+}
+
+}  // namespace
+
+void Scenario::validate() const {
+  const double hz = sim.physics_rate_hz;
+  check_divides(hz, sim.control_rate_hz, "sim.control_rate_hz");
+  check_divides(hz, sim.ugv_control_rate_hz, "sim.ugv_control_rate_hz");
+  check_divides(hz, sim.record_rate_hz, "sim.record_rate_hz");
+  check_divides(hz, uav.rate_loop.rate_hz, "uav.rate_loop.rate_hz");
+  check_divides(hz, ugv.imu.rate_hz, "ugv.imu.rate_hz");
+  within("uav", [&] { uav.validate(sim.gravity_mps2); });
+  if (uav_controller.type == ControllerType::open_loop)
+    within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
+  if (ugv_driver.type == UgvDriverType::open_loop)
+    within("ugv_driver.open_loop", [&] { ugv_driver.open_loop.validate(2); });
+}
+
+}  // namespace conisim

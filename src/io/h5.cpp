@@ -1,0 +1,245 @@
+#include "conisim/io/h5.hpp"
+
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace conisim::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : path) {
+    if (c == '/') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+H5::StrType variable_string() {
+  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+
+void write_string_attr(H5::H5Object& obj, const std::string& key, const std::string& value) {
+  const H5::StrType t = variable_string();
+  if (obj.attrExists(key)) obj.removeAttr(key);
+  H5::Attribute a = obj.createAttribute(key, t, H5::DataSpace(H5S_SCALAR));
+  a.write(t, value);
+}
+
+}  // namespace
+
+struct H5Writer::Impl {
+  fs::path final_path, temp_path;
+  H5::H5File file;
+  bool committed = false;
+
+  /// Creates the groups above `path`; returns the normalised absolute path.
+  std::string parent_groups(const std::string& path) {
+    const auto parts = split_path(path);
+    std::string cur;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      cur += "/" + parts[i];
+      if (i + 1 < parts.size() && !file.nameExists(cur)) file.createGroup(cur);
+    }
+    return cur;
+  }
+  /// Calls f(H5::H5Object&) on the group or dataset at `object`.
+  template <class F> void with_object(const std::string& object, F&& f) {
+    if (object == "/" || object.empty()) {
+      H5::Group g = file.openGroup("/");
+      f(g);
+    } else if (file.childObjType(object) == H5O_TYPE_GROUP) {
+      H5::Group g = file.openGroup(object);
+      f(g);
+    } else {
+      H5::DataSet d = file.openDataSet(object);
+      f(d);
+    }
+  }
+};
+
+H5Writer::H5Writer(fs::path final_path) : impl_(std::make_unique<Impl>()) {
+  H5::Exception::dontPrint();
+  impl_->final_path = std::move(final_path);
+  impl_->temp_path = impl_->final_path;
+  impl_->temp_path += ".tmp-" + std::to_string(::getpid());
+  try {
+    impl_->file = H5::H5File(impl_->temp_path.string(), H5F_ACC_TRUNC);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot create " + impl_->final_path.string() + ": " + e.getDetailMsg());
+  }
+}
+
+H5Writer::~H5Writer() {
+  if (!impl_->committed) {
+    try {
+      impl_->file.close();
+    } catch (...) {
+    }
+    std::error_code ec;
+    fs::remove(impl_->temp_path, ec);
+  }
+}
+
+void H5Writer::matrix(const std::string& path, const double* data, std::size_t rows, std::size_t cols,
+                      const DatasetInfo& info) {
+  const std::string full = impl_->parent_groups(path);
+  const hsize_t dims2[2] = {rows, cols};
+  const hsize_t dims1[1] = {rows};
+  H5::DataSpace space = cols == 1 ? H5::DataSpace(1, dims1) : H5::DataSpace(2, dims2);
+  H5::DSetCreatPropList props;
+  if (rows > 0) {  // chunked + deflate keeps long time series small
+    const hsize_t chunk_rows = std::min<hsize_t>(rows, 4096);
+    const hsize_t chunk2[2] = {chunk_rows, cols};
+    const hsize_t chunk1[1] = {chunk_rows};
+    props.setChunk(cols == 1 ? 1 : 2, cols == 1 ? chunk1 : chunk2);
+    props.setDeflate(4);
+  }
+  H5::DataSet ds = impl_->file.createDataSet(full, H5::PredType::NATIVE_DOUBLE, space, props);
+  if (rows > 0) ds.write(data, H5::PredType::NATIVE_DOUBLE);
+  write_string_attr(ds, "units", info.units);
+  write_string_attr(ds, "frame", info.frame);
+  write_string_attr(ds, "description", info.description);
+  write_string_attr(ds, "columns", info.columns);
+}
+
+void H5Writer::text(const std::string& path, const std::string& value, const std::string& description) {
+  const std::string full = impl_->parent_groups(path);
+  const H5::StrType t = variable_string();
+  H5::DataSet ds = impl_->file.createDataSet(full, t, H5::DataSpace(H5S_SCALAR));
+  ds.write(value, t);
+  if (!description.empty()) write_string_attr(ds, "description", description);
+}
+
+void H5Writer::strings(const std::string& path, const std::vector<std::string>& values, const std::string& description) {
+  const std::string full = impl_->parent_groups(path);
+  const H5::StrType t = variable_string();
+  const hsize_t dims[1] = {values.size()};
+  H5::DataSet ds = impl_->file.createDataSet(full, t, H5::DataSpace(1, dims));
+  std::vector<const char*> ptrs;
+  for (const auto& v : values) ptrs.push_back(v.c_str());
+  if (!values.empty()) ds.write(ptrs.data(), t);
+  if (!description.empty()) write_string_attr(ds, "description", description);
+}
+
+namespace {
+template <class T> void write_scalar_attr(H5::H5Object& obj, const std::string& key, const H5::PredType& type, T value) {
+  if (obj.attrExists(key)) obj.removeAttr(key);
+  obj.createAttribute(key, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
+}
+}  // namespace
+
+void H5Writer::attribute(const std::string& object, const std::string& key, const std::string& value) {
+  impl_->with_object(object, [&](H5::H5Object& o) { write_string_attr(o, key, value); });
+}
+
+void H5Writer::attribute(const std::string& object, const std::string& key, double value) {
+  impl_->with_object(object, [&](H5::H5Object& o) { write_scalar_attr(o, key, H5::PredType::NATIVE_DOUBLE, value); });
+}
+
+void H5Writer::attribute(const std::string& object, const std::string& key, std::int64_t value) {
+  impl_->with_object(object, [&](H5::H5Object& o) { write_scalar_attr(o, key, H5::PredType::NATIVE_INT64, value); });
+}
+
+void H5Writer::commit() {
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  impl_->file.close();
+  fs::rename(impl_->temp_path, impl_->final_path);
+  impl_->committed = true;
+}
+
+// -----------------------------------------------------------------------------------------------
+struct H5Reader::Impl {
+  H5::H5File file;
+  std::string name;
+
+  H5::Attribute open_attribute(const std::string& object, const std::string& key) {
+    if (object == "/" || object.empty()) return file.openGroup("/").openAttribute(key);
+    if (file.childObjType(object) == H5O_TYPE_GROUP) return file.openGroup(object).openAttribute(key);
+    return file.openDataSet(object).openAttribute(key);
+  }
+};
+
+H5Reader::H5Reader(const fs::path& path) : impl_(std::make_unique<Impl>()) {
+  H5::Exception::dontPrint();
+  impl_->name = path.string();
+  try {
+    impl_->file = H5::H5File(path.string(), H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(path.string() + ": not a readable HDF5 file (" + e.getDetailMsg() + ")");
+  }
+}
+
+H5Reader::~H5Reader() = default;
+
+bool H5Reader::exists(const std::string& path) const {
+  std::string cur;
+  for (const auto& part : split_path(path)) {
+    cur += "/" + part;
+    if (!impl_->file.nameExists(cur)) return false;
+  }
+  return true;
+}
+
+std::vector<double> H5Reader::matrix(const std::string& path, std::size_t* rows, std::size_t* cols) const {
+  try {
+    H5::DataSet ds = impl_->file.openDataSet(path);
+    H5::DataSpace space = ds.getSpace();
+    hsize_t dims[2] = {0, 1};
+    const int rank = space.getSimpleExtentDims(dims);
+    *rows = dims[0];
+    *cols = rank == 2 ? dims[1] : 1;
+    std::vector<double> out(*rows * *cols);
+    if (!out.empty()) ds.read(out.data(), H5::PredType::NATIVE_DOUBLE);
+    return out;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": cannot read dataset " + path + " (" + e.getDetailMsg() + ")");
+  }
+}
+
+std::string H5Reader::text(const std::string& path) const {
+  try {
+    H5::DataSet ds = impl_->file.openDataSet(path);
+    std::string s;
+    ds.read(s, ds.getStrType());
+    return s;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": cannot read text " + path + " (" + e.getDetailMsg() + ")");
+  }
+}
+
+std::string H5Reader::string_attribute(const std::string& object, const std::string& key) const {
+  try {
+    H5::Attribute a = impl_->open_attribute(object, key);
+    std::string s;
+    a.read(a.getStrType(), s);
+    return s;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": no string attribute " + key + " on " + object);
+  }
+}
+
+double H5Reader::number_attribute(const std::string& object, const std::string& key) const {
+  try {
+    H5::Attribute a = impl_->open_attribute(object, key);
+    double x = 0.0;
+    a.read(H5::PredType::NATIVE_DOUBLE, &x);
+    return x;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": no numeric attribute " + key + " on " + object);
+  }
+}
+
+}  // namespace conisim::io

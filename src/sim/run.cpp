@@ -1,0 +1,156 @@
+#include "conisim/sim/run.hpp"
+
+#include <chrono>
+
+#include "conisim/io/build_info.hpp"
+#include "conisim/io/h5.hpp"
+
+namespace conisim {
+namespace {
+
+// Channel order is the order of the pushes in RunRecorder::sample.
+const RecordedChannel kLayout[] = {
+    {"/time", 1, "s", "", "simulated time of the sample", "t", {}},
+    {"/uav/p_WB_W", 3, "m", "W", "UAV position in the world", "x,y,z", {}},
+    {"/uav/v_WB_W", 3, "m/s", "W", "UAV velocity in the world", "x,y,z", {}},
+    {"/uav/q_WB", 4, "-", "W<-B", "UAV attitude, Hamilton unit quaternion", "w,x,y,z", {}},
+    {"/uav/omega_B", 3, "rad/s", "B", "UAV body rate", "x,y,z", {}},
+    {"/uav/rotor_speed", 4, "rad/s", "", "rotor speeds (rotor i at azimuth 45+90i deg)", "w0,w1,w2,w3", {}},
+    {"/ugv/p_WN_W", 3, "m", "W", "UGV frame origin (deck top centre) in the world", "x,y,z", {}},
+    {"/ugv/v_WN_W", 3, "m/s", "W", "UGV velocity in the world", "x,y,z", {}},
+    {"/ugv/q_WN", 4, "-", "W<-N", "UGV attitude (yaw only)", "w,x,y,z", {}},
+    {"/ugv/omega_N", 3, "rad/s", "N", "UGV body rate", "x,y,z", {}},
+    {"/ugv/command", 2, "m/s,rad/s", "N", "UGV driver command (forward speed, yaw rate)", "v,omega", {}},
+    {"/relative/true/p_NB_N", 3, "m", "N", "true position of B relative to N (Eq. 1 state)", "x,y,z", {}},
+    {"/relative/true/v_NB_N", 3, "m/s", "N", "true velocity of B relative to N, seen in N", "x,y,z", {}},
+    {"/relative/true/q_NB", 4, "-", "N<-B", "true attitude of B relative to N", "w,x,y,z", {}},
+    {"/relative/estimate/p_NB_N", 3, "m", "N", "relative position the UAV stack received", "x,y,z", {}},
+    {"/relative/estimate/v_NB_N", 3, "m/s", "N", "relative velocity the UAV stack received", "x,y,z", {}},
+    {"/relative/estimate/q_NB", 4, "-", "N<-B", "relative attitude the UAV stack received", "w,x,y,z", {}},
+    {"/noninertial/true/a_imu_N", 3, "m/s^2", "N", "true specific force of N's origin, +g along z at rest", "x,y,z", {}},
+    {"/noninertial/true/omega_N", 3, "rad/s", "N", "true UGV body rate", "x,y,z", {}},
+    {"/noninertial/true/beta_N", 3, "rad/s^2", "N", "true UGV angular acceleration", "x,y,z", {}},
+    {"/noninertial/measured/a_imu_N", 3, "m/s^2", "N", "IMU specific force the UAV stack received", "x,y,z", {}},
+    {"/noninertial/measured/omega_N", 3, "rad/s", "N", "IMU body rate the UAV stack received", "x,y,z", {}},
+    {"/noninertial/measured/beta_N", 3, "rad/s^2", "N", "angular acceleration estimate (zero or differenced)", "x,y,z", {}},
+    {"/input/commanded", 4, "m/s^2,rad/s", "B", "command u = [T, Omega_B] sent to the body-rate loop", "T,wx,wy,wz", {}},
+    {"/input/achieved", 4, "m/s^2,rad/s", "B", "achieved collective thrust / mass and body rate", "T,wx,wy,wz", {}},
+};
+
+template <class V> void push(RecordedChannel& c, const V& v) {
+  for (int i = 0; i < c.width; ++i) c.data.push_back(v[i]);
+}
+void push_quat(RecordedChannel& c, const Eigen::Quaterniond& q) {
+  c.data.push_back(q.w());
+  c.data.push_back(q.x());
+  c.data.push_back(q.y());
+  c.data.push_back(q.z());
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(std::int64_t samples) : channels_(std::begin(kLayout), std::end(kLayout)) {
+  for (auto& c : channels_) c.data.reserve(static_cast<std::size_t>(samples * c.width));
+}
+
+void RunRecorder::sample(const Simulation& sim) {
+  const QuadrotorState& uav = sim.uav();
+  const FrameKinematics k = sim.ugv_kinematics();
+  const RelativeState rel = relative_state(uav, k);
+  const Observation& obs = sim.last_observation();
+  const Eigen::Matrix<double, 9, 1> n_true = true_noninertial(k, sim.scenario().sim.gravity_mps2);
+  const ControlInput& u = sim.command();
+  auto c = channels_.begin();
+  const double t = sim.time();
+  (c++)->data.push_back(t);
+  push(*c++, uav.p_WB_W);
+  push(*c++, uav.v_WB_W);
+  push_quat(*c++, uav.q_WB);
+  push(*c++, uav.omega_B);
+  push(*c++, uav.rotor_speed);
+  push(*c++, k.p_WN_W);
+  push(*c++, k.v_WN_W);
+  push_quat(*c++, k.q_WN);
+  push(*c++, k.omega_N);
+  push(*c++, Eigen::Vector2d(sim.ugv_command().v_mps, sim.ugv_command().omega_radps));
+  push(*c++, rel.p_NB_N);
+  push(*c++, rel.v_NB_N);
+  push_quat(*c++, rel.q_NB);
+  push(*c++, obs.x_hat.p_NB_N);
+  push(*c++, obs.x_hat.v_NB_N);
+  push_quat(*c++, obs.x_hat.q_NB);
+  push(*c++, n_true.segment<3>(0));
+  push(*c++, n_true.segment<3>(3));
+  push(*c++, n_true.segment<3>(6));
+  push(*c++, obs.n_hat.segment<3>(0));
+  push(*c++, obs.n_hat.segment<3>(3));
+  push(*c++, obs.n_hat.segment<3>(6));
+  push(*c++, Eigen::Vector4d(u.thrust_mps2, u.omega_B.x(), u.omega_B.y(), u.omega_B.z()));
+  push(*c++, sim.achieved_input());
+  ++rows_;
+}
+
+RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5) {
+  const std::string start = utc_now_iso8601();
+  const auto wall0 = std::chrono::steady_clock::now();
+  Simulation sim(scenario);
+  RunRecorder recorder(sim.plan().total / sim.plan().record + 2);
+  do {
+    sim.run_events();
+    if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);
+    sim.step_physics();
+  } while (!sim.ended());
+  if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);  // the final state
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  RunSummary s;
+  s.outcome = sim.outcome();
+  s.message = sim.outcome_message();
+  s.outcome_time_s = sim.outcome_time();
+  s.sim_time_s = sim.time();
+  s.wall_time_s = wall;
+  s.real_time_factor = wall > 0.0 ? s.sim_time_s / wall : 0.0;
+  s.physics_ticks = sim.tick();
+  s.samples = recorder.rows();
+  s.controller_failures = sim.controller_failures();
+  s.seed = scenario.sim.seed;
+  if (!out_h5.empty()) {
+    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start);
+    s.output = out_h5.string();
+  }
+  return s;
+}
+
+void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenario, const std::string& resolved_yaml,
+                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc) {
+  io::H5Writer w(out_h5);
+  for (const auto& c : recorder.channels())
+    w.matrix(c.path, c.data.data(), static_cast<std::size_t>(recorder.rows()), static_cast<std::size_t>(c.width),
+             {c.units, c.frame, c.description, c.columns});
+  w.text("/config/resolved_yaml", resolved_yaml, "resolved scenario; `conisim run` accepts this file to re-run it");
+  std::vector<std::string> labels;
+  for (const auto& e : enum_labels(TrialOutcome{})) labels.emplace_back(e.label);
+  w.strings("/enums/trial_outcome", labels, "label of each TrialOutcome value, indexed by value");
+
+  const BuildInfo& b = build_info();
+  w.attribute("/", "format", std::string("conisim-run"));
+  w.attribute("/", "format_version", std::int64_t{1});
+  w.attribute("/", "conisim_version", std::string(b.version));
+  w.attribute("/", "git_commit", std::string(b.git_commit) + (b.git_dirty ? "-dirty" : ""));
+  w.attribute("/", "host", host_name());
+  w.attribute("/", "start_time_utc", start_time_utc);
+  w.attribute("/", "scenario", scenario.name);
+  w.attribute("/", "seed", std::to_string(summary.seed));  // decimal string: seeds are unsigned 64-bit
+  w.attribute("/", "outcome", std::string(to_string(summary.outcome)));
+  w.attribute("/", "outcome_value", static_cast<std::int64_t>(summary.outcome));
+  w.attribute("/", "outcome_message", summary.message);
+  w.attribute("/", "outcome_time_s", summary.outcome_time_s);
+  w.attribute("/", "sim_time_s", summary.sim_time_s);
+  w.attribute("/", "wall_time_s", summary.wall_time_s);
+  w.attribute("/", "physics_rate_hz", scenario.sim.physics_rate_hz);
+  w.attribute("/", "record_rate_hz", scenario.sim.record_rate_hz);
+  w.attribute("/", "controller_failures", summary.controller_failures);
+  w.commit();
+}
+
+}  // namespace conisim

@@ -1,0 +1,110 @@
+#include "conisim/sim/simulation.hpp"
+
+#include <cmath>
+
+#include "conisim/math/rotation.hpp"
+
+namespace conisim {
+
+TickPlan TickPlan::from(const SimOptions& sim, const QuadrotorParams& uav, const UgvParams& ugv) {
+  auto div = [&](double rate) { return std::max<std::int64_t>(1, std::llround(sim.physics_rate_hz / rate)); };
+  TickPlan p;
+  p.h = 1.0 / sim.physics_rate_hz;
+  p.control = div(sim.control_rate_hz);
+  p.ugv_control = div(sim.ugv_control_rate_hz);
+  p.rate_loop = div(uav.rate_loop.rate_hz);
+  p.imu = div(ugv.imu.rate_hz);
+  p.record = div(sim.record_rate_hz);
+  p.total = std::llround(sim.duration_s * sim.physics_rate_hz);
+  return p;
+}
+
+Simulation::Simulation(const Scenario& scenario)
+    : scenario_(scenario),
+      plan_(TickPlan::from(scenario.sim, scenario.uav, scenario.ugv)),
+      uav_model_(scenario.uav, scenario.sim.gravity_mps2),
+      ugv_model_(scenario.ugv),
+      imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
+      estimator_(scenario.estimate, Rng(scenario.sim.seed, "estimate_noise")),
+      controller_(make_controller(scenario.uav_controller)) {
+  const InitialState& init = scenario.initial;
+  ugv_.x_m = init.ugv_xy_W_m.x();
+  ugv_.y_m = init.ugv_xy_W_m.y();
+  ugv_.yaw_rad = deg2rad(init.ugv_yaw_deg);
+  ugv_.v_mps = init.ugv_speed_mps;
+  ugv_.omega_radps = init.ugv_yaw_rate_radps;
+
+  RelativeState rel;
+  rel.p_NB_N = init.uav_p_NB_N;
+  rel.v_NB_N = init.uav_v_NB_N;
+  rel.q_NB = quat_from_rpy(deg2rad(init.uav_rpy_NB_deg.x()), deg2rad(init.uav_rpy_NB_deg.y()),
+                           deg2rad(init.uav_rpy_NB_deg.z()));
+  const FrameKinematics k = ugv_model_.kinematics(ugv_, ugv_cmd_);
+  uav_ = uav_model_.hover_state(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  world_from_relative(rel, k, &uav_.p_WB_W, &uav_.v_WB_W, &uav_.q_WB);
+  if (!init.uav_rotors_at_hover) uav_.rotor_speed.setZero();
+  rotor_cmd_ = uav_.rotor_speed;
+  rate_loop_.reset(uav_.omega_B);
+}
+
+Eigen::Matrix<double, 9, 1> Simulation::true_noninertial() const {
+  return conisim::true_noninertial(ugv_kinematics(), scenario_.sim.gravity_mps2);
+}
+
+Eigen::Vector4d Simulation::achieved_input() const {
+  const double T = uav_model_.collective_thrust(uav_.rotor_speed);
+  return {T, uav_.omega_B.x(), uav_.omega_B.y(), uav_.omega_B.z()};
+}
+
+void Simulation::end(TrialOutcome outcome, const std::string& message) {
+  ended_ = true;
+  outcome_ = outcome;
+  outcome_message_ = message;
+  outcome_time_ = time();
+}
+
+void Simulation::run_events() {
+  if (events_done_ || ended_) return;
+  events_done_ = true;
+  const double t = time();
+  if (tick_ % plan_.ugv_control == 0) {
+    double row[2];
+    scenario_.ugv_driver.open_loop.eval(t, row, 2);
+    ugv_cmd_ = {row[0], row[1]};
+  }
+  if (tick_ % plan_.imu == 0) imu_.sample(t, true_noninertial());
+  if (tick_ % plan_.control == 0) {
+    obs_.t_s = t;
+    obs_.x_hat = estimator_.estimate(true_relative());
+    obs_.n_hat = imu_.last();
+    if (controller_->compute(obs_, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
+  }
+  if (tick_ % plan_.rate_loop == 0)
+    rotor_cmd_ = rate_loop_.update(uav_model_, u_cmd_.thrust_mps2, u_cmd_.omega_B, uav_.omega_B,
+                                   static_cast<double>(plan_.rate_loop) * plan_.h);
+}
+
+void Simulation::step_physics() {
+  if (ended_) return;
+  uav_model_.step(uav_, rotor_cmd_, plan_.h);
+  ugv_model_.step(ugv_, ugv_cmd_, plan_.h);
+  ++tick_;
+  events_done_ = false;
+
+  const bool finite = uav_.pack().allFinite() && ugv_.pack().allFinite();
+  if (!finite) return end(TrialOutcome::diverged, "non-finite state");
+  const double dist = true_relative().p_NB_N.norm();
+  if (dist > scenario_.sim.max_relative_distance_m)
+    return end(TrialOutcome::diverged, "UAV " + std::to_string(dist) + " m from the UGV (limit " +
+                                           std::to_string(scenario_.sim.max_relative_distance_m) + " m)");
+  if (tick_ >= plan_.total) end(TrialOutcome::completed, "ran the full duration");
+}
+
+bool Simulation::advance() {
+  if (ended_) return false;
+  run_events();
+  step_physics();
+  return !ended_;
+}
+
+}  // namespace conisim

@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# conisim_test(<dir>/<unit>_test.cpp LIBS ...): one test executable per unit.
+function(conisim_test source)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  set(target ${dir}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE CONISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             CONISIM_BINARY="$<TARGET_FILE:conisim>")
+  conisim_settings(${target})
+  gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${dir})
+endfunction()
+
+conisim_test(math/rotation_test.cpp LIBS conisim::math)
+conisim_test(math/rng_test.cpp LIBS conisim::math)
+conisim_test(dynamics/noninertial_model_test.cpp LIBS conisim::dynamics)
+conisim_test(dynamics/quadrotor_test.cpp LIBS conisim::dynamics)
+conisim_test(dynamics/ugv_test.cpp LIBS conisim::dynamics)
+conisim_test(dynamics/relative_test.cpp LIBS conisim::dynamics)
+conisim_test(control/command_schedule_test.cpp LIBS conisim::control)
+conisim_test(config/loader_test.cpp LIBS conisim::config)
+conisim_test(io/h5_test.cpp LIBS conisim::io)
+conisim_test(sim/simulation_test.cpp LIBS conisim::sim)
+conisim_test(sim/run_test.cpp LIBS conisim::sim)
+conisim_test(deps/libraries_test.cpp LIBS conisim::deps)
+conisim_test(cli/cli_test.cpp LIBS conisim::io)
+add_dependencies(cli_cli_test conisim)

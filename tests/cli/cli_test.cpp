@@ -1,0 +1,136 @@
+// The command line as a user meets it: exit statuses, messages on stderr, JSON on stdout, and no
+// output file left behind by bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "conisim/io/h5.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  // ctest runs these tests in parallel processes: one stderr file per process and call.
+  static int calls = 0;
+  const fs::path err_file =
+      fs::temp_directory_path() / ("conisim_cli_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".txt");
+  const std::string cmd = std::string(CONISIM_BINARY) + " " + args + " 2>" + err_file.string();
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err_file);
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("conisim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  /// Runs `conisim run FILE --out X.h5` on bad input: status 2, the message, and no file left.
+  void expect_rejected(const std::string& scenario_args, const std::string& message_part) {
+    const fs::path out = dir_ / "out.h5";
+    const Result r = run("run " + scenario_args + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().extension() == ".h5" || e.path().string().find(".h5.tmp") != std::string::npos, false)
+          << "left behind: " << e.path();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, VersionListsEveryLibrary) {
+  const Result r = run("version --json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* lib : {"Eigen", "FCL", "OctoMap", "Ipopt", "liblbfgs", "yaml-cpp", "HDF5", "CLI11"})
+    EXPECT_NE(r.out.find(std::string("\"name\":\"") + lib + "\""), std::string::npos) << lib;
+  EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, EverySubcommandHasHelp) {
+  for (const char* sub : {"run", "campaign", "table", "plan", "bench", "version"}) {
+    const Result r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
+  for (const char* args : {"campaign x.yaml", "table x.h5", "plan --points p.pcd", "bench lidar", "bench mpc"}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+TEST_F(Cli, RunWritesFileAndJsonSummary) {
+  const fs::path out = dir_ / "default.h5";
+  const Result r = run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"outcome\":\"completed\"", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"sim_time_s\":1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"real_time_factor\":"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out));
+  // Re-running from the output file's own configuration.
+  const fs::path again = dir_ / "again.h5";
+  const Result r2 = run("run " + out.string() + " --json --out " + again.string());
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_EQ(conisim::io::H5Reader(out).text("/config/resolved_yaml"), conisim::io::H5Reader(again).text("/config/resolved_yaml"));
+}
+
+TEST_F(Cli, RunWithoutScenarioUsesEmbeddedDefault) {
+  const Result r = run("run --print-config");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("name: \"default\""), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, BadInputClassesExit2WithLocationAndLeaveNoFile) {
+  const std::string ok = CONISIM_SOURCE_DIR "/scenarios/default.yaml";
+  expect_rejected(write("malformed.yaml", "uav:\n  mass_kg: [1,\n"), "malformed.yaml:");
+  expect_rejected(write("unknown.yaml", "include: [sim]\nuav:\n  mas_kg: 1\n"), "unknown.yaml:3:3: uav.mas_kg: unknown key; did you mean 'mass_kg'?");
+  expect_rejected(write("type.yaml", "sim:\n  duration_s: long\n"), "type.yaml:2:15: sim.duration_s: expected a number > 0 (s), got 'long'");
+  expect_rejected(write("range.yaml", "uav:\n  thrust_to_weight: 0.5\n"), "range.yaml:2:21: uav.thrust_to_weight: value 0.5 is out of range");
+  expect_rejected((dir_ / "missing.yaml").string(), "missing.yaml: cannot open scenario file: no such file");
+  expect_rejected(write("inc.yaml", "include: [nope]\n"), "inc.yaml:1:11: include: parameter set 'nope' not found");
+  expect_rejected(ok + " --set uav.mass_kg=-3", "--set #1 'uav.mass_kg=-3'");
+  expect_rejected(ok + " --set sim.control_rate_hz=300", "sim.control_rate_hz: rate 300");
+}
+
+TEST_F(Cli, UnknownOptionsAndTargetsExit2) {
+  EXPECT_EQ(run("run --no-such-flag").status, 2);
+  EXPECT_EQ(run("bench nonsense").status, 2);
+  EXPECT_EQ(run("").status, 2);
+}
+
+TEST_F(Cli, BenchPhysicsPrintsJson) {
+  const Result r = run("bench physics --repeats 1 --seconds 0.5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"benchmark\":\"physics\"", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"median_ns_per_tick\":"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,142 @@
+#include "conisim/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "conisim/config/loader.hpp"
+#include "conisim/dynamics/noninertial_model.hpp"
+
+namespace conisim {
+namespace {
+
+Scenario aggressive(std::vector<std::string> overrides = {}) {
+  LoadOptions o;
+  o.overrides = {"uav.rotor_drag_per_mass=[0, 0, 0]"};  // Eq. (1) has no drag term
+  o.overrides.insert(o.overrides.end(), overrides.begin(), overrides.end());
+  return load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_aggressive.yaml", o).scenario;
+}
+
+InputVec<double> as_input(const Eigen::Vector4d& u) { return InputVec<double>(u[0], u[1], u[2], u[3]); }
+
+struct Eq1Check {
+  double worst_relative = 0.0;  // max over steps of |fd - f_mean|_inf / max(|f_mean|_inf, 1)
+  double worst_time = 0.0;
+  int steps = 0;
+  double max_speed = 0.0, max_ugv_yaw_rate = 0.0, max_ugv_alpha = 0.0, max_tilt_deg = 0.0;
+};
+
+/// Simulates in W and compares the finite-differenced relative state over each physics step,
+/// (x_{k+1} - x_k) / h, with the trapezoid mean of f_N at both ends, evaluated on the true
+/// relative state, the achieved input and the true N (with true beta) under the step's held UGV
+/// command. Both are second-order accurate at the step midpoint, and no input switches inside a
+/// step, so they agree to O(h^2) unless Eq. (1) or the simulator is wrong.
+Eq1Check check_eq1(const Scenario& sc, NonInertialVec<double> mask = NonInertialVec<double>::Ones()) {
+  Simulation sim(sc);
+  const double h = sim.plan().h, g = sc.sim.gravity_mps2;
+  Eq1Check out;
+  sim.run_events();
+  while (!sim.ended()) {
+    const UgvCommand cmd = sim.ugv_command();
+    const StateVec<double> xa = sim.true_relative().pack();
+    const InputVec<double> ua = as_input(sim.achieved_input());
+    const NonInertialVec<double> na = true_noninertial(sim.ugv_model().kinematics(sim.ugv(), cmd), g).cwiseProduct(mask);
+    sim.step_physics();
+    const StateVec<double> xb = sim.true_relative().pack();
+    const InputVec<double> ub = as_input(sim.achieved_input());
+    const FrameKinematics kb = sim.ugv_model().kinematics(sim.ugv(), cmd);
+    const NonInertialVec<double> nb = true_noninertial(kb, g).cwiseProduct(mask);
+    const StateVec<double> f_mean = 0.5 * (f_noninertial<double>(xa, ua, na) + f_noninertial<double>(xb, ub, nb));
+    const StateVec<double> fd = (xb - xa) / h;
+    const double rel = (fd - f_mean).cwiseAbs().maxCoeff() / std::max(f_mean.cwiseAbs().maxCoeff(), 1.0);
+    if (rel > out.worst_relative) out.worst_relative = rel, out.worst_time = sim.time();
+    out.max_speed = std::max(out.max_speed, xb.segment<3>(3).norm());
+    out.max_ugv_yaw_rate = std::max(out.max_ugv_yaw_rate, std::abs(kb.omega_N.z()));
+    out.max_ugv_alpha = std::max(out.max_ugv_alpha, std::abs(kb.beta_N.z()));
+    const Eigen::Vector3d z = sim.uav().q_WB * Eigen::Vector3d::UnitZ();
+    out.max_tilt_deg = std::max(out.max_tilt_deg, std::acos(std::clamp(z.z(), -1.0, 1.0)) * 180.0 / M_PI);
+    ++out.steps;
+    sim.run_events();
+  }
+  return out;
+}
+
+TEST(Simulation, Eq1HoldsAlongAggressiveWorldFrameRun) {
+  // The comparison's own error is h^2/12 |x'''|. Right after a rotor command step the motor lag
+  // makes |v'''| reach ~8000 m/s^4, so at the default 1 kHz the finite difference alone is off by
+  // ~7e-4 (measured 5.9e-4). At 8 kHz physics (rate loop, IMU and drivers at their usual rates) it
+  // is 64x smaller, leaving the check sensitive to real model errors (see the next test).
+  const Eq1Check c = check_eq1(aggressive({"sim.physics_rate_hz=8000"}));
+  RecordProperty("worst_relative_error", std::to_string(c.worst_relative));
+  RecordProperty("worst_at_s", std::to_string(c.worst_time));
+  // The run must really be aggressive, or the check proves little.
+  EXPECT_EQ(c.steps, 48000);
+  EXPECT_GT(c.max_speed, 3.0);
+  EXPECT_GT(c.max_ugv_yaw_rate, 1.0);
+  EXPECT_GT(c.max_ugv_alpha, 0.5);
+  EXPECT_GT(c.max_tilt_deg, 30.0);
+  EXPECT_LT(c.worst_relative, 1e-4) << "at t = " << c.worst_time << " s";
+}
+
+TEST(Simulation, Eq1CheckDetectsAMissingNonInertialTerm) {
+  // Dropping beta (as the paper's controller does) or Omega from N must break the agreement:
+  // the check above is able to fail.
+  NonInertialVec<double> no_beta = NonInertialVec<double>::Ones();
+  no_beta.segment<3>(NonInertialIdx::beta).setZero();
+  EXPECT_GT(check_eq1(aggressive(), no_beta).worst_relative, 1e-2);
+  NonInertialVec<double> no_omega = NonInertialVec<double>::Ones();
+  no_omega.segment<3>(NonInertialIdx::omega).setZero();
+  EXPECT_GT(check_eq1(aggressive(), no_omega).worst_relative, 1e-2);
+}
+
+TEST(Simulation, HoverOverStandingUgvHoldsRelativePosition) {
+  LoadOptions o;
+  o.overrides = {"ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=10"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  const Eigen::Vector3d p0 = sim.true_relative().p_NB_N;
+  double worst = 0.0;
+  while (sim.advance()) worst = std::max(worst, (sim.true_relative().p_NB_N - p0).norm());
+  EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Simulation, SameSeedSameTrajectoryBitForBit) {
+  const Scenario sc = aggressive();
+  Simulation a(sc), b(sc);
+  while (a.advance() && b.advance()) {
+    ASSERT_EQ(a.uav().pack(), b.uav().pack());
+    ASSERT_EQ(a.last_observation().x_hat.pack(), b.last_observation().x_hat.pack());
+    ASSERT_EQ(a.last_observation().n_hat, b.last_observation().n_hat);
+  }
+}
+
+TEST(Simulation, DifferentSeedDifferentNoiseSameTruth) {
+  Scenario s1 = aggressive(), s2 = aggressive({"sim.seed=2"});
+  Simulation a(s1), b(s2);
+  for (int k = 0; k < 100; ++k) a.advance(), b.advance();
+  EXPECT_EQ(a.uav().pack(), b.uav().pack());  // open loop: noise does not reach the truth
+  EXPECT_NE(a.last_observation().x_hat.pack(), b.last_observation().x_hat.pack());
+}
+
+TEST(Simulation, ObservationCarriesMeasuredNoninertialQuantities) {
+  Scenario sc = aggressive({"ugv.imu.accel_noise_sigma_mps2=0", "ugv.imu.gyro_noise_sigma_radps=0"});
+  Simulation sim(sc);
+  for (int k = 0; k < 500; ++k) sim.advance();
+  sim.run_events();  // tick 500 is a control and IMU tick
+  const auto truth = sim.true_noninertial();
+  EXPECT_LT((sim.last_observation().n_hat.head<6>() - truth.head<6>()).norm(), 1e-12);
+  EXPECT_EQ(sim.last_observation().n_hat.tail<3>(), Eigen::Vector3d::Zero());  // beta_mode zero
+}
+
+TEST(Simulation, DivergenceEndsTheRunAsAnOutcome) {
+  LoadOptions o;
+  o.overrides = {"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "sim.max_relative_distance_m=2"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  while (sim.advance()) {
+  }
+  EXPECT_EQ(sim.outcome(), TrialOutcome::diverged);
+  EXPECT_LT(sim.outcome_time(), 2.0);  // free fall from 0.5 m above a 2 m limit: about 0.7 s
+}
+
+}  // namespace
+}  // namespace conisim
