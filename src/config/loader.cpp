@@ -44,11 +44,7 @@ const char* to_string(ConfigError::Kind kind) {
 }
 
 std::string Check::describe() const {
-  auto num = [](double x) {
-    std::ostringstream o;
-    o << x;
-    return o.str();
-  };
+  const auto num = format_number;
   if (unbounded()) return "finite";
   if (std::isinf(hi)) return std::string(lo_open ? "> " : ">= ") + num(lo);
   if (std::isinf(lo)) return std::string(hi_open ? "< " : "<= ") + num(hi);

@@ -18,8 +18,8 @@ template <class F> void within(const std::string& prefix, F&& f) {
 void check_divides(double physics_hz, double rate_hz, const std::string& key) {
   const double ratio = physics_hz / rate_hz;
   if (rate_hz > physics_hz || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
-    throw ValidationError(key, "rate " + std::to_string(rate_hz) + " Hz must divide sim.physics_rate_hz (" +
-                                   std::to_string(physics_hz) + " Hz) into a whole number of ticks");
+    throw ValidationError(key, "rate " + format_number(rate_hz) + " Hz must divide sim.physics_rate_hz (" +
+                                   format_number(physics_hz) + " Hz) into a whole number of ticks");
 }
 
 }  // namespace

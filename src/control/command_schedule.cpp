@@ -17,8 +17,8 @@ void CommandSchedule::validate(int width) const {
       if (!std::isfinite(x)) throw ValidationError(where, "values must be finite");
     if (i == 0 && row[0] < 0.0) throw ValidationError(where, "time must be >= 0");
     if (i > 0 && !(row[0] > commands[i - 1][0]))
-      throw ValidationError(where, "times must increase strictly (" + std::to_string(row[0]) +
-                                       " after " + std::to_string(commands[i - 1][0]) + ")");
+      throw ValidationError(where, "times must increase strictly (" + format_number(row[0]) +
+                                       " after " + format_number(commands[i - 1][0]) + ")");
   }
 }
 

@@ -12,9 +12,9 @@ namespace conisim {
 void QuadrotorParams::validate(double gravity) const {
   const double f_max = thrust_to_weight * mass_kg * gravity / 4.0;
   if (min_rotor_thrust_N * 4.0 >= mass_kg * gravity)
-    throw ValidationError("min_rotor_thrust_N", "idle thrust of four rotors (" + std::to_string(4 * min_rotor_thrust_N) +
+    throw ValidationError("min_rotor_thrust_N", "idle thrust of four rotors (" + format_number(4 * min_rotor_thrust_N) +
                                                     " N) must stay below the weight (" +
-                                                    std::to_string(mass_kg * gravity) + " N)");
+                                                    format_number(mass_kg * gravity) + " N)");
   if (min_rotor_thrust_N >= f_max) throw ValidationError("min_rotor_thrust_N", "must be below the maximum rotor thrust");
 }
 

@@ -95,8 +95,8 @@ void Simulation::step_physics() {
   if (!finite) return end(TrialOutcome::diverged, "non-finite state");
   const double dist = true_relative().p_NB_N.norm();
   if (dist > scenario_.sim.max_relative_distance_m)
-    return end(TrialOutcome::diverged, "UAV " + std::to_string(dist) + " m from the UGV (limit " +
-                                           std::to_string(scenario_.sim.max_relative_distance_m) + " m)");
+    return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
+                                           format_number(scenario_.sim.max_relative_distance_m) + " m)");
   if (tick_ >= plan_.total) end(TrialOutcome::completed, "ran the full duration");
 }
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,14 @@ struct Check {
   /// "> 0", ">= 500", "in [0, 1]", or "finite".
   std::string describe() const;
 };
+
+/// A number as people write it in messages: "300", "0.5", "1e-06".
+inline std::string format_number(double x) {
+  std::ostringstream o;
+  o.precision(10);
+  o << x;
+  return o.str();
+}
 
 /// Label table of an enum; each enum used in config or output declares
 /// `std::span<const EnumLabel<E>> enum_labels(E)` next to itself (found by ADL).
