@@ -1,8 +1,12 @@
 # Default scenario. Until the planner and the NMPC land, the UAV is driven open loop: it hovers
-# while the UGV below it drives an accelerating curve, so the relative state shows the
-# non-inertial terms of Eq. (1) at work.
+# while the UGV below it drives an accelerating curve through the paper's medium forest, so the
+# relative state shows the non-inertial terms of Eq. (1) at work and the LiDAR sees the pillars
+# move in N.
 name: default
-include: [sim, uav, ugv_slow, estimate]
+include: [sim, uav, ugv_slow, estimate, forest_medium, lidar, perception]
+world:
+  random_forest:
+    keep_out: [[0.0, 0.0, 3.0]]     # [x, y, radius] (m): the start of both robots
 sim:
   duration_s: 10.0
   seed: 1

@@ -6,6 +6,7 @@
 #include "conisim/cli/commands.hpp"
 #include "conisim/config/loader.hpp"
 #include "conisim/sim/simulation.hpp"
+#include "conisim/math/rng.hpp"
 
 namespace conisim {
 
@@ -37,6 +38,70 @@ int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std
     out << "physics (UAV + UGV RK4, rate loop, IMU, estimate, open-loop stack): median " << median
         << " ns per " << h * 1e3 << " ms tick over " << repeats << " repeats of " << ticks << " ticks ("
         << rtf << "x real time)\n";
+  }
+  return 0;
+}
+
+}  // namespace conisim
+
+namespace conisim {
+
+namespace {
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
+  // The paper's dense map (200 pillars); the UAV hovers 1.2 m up near the map centre.
+  LoadOptions opts;
+  opts.overrides = {"world.random_forest.pillars=200", "world.random_forest.keep_out=[[0, 0, 1.0]]"};
+  const LoadedScenario loaded = load_default_scenario(opts);
+  const Scenario& sc = loaded.scenario;
+  Rng map_rng(sc.sim.seed, "map");
+  const World world = build_world(sc.world, map_rng);
+  auto pattern = std::make_shared<const ScanPattern>(ScanPattern::build(sc.lidar.pattern));
+  const auto tracer = make_ray_tracer(world, sc.lidar.backend, sc.lidar.grid_cell_m);
+  LidarSensor lidar(sc.lidar, pattern, *tracer, Rng(sc.sim.seed, "lidar_noise"));
+  Pose pose;
+  pose.p = Eigen::Vector3d(0.0, 0.0, 1.2);
+  const double period = 1.0 / sc.lidar.frame_rate_hz;
+  std::vector<double> ms;
+  std::int64_t rays = 0, returns = 0;
+  const int frames = std::max(repeats, 5) * 10;
+  for (int f = 0; f < frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    lidar.cast(f * period, (f + 1) * period, pose, pose);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    rays = lidar.last_frame().rays;
+    returns = static_cast<std::int64_t>(lidar.last_frame().points_S.size());
+  }
+  const double med_ms = median_of(ms);
+
+  // FCL clearance queries at random points of the map, 0.5-2.5 m up.
+  ClearanceQuery query(world);
+  Rng q_rng(7, "bench_clearance");
+  std::vector<Eigen::Vector3d> pts(10000);
+  for (auto& p : pts) p = Eigen::Vector3d(q_rng.uniform(-13, 13), q_rng.uniform(-10, 10), q_rng.uniform(0.5, 2.5));
+  std::vector<double> ns;
+  double sink = 0.0;
+  for (int r = 0; r < std::max(repeats, 5); ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& p : pts) sink += query.sphere(p, sc.uav.collision_radius_m).distance_m;
+    ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / pts.size());
+  }
+  const double clearance_ns = median_of(ns);
+  log << "bench lidar: " << frames << " frames, checksum " << sink << "\n";
+  if (json) {
+    out << "{\"benchmark\":\"lidar\",\"rays\":" << rays << ",\"obstacles\":" << world.obstacles().size()
+        << ",\"median_ms_per_frame\":" << med_ms << ",\"ns_per_ray\":" << med_ms * 1e6 / static_cast<double>(rays)
+        << ",\"returns_per_frame\":" << returns << ",\"frames\":" << frames << ",\"clearance_median_ns\":" << clearance_ns
+        << "}\n";
+  } else {
+    out << "lidar (" << rays << " rays/frame, " << world.obstacles().size() << " pillars, analytic grid): median " << med_ms
+        << " ms per frame (" << med_ms * 1e6 / static_cast<double>(rays) << " ns/ray), " << returns
+        << " returns; FCL clearance: median " << clearance_ns << " ns per query\n";
   }
   return 0;
 }

@@ -197,7 +197,7 @@ int cli_main(int argc, char** argv) {
     if (*plan) return not_yet("plan", "the CoNi-OA planner issue");
     if (*bench) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
-      if (bench_target == "lidar") return not_yet("bench lidar", "the world and sensing issue");
+      if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "planner") return not_yet("bench planner", "the CoNi-OA planner issue");
       if (bench_target == "mpc") return not_yet("bench mpc", "the CoNi-MPC issue");
       if (bench_target == "trial") return not_yet("bench trial", "the closed-loop issue");

@@ -315,7 +315,10 @@ class Reader {
 // Writing the resolved configuration.
 std::string format_double(double x) {
   char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);  // shortest form that reads back exactly
+  // Shortest form that reads back exactly; plain decimals in the everyday range.
+  const bool plain = x == 0.0 || (std::abs(x) >= 1e-4 && std::abs(x) < 1e15);
+  const auto res = plain ? std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed)
+                         : std::to_chars(buf, buf + sizeof buf, x);
   std::string s(buf, res.ptr);
   if (s.find_first_of(".en") == std::string::npos) s += ".0";
   return s;

@@ -32,6 +32,9 @@ void Scenario::validate() const {
   check_divides(hz, uav.rate_loop.rate_hz, "uav.rate_loop.rate_hz");
   check_divides(hz, ugv.imu.rate_hz, "ugv.imu.rate_hz");
   within("uav", [&] { uav.validate(sim.gravity_mps2); });
+  within("world", [&] { world.validate(); });
+  within("lidar", [&] { lidar.validate(); });
+  if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
   if (ugv_driver.type == UgvDriverType::open_loop)

@@ -35,7 +35,23 @@ const RecordedChannel kLayout[] = {
     {"/noninertial/measured/beta_N", 3, "rad/s^2", "N", "angular acceleration estimate (zero or differenced)", "x,y,z", {}},
     {"/input/commanded", 4, "m/s^2,rad/s", "B", "command u = [T, Omega_B] sent to the body-rate loop", "T,wx,wy,wz", {}},
     {"/input/achieved", 4, "m/s^2,rad/s", "B", "achieved collective thrust / mass and body rate", "T,wx,wy,wz", {}},
+    {"/uav/clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the nearest obstacle (FCL)", "d", {}},
+    {"/uav/nearest_obstacle", 1, "-", "", "index of that obstacle in /world/primitives' obstacle column (-1 none)", "id", {}},
+    {"/lidar/points_N", 1, "-", "", "points in the latest frame the UAV stack received (after filters)", "n", {}},
 };
+
+constexpr std::size_t kPrimitiveColumns = 14;
+std::vector<double> primitive_table(const World& world) {
+  std::vector<double> t;
+  for (const Primitive& s : world.primitives()) {
+    const double row[kPrimitiveColumns] = {static_cast<double>(s.type), static_cast<double>(s.obstacle),
+                                           s.centre.x(), s.centre.y(), s.centre.z(), s.end.x(), s.end.y(), s.end.z(),
+                                           s.half_extents.x(), s.half_extents.y(), s.half_extents.z(), s.radius,
+                                           s.half_height, s.yaw};
+    t.insert(t.end(), row, row + kPrimitiveColumns);
+  }
+  return t;
+}
 
 template <class V> void push(RecordedChannel& c, const V& v) {
   for (int i = 0; i < c.width; ++i) c.data.push_back(v[i]);
@@ -87,6 +103,9 @@ void RunRecorder::sample(const Simulation& sim) {
   push(*c++, obs.n_hat.segment<3>(6));
   push(*c++, Eigen::Vector4d(u.thrust_mps2, u.omega_B.x(), u.omega_B.y(), u.omega_B.z()));
   push(*c++, sim.achieved_input());
+  (c++)->data.push_back(sim.clearance().distance_m);
+  (c++)->data.push_back(sim.clearance().obstacle);
+  (c++)->data.push_back(static_cast<double>(obs.points_N.size()));
   ++rows_;
 }
 
@@ -114,16 +133,26 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   s.samples = recorder.rows();
   s.controller_failures = sim.controller_failures();
   s.seed = scenario.sim.seed;
+  s.min_clearance_m = sim.min_clearance().distance_m;
+  s.min_clearance_time_s = sim.min_clearance_time();
+  s.lidar_frames = sim.lidar() ? sim.lidar()->frames_completed() : 0;
+  s.obstacles = static_cast<std::int64_t>(sim.world().obstacles().size());
   if (!out_h5.empty()) {
-    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start);
+    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.world());
     s.output = out_h5.string();
   }
   return s;
 }
 
 void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenario, const std::string& resolved_yaml,
-                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc) {
+                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc,
+                    const World& world) {
   io::H5Writer w(out_h5);
+  const std::vector<double> table = primitive_table(world);
+  w.matrix("/world/primitives", table.data(), world.primitives().size(), kPrimitiveColumns,
+           {"m,rad", "W", "obstacle pieces: type (0 cylinder, 1 box, 2 sphere, 3 capsule), obstacle index, centre, end "
+            "(capsules), half extents (boxes), radius, half height (cylinders), yaw (boxes)",
+            "type,obstacle,cx,cy,cz,ex,ey,ez,hx,hy,hz,radius,half_height,yaw"});
   for (const auto& c : recorder.channels())
     w.matrix(c.path, c.data.data(), static_cast<std::size_t>(recorder.rows()), static_cast<std::size_t>(c.width),
              {c.units, c.frame, c.description, c.columns});
@@ -150,6 +179,9 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   w.attribute("/", "physics_rate_hz", scenario.sim.physics_rate_hz);
   w.attribute("/", "record_rate_hz", scenario.sim.record_rate_hz);
   w.attribute("/", "controller_failures", summary.controller_failures);
+  w.attribute("/", "min_clearance_m", summary.min_clearance_m);
+  w.attribute("/", "min_clearance_time_s", summary.min_clearance_time_s);
+  w.attribute("/", "lidar_frames", summary.lidar_frames);
   w.commit();
 }
 

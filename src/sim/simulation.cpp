@@ -19,9 +19,23 @@ TickPlan TickPlan::from(const SimOptions& sim, const QuadrotorParams& uav, const
   return p;
 }
 
+namespace {
+World make_world(const Scenario& sc) {
+  Rng map_rng(sc.sim.seed, "map");
+  return build_world(sc.world, map_rng);
+}
+/// The UGV body box in N: below the deck top (N's origin), centred in x-y.
+Eigen::Vector3d ugv_box_centre_N(const UgvParams& p) { return {0.0, 0.0, -0.5 * p.body_size_m.z()}; }
+}  // namespace
+
 Simulation::Simulation(const Scenario& scenario)
     : scenario_(scenario),
       plan_(TickPlan::from(scenario.sim, scenario.uav, scenario.ugv)),
+      world_(make_world(scenario)),
+      clearance_(std::make_unique<ClearanceQuery>(world_)),
+      assembler_(scenario.perception, scenario.lidar.T_BS(), ugv_box_centre_N(scenario.ugv) - 0.5 * scenario.ugv.body_size_m,
+                 ugv_box_centre_N(scenario.ugv) + 0.5 * scenario.ugv.body_size_m),
+      T_BS_(scenario.lidar.T_BS()),
       uav_model_(scenario.uav, scenario.sim.gravity_mps2),
       ugv_model_(scenario.ugv),
       imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
@@ -45,6 +59,39 @@ Simulation::Simulation(const Scenario& scenario)
   if (!init.uav_rotors_at_hover) uav_.rotor_speed.setZero();
   rotor_cmd_ = uav_.rotor_speed;
   rate_loop_.reset(uav_.omega_B);
+  if (scenario.lidar.enabled) {
+    pattern_ = std::make_shared<const ScanPattern>(ScanPattern::build(scenario.lidar.pattern));
+    tracer_ = make_ray_tracer(world_, scenario.lidar.backend, scenario.lidar.grid_cell_m);
+    lidar_ = std::make_unique<LidarSensor>(scenario.lidar, pattern_, *tracer_, Rng(scenario.sim.seed, "lidar_noise"));
+  }
+  update_clearance();
+}
+
+Pose Simulation::sensor_pose_W() const {
+  Pose s;
+  s.p = uav_.p_WB_W + uav_.q_WB * T_BS_.translation();
+  s.q = uav_.q_WB * Eigen::Quaterniond(T_BS_.linear());
+  return s;
+}
+
+MovingBox Simulation::ugv_box_between(const UgvState& a, const UgvState& b) const {
+  MovingBox box;
+  box.half_extents = 0.5 * scenario_.ugv.body_size_m;
+  const Eigen::Vector3d c_N = ugv_box_centre_N(scenario_.ugv);
+  for (auto [state, pose] : {std::pair{&a, &box.start}, std::pair{&b, &box.end}}) {
+    const FrameKinematics k = ugv_model_.kinematics(*state, ugv_cmd_);
+    pose->q = k.q_WN;
+    pose->p = k.p_WN_W + k.q_WN * c_N;
+  }
+  return box;
+}
+
+void Simulation::update_clearance() {
+  clearance_now_ = clearance_->sphere(uav_.p_WB_W, scenario_.uav.collision_radius_m);
+  if (clearance_now_.distance_m < clearance_min_.distance_m || tick_ == 0) {
+    clearance_min_ = clearance_now_;
+    clearance_min_time_ = time();
+  }
 }
 
 Eigen::Matrix<double, 9, 1> Simulation::true_noninertial() const {
@@ -77,6 +124,12 @@ void Simulation::run_events() {
     obs_.t_s = t;
     obs_.x_hat = estimator_.estimate(true_relative());
     obs_.n_hat = imu_.last();
+    assembler_.push_estimate(t, obs_.x_hat);
+    if (lidar_ && lidar_->frames_completed() != obs_.frame_seq) {
+      assembler_.assemble(lidar_->last_frame(), &obs_.points_N);
+      obs_.points_time_s = lidar_->last_frame().t_end;
+      obs_.frame_seq = lidar_->frames_completed();
+    }
     if (controller_->compute(obs_, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
   }
   if (tick_ % plan_.rate_loop == 0)
@@ -86,13 +139,21 @@ void Simulation::run_events() {
 
 void Simulation::step_physics() {
   if (ended_) return;
+  const double t0 = time();
+  const Pose s0 = sensor_pose_W();
+  const UgvState ugv0 = ugv_;
   uav_model_.step(uav_, rotor_cmd_, plan_.h);
   ugv_model_.step(ugv_, ugv_cmd_, plan_.h);
   ++tick_;
   events_done_ = false;
+  if (lidar_) {
+    const MovingBox box = ugv_box_between(ugv0, ugv_);
+    lidar_->cast(t0, time(), s0, sensor_pose_W(), &box);
+  }
 
   const bool finite = uav_.pack().allFinite() && ugv_.pack().allFinite();
   if (!finite) return end(TrialOutcome::diverged, "non-finite state");
+  update_clearance();
   const double dist = true_relative().p_NB_N.norm();
   if (dist > scenario_.sim.max_relative_distance_m)
     return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +

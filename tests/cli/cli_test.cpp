@@ -80,7 +80,7 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5", "plan --points p.pcd", "bench lidar", "bench mpc"}) {
+  for (const char* args : {"campaign x.yaml", "table x.h5", "plan --points p.pcd", "bench planner", "bench mpc"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;

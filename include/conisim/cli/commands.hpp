@@ -10,5 +10,7 @@ int cli_main(int argc, char** argv);
 
 /// `conisim bench physics`: median physics-tick cost of the default scenario.
 int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std::ostream& log);
+/// `conisim bench lidar`: 20,000-ray Mid-360 frames in the dense forest, and FCL clearance queries.
+int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log);
 
 }  // namespace conisim

@@ -61,6 +61,12 @@ template <class E> const char* to_string(E e) {
   return "?";
 }
 
+/// Bad content in a data file the configuration points at (OctoMap, scan pattern, point cloud):
+/// the message names the file and the line or byte offset. The CLI reports it with status 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Thrown by a struct's validate() for a cross-field violation. `key` is the offending field's
 /// path relative to the struct being validated ("rate_loop.rate_hz"); the loader prefixes the
 /// section and adds the file and line where that key was set.

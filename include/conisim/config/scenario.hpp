@@ -11,6 +11,9 @@
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
+#include "conisim/perception/frame_assembly.hpp"
+#include "conisim/sensors/lidar.hpp"
+#include "conisim/world/world.hpp"
 
 namespace conisim {
 
@@ -96,6 +99,9 @@ struct Scenario {
   QuadrotorParams uav;
   UgvParams ugv;
   EstimateNoiseParams estimate;
+  WorldParams world;
+  LidarParams lidar;
+  PerceptionParams perception;
   InitialState initial;
   ControllerConfig uav_controller;
   UgvDriverConfig ugv_driver;
@@ -106,6 +112,9 @@ struct Scenario {
     a("uav", uav);
     a("ugv", ugv);
     a("estimate", estimate);
+    a("world", world);
+    a("lidar", lidar);
+    a("perception", perception);
     a("initial", initial);
     a("uav_controller", uav_controller);
     a("ugv_driver", ugv_driver);

@@ -1,7 +1,9 @@
 #pragma once
 // What the UAV stack is given each control tick: relative quantities only. No type on the UAV
-// side can hold a world-frame pose; later issues add the LiDAR points in N and the task goal.
+// side can hold a world-frame pose; the task goal joins with the closed-loop issue.
 #include <Eigen/Core>
+#include <cstdint>
+#include <vector>
 
 #include "conisim/dynamics/relative.hpp"
 
@@ -12,6 +14,9 @@ struct Observation {
   RelativeState x_hat;                       // estimate of B relative to N (mocap-like)
   Eigen::Matrix<double, 9, 1> n_hat =        // measured [a_IMU_N; Omega_N; beta_N] (m/s^2, rad/s, rad/s^2)
       Eigen::Matrix<double, 9, 1>::Zero();
+  std::vector<Eigen::Vector3f> points_N;     // the latest LiDAR frame in N (self-filtered, downsampled) (m)
+  double points_time_s = 0.0;                // end time of that frame (s)
+  std::int64_t frame_seq = 0;                // frames delivered so far (0: none yet)
 };
 
 /// The command u = [T, Omega_B] sent to the body-rate loop.

@@ -21,6 +21,10 @@ struct RunSummary {
   std::int64_t samples = 0;      // recorded rows
   std::int64_t controller_failures = 0;
   std::uint64_t seed = 0;
+  double min_clearance_m = 0.0;        // minimum signed clearance of the UAV sphere over the run (m)
+  double min_clearance_time_s = 0.0;   // when it occurred (s)
+  std::int64_t lidar_frames = 0;
+  std::int64_t obstacles = 0;
   std::string output;            // file written ("" when none)
 };
 
@@ -51,6 +55,7 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
 
 /// Writes a finished run's HDF5 file (layout in docs/output.md).
 void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenario, const std::string& resolved_yaml,
-                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc);
+                    const RunRecorder& recorder, const RunSummary& summary, const std::string& start_time_utc,
+                    const World& world);
 
 }  // namespace conisim

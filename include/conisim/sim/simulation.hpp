@@ -13,6 +13,10 @@
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
+#include "conisim/perception/frame_assembly.hpp"
+#include "conisim/sensors/lidar.hpp"
+#include "conisim/world/clearance.hpp"
+#include "conisim/world/world.hpp"
 
 namespace conisim {
 
@@ -51,6 +55,15 @@ class Simulation {
   const QuadrotorState& uav() const { return uav_; }
   const UgvState& ugv() const { return ugv_; }
   const UgvCommand& ugv_command() const { return ugv_cmd_; }
+  const World& world() const { return world_; }
+  ClearanceQuery& clearance_query() { return *clearance_; }
+  /// Clearance of the UAV's collision sphere at the current tick, and the minimum so far.
+  const Clearance& clearance() const { return clearance_now_; }
+  const Clearance& min_clearance() const { return clearance_min_; }
+  double min_clearance_time() const { return clearance_min_time_; }
+  const LidarSensor* lidar() const { return lidar_.get(); }
+  /// Pose of the LiDAR frame S in W now.
+  Pose sensor_pose_W() const;
   FrameKinematics ugv_kinematics() const { return ugv_model_.kinematics(ugv_, ugv_cmd_); }
   Eigen::Matrix<double, 9, 1> true_noninertial() const;
   RelativeState true_relative() const { return relative_state(uav_, ugv_kinematics()); }
@@ -70,8 +83,20 @@ class Simulation {
  private:
   void end(TrialOutcome outcome, const std::string& message);
 
+  void update_clearance();
+  MovingBox ugv_box_between(const UgvState& a, const UgvState& b) const;
+
   Scenario scenario_;
   TickPlan plan_;
+  World world_;
+  std::unique_ptr<ClearanceQuery> clearance_;
+  Clearance clearance_now_, clearance_min_;
+  double clearance_min_time_ = 0.0;
+  std::shared_ptr<const ScanPattern> pattern_;
+  std::unique_ptr<RayTracer> tracer_;
+  std::unique_ptr<LidarSensor> lidar_;
+  FrameAssembler assembler_;
+  Eigen::Isometry3d T_BS_;
   QuadrotorModel uav_model_;
   UgvModel ugv_model_;
   QuadrotorState uav_;

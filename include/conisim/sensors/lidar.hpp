@@ -1,0 +1,106 @@
+#pragma once
+// A LiDAR on the quadrotor (Livox Mid-360 by default). Rays fire at their own timestamps; each is
+// cast from the sensor pose at that instant (interpolated within the physics step), so a moving
+// drone sees real scan distortion. Output frames hold raw points in the sensor frame S with
+// per-point times, as a real driver delivers them; expressing them in N is the UAV stack's job
+// (perception).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/math/rng.hpp"
+#include "conisim/sensors/raycaster.hpp"
+#include "conisim/sensors/scan_pattern.hpp"
+
+namespace conisim {
+
+struct LidarParams {
+  bool enabled = true;
+  ScanPatternParams pattern;
+  double frame_rate_hz = 10.0;                 // frames per second (Hz)
+  double min_range_m = 0.1;                    // blind zone (m)
+  double max_range_m = 40.0;                   // at 10 % reflectivity (m)
+  double range_noise_sigma_m = 0.02;           // (m), Mid-360: <= 2 cm 1 sigma
+  double angular_noise_sigma_deg = 0.15;       // per axis (deg), Mid-360: < 0.15 deg
+  double dropout_probability = 0.0;            // chance that a ray returns nothing (-)
+  Eigen::Vector3d mount_xyz_B_m{0.0, 0.0, 0.08};   // sensor origin in B (m)
+  Eigen::Vector3d mount_rpy_B_deg{0.0, 0.0, 0.0};  // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
+  RaycastBackend backend = RaycastBackend::automatic;  // auto: analytic for primitives, octomap for OctoMap worlds
+  double grid_cell_m = 1.0;                    // analytic tracer's x-y grid cell (m)
+
+  template <class A> void visit(A& a) {
+    a("enabled", enabled, "", Check::any());
+    a("pattern", pattern);
+    a("frame_rate_hz", frame_rate_hz, "Hz", Check::positive());
+    a("min_range_m", min_range_m, "m", Check::non_negative());
+    a("max_range_m", max_range_m, "m", Check::positive());
+    a("range_noise_sigma_m", range_noise_sigma_m, "m", Check::non_negative());
+    a("angular_noise_sigma_deg", angular_noise_sigma_deg, "deg", Check::closed(0.0, 10.0));
+    a("dropout_probability", dropout_probability, "-", Check::probability());
+    a("mount_xyz_B_m", mount_xyz_B_m, "m", Check::any());
+    a("mount_rpy_B_deg", mount_rpy_B_deg, "deg", Check::closed(-180.0, 180.0));
+    a("backend", backend, "", Check::any());
+    a("grid_cell_m", grid_cell_m, "m", Check{0.05, 100.0, false, false});
+  }
+  void validate() const;
+  /// Pose of S in B.
+  Eigen::Isometry3d T_BS() const;
+};
+
+struct Pose {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+};
+
+/// One frame of raw returns. Truth fields (hit_W, obstacle) are for tests, plots and exports;
+/// the UAV stack reads points_S and time_s only.
+struct LidarFrame {
+  double t_start = 0.0, t_end = 0.0;      // (s)
+  std::int64_t rays = 0;                  // rays fired in the frame
+  std::vector<Eigen::Vector3f> points_S;  // measured points in S (m)
+  std::vector<float> time_s;              // per point, seconds after t_start
+  std::vector<Eigen::Vector3d> hit_W;     // true hit point (m), W
+  std::vector<int> obstacle;              // what was hit (RayHit::obstacle)
+  void clear();
+};
+
+/// A moving box obstacle the rays must see (the UGV body), pose given at both ends of a step.
+struct MovingBox {
+  Eigen::Vector3d half_extents;
+  Pose start, end;
+};
+
+class LidarSensor {
+ public:
+  LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPattern> pattern, const RayTracer& tracer, Rng rng);
+
+  /// Fires every ray with time in [t0, t1) from the sensor pose interpolated between S0 (at t0)
+  /// and S1 (at t1), both in W. Completes a frame when t1 crosses a frame boundary.
+  void cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box = nullptr);
+  /// The latest completed frame, and a counter that changes whenever a new one completes.
+  const LidarFrame& last_frame() const { return done_; }
+  std::int64_t frames_completed() const { return frames_; }
+  const ScanPattern& pattern() const { return *pattern_; }
+  const LidarParams& params() const { return params_; }
+
+ private:
+  void fire(std::int64_t ray, double t, const Pose& S_W, const MovingBox* box, double s);
+  void close_frame();
+  LidarParams params_;
+  std::shared_ptr<const ScanPattern> pattern_;
+  const RayTracer& tracer_;
+  Rng rng_;
+  std::int64_t next_ray_ = 0;
+  std::size_t pattern_pos_ = 0;  // next_ray_ % pattern size, kept incrementally
+  std::int64_t frames_ = 0;
+  double frame_start_ = 0.0;
+  LidarFrame building_, done_;
+};
+
+/// Linear interpolation of positions and normalised linear interpolation of rotations (exact to
+/// second order over one physics step).
+Pose interpolate(const Pose& a, const Pose& b, double s);
+
+}  // namespace conisim

@@ -1,0 +1,71 @@
+#pragma once
+// Ray queries against a World. FCL 0.7 has no ray query, so primitives are traced analytically
+// through a uniform 2-D grid over x-y (obstacles here are mostly vertical), walked with the
+// Amanatides-Woo DDA inside the world's bounding box; OctoMap worlds use OcTree::castRay.
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/world/world.hpp"
+
+namespace conisim {
+
+enum class RaycastBackend { automatic, analytic, octomap };
+inline constexpr EnumLabel<RaycastBackend> kRaycastBackendLabels[] = {
+    {RaycastBackend::automatic, "auto"}, {RaycastBackend::analytic, "analytic"}, {RaycastBackend::octomap, "octomap"}};
+inline std::span<const EnumLabel<RaycastBackend>> enum_labels(RaycastBackend) { return kRaycastBackendLabels; }
+
+struct RayHit {
+  double t = std::numeric_limits<double>::infinity();  // distance along the unit direction (m)
+  int obstacle = -1;                                     // -1: none, -2: ground, -3: OctoMap voxel
+};
+
+class RayTracer {
+ public:
+  virtual ~RayTracer() = default;
+  /// Nearest hit of o + t d, |d| = 1, with 0 < t < t_max.
+  virtual RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const = 0;
+};
+
+/// Analytic tracing of the world's primitives (plus the ground plane when the world asks for it).
+class GridRayTracer final : public RayTracer {
+ public:
+  GridRayTracer(const World& world, double cell_size_m = 1.0);
+  RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const override;
+  std::size_t cells() const { return static_cast<std::size_t>(nx_) * ny_; }
+
+ private:
+  /// Vertical cylinders (most obstacles) are copied into compact per-cell records and tested
+  /// inline; other shapes go through ray_intersect.
+  struct CylinderRecord {
+    double cx, cy, r2, z_lo, z_hi;
+    int obstacle;
+  };
+  const World& world_;
+  double cell_, x0_ = 0, y0_ = 0;
+  int nx_ = 0, ny_ = 0;
+  Eigen::Vector3d lo_, hi_;
+  std::vector<int> cyl_start_, other_start_;  // CSR offsets per cell
+  std::vector<CylinderRecord> cyl_items_;
+  std::vector<int> other_items_;              // indices into world.primitives()
+  bool empty_ = true;
+};
+
+/// OctoMap castRay; the hit distance is where the ray enters the hit voxel.
+class OctreeRayTracer final : public RayTracer {
+ public:
+  explicit OctreeRayTracer(const World& world);
+  RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const override;
+
+ private:
+  const World& world_;
+};
+
+/// Ground plane z = 0 helper shared by both tracers.
+RayHit ground_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max);
+
+std::unique_ptr<RayTracer> make_ray_tracer(const World& world, RaycastBackend backend, double cell_size_m);
+
+}  // namespace conisim

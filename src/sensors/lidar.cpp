@@ -1,0 +1,111 @@
+#include "conisim/sensors/lidar.hpp"
+
+#include <cmath>
+
+#include "conisim/math/rotation.hpp"
+
+namespace conisim {
+
+void LidarParams::validate() const {
+  try {
+    pattern.validate();
+  } catch (const ValidationError& e) {
+    throw ValidationError("pattern." + e.key, e.what());
+  }
+  if (!(max_range_m > min_range_m)) throw ValidationError("max_range_m", "must exceed min_range_m");
+}
+
+Eigen::Isometry3d LidarParams::T_BS() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = mount_xyz_B_m;
+  T.linear() = quat_from_rpy(deg2rad(mount_rpy_B_deg.x()), deg2rad(mount_rpy_B_deg.y()), deg2rad(mount_rpy_B_deg.z()))
+                   .toRotationMatrix();
+  return T;
+}
+
+void LidarFrame::clear() {
+  rays = 0;
+  points_S.clear();
+  time_s.clear();
+  hit_W.clear();
+  obstacle.clear();
+}
+
+Pose interpolate(const Pose& a, const Pose& b, double s) {
+  Pose p;
+  p.p = a.p + s * (b.p - a.p);
+  const double sign = a.q.dot(b.q) < 0.0 ? -1.0 : 1.0;
+  p.q = Eigen::Quaterniond(a.q.coeffs() + s * (sign * b.q.coeffs() - a.q.coeffs())).normalized();
+  return p;
+}
+
+LidarSensor::LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPattern> pattern, const RayTracer& tracer,
+                         Rng rng)
+    : params_(params), pattern_(std::move(pattern)), tracer_(tracer), rng_(rng) {
+  // A frame holds about rate / frame_rate rays; reserve so casting never reallocates.
+  const std::size_t per_frame = static_cast<std::size_t>(pattern_->rate_hz() / params.frame_rate_hz) + 64;
+  for (LidarFrame* f : {&building_, &done_}) {
+    f->points_S.reserve(per_frame);
+    f->time_s.reserve(per_frame);
+    f->hit_W.reserve(per_frame);
+    f->obstacle.reserve(per_frame);
+  }
+}
+
+void LidarSensor::fire(std::int64_t ray, double t, const Pose& S_W, const MovingBox* box, double s) {
+  const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
+  if (++pattern_pos_ == pattern_->size()) pattern_pos_ = 0;
+  const Eigen::Vector3d d_W = S_W.q * d_S;
+  RayHit hit = tracer_.cast(S_W.p, d_W, params_.max_range_m);
+  if (box) {
+    const Pose bp = interpolate(box->start, box->end, s);
+    const Eigen::Vector3d o_b = bp.q.conjugate() * (S_W.p - bp.p), d_b = bp.q.conjugate() * d_W;
+    const Primitive local = Primitive::box(Eigen::Vector3d::Zero(), box->half_extents, 0.0, -4);
+    double tb;
+    if (ray_intersect(local, o_b, d_b, 0.0, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, -4};
+  }
+  ++building_.rays;
+  // Noise is drawn only for returns (and only the kinds configured): deterministic for a given
+  // seed and geometry, and about 3x cheaper than drawing for every ray.
+  if (!(hit.t < params_.max_range_m) || hit.t < params_.min_range_m) return;
+  if (params_.dropout_probability > 0.0 && rng_.uniform() < params_.dropout_probability) return;
+  Eigen::Vector3d d_meas = d_S;
+  if (params_.angular_noise_sigma_deg > 0.0) {
+    const double n_a = rng_.normal(), n_e = rng_.normal();
+    // Perturb azimuth and elevation by small angles (first order, then renormalise).
+    const double sig = deg2rad(params_.angular_noise_sigma_deg);
+    const double ce = std::sqrt(d_S.x() * d_S.x() + d_S.y() * d_S.y());
+    if (ce > 1e-9) {
+      const Eigen::Vector3d e_az(-d_S.y() / ce, d_S.x() / ce, 0.0);
+      const Eigen::Vector3d e_el(-d_S.z() * d_S.x() / ce, -d_S.z() * d_S.y() / ce, ce);
+      d_meas = (d_S + sig * (n_a * e_az + n_e * e_el)).normalized();
+    }
+  }
+  const double r = params_.range_noise_sigma_m > 0.0 ? hit.t + params_.range_noise_sigma_m * rng_.normal() : hit.t;
+  building_.points_S.push_back((r * d_meas).cast<float>());
+  building_.time_s.push_back(static_cast<float>(t - frame_start_));
+  building_.hit_W.push_back(S_W.p + hit.t * d_W);
+  building_.obstacle.push_back(hit.obstacle);
+}
+
+void LidarSensor::close_frame() {
+  building_.t_start = frame_start_;
+  building_.t_end = static_cast<double>(frames_ + 1) / params_.frame_rate_hz;
+  std::swap(building_, done_);
+  building_.clear();
+  frame_start_ = done_.t_end;  // from the frame count, so boundaries never drift
+  ++frames_;
+}
+
+void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box) {
+  if (!params_.enabled) return;
+  const double rate = pattern_->rate_hz(), h = t1 - t0, period = 1.0 / params_.frame_rate_hz;
+  for (double t = static_cast<double>(next_ray_) / rate; t < t1; t = static_cast<double>(++next_ray_) / rate) {
+    while (t >= frame_start_ + period - 1e-12) close_frame();  // the ray belongs to the next frame
+    const double s = h > 0.0 ? (t - t0) / h : 0.0;
+    fire(next_ray_, t, interpolate(S0_W, S1_W, s), box, s);
+  }
+  while (t1 >= frame_start_ + period - 1e-12) close_frame();  // every ray of the frame has fired
+}
+
+}  // namespace conisim

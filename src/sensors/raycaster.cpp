@@ -1,0 +1,197 @@
+#include "conisim/sensors/raycaster.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace conisim {
+
+RayHit ground_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
+  RayHit h;
+  if (d.z() < 0.0 && o.z() > 0.0) {
+    const double t = -o.z() / d.z();
+    if (t < t_max) h = {t, -2};
+  }
+  return h;
+}
+
+namespace {
+/// Entry and exit of o + t d through an axis-aligned box; false when it misses.
+bool clip_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                 double* t0, double* t1) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-300) {
+      if (o[i] < lo[i] || o[i] > hi[i]) return false;
+      continue;
+    }
+    const double inv = 1.0 / d[i];
+    double a = (lo[i] - o[i]) * inv, b = (hi[i] - o[i]) * inv;
+    if (a > b) std::swap(a, b);
+    *t0 = std::max(*t0, a);
+    *t1 = std::min(*t1, b);
+    if (*t0 > *t1) return false;
+  }
+  return true;
+}
+}  // namespace
+
+GridRayTracer::GridRayTracer(const World& world, double cell_size_m) : world_(world), cell_(cell_size_m) {
+  const auto prims = world.primitives();
+  if (prims.empty()) return;
+  empty_ = false;
+  Aabb all;
+  for (const Primitive& p : prims) all.extend(bounds(p));
+  lo_ = all.lo.array() - 1e-9;
+  hi_ = all.hi.array() + 1e-9;
+  x0_ = lo_.x(), y0_ = lo_.y();
+  nx_ = std::max(1, static_cast<int>(std::ceil((hi_.x() - lo_.x()) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((hi_.y() - lo_.y()) / cell_)));
+  const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+  auto for_cells = [&](const Primitive& p, auto&& f) {
+    const Aabb b = bounds(p);
+    const int ix0 = std::clamp(static_cast<int>(std::floor((b.lo.x() - x0_) / cell_)), 0, nx_ - 1);
+    const int ix1 = std::clamp(static_cast<int>(std::floor((b.hi.x() - x0_) / cell_)), 0, nx_ - 1);
+    const int iy0 = std::clamp(static_cast<int>(std::floor((b.lo.y() - y0_) / cell_)), 0, ny_ - 1);
+    const int iy1 = std::clamp(static_cast<int>(std::floor((b.hi.y() - y0_) / cell_)), 0, ny_ - 1);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) f(static_cast<std::size_t>(iy) * nx_ + ix);
+  };
+  std::vector<int> n_cyl(cells + 1, 0), n_other(cells + 1, 0);
+  for (const Primitive& p : prims)
+    for_cells(p, [&](std::size_t c) { ++(p.type == ShapeType::cylinder ? n_cyl : n_other)[c + 1]; });
+  for (std::size_t c = 1; c <= cells; ++c) n_cyl[c] += n_cyl[c - 1], n_other[c] += n_other[c - 1];
+  cyl_start_ = n_cyl;
+  other_start_ = n_other;
+  cyl_items_.resize(n_cyl.back());
+  other_items_.resize(n_other.back());
+  std::vector<int> fill_cyl(n_cyl.begin(), n_cyl.end() - 1), fill_other(n_other.begin(), n_other.end() - 1);
+  for (std::size_t k = 0; k < prims.size(); ++k) {
+    const Primitive& p = prims[k];
+    for_cells(p, [&](std::size_t c) {
+      if (p.type == ShapeType::cylinder)
+        cyl_items_[fill_cyl[c]++] = {p.centre.x(), p.centre.y(), p.radius * p.radius, p.centre.z() - p.half_height,
+                                     p.centre.z() + p.half_height, p.obstacle};
+      else
+        other_items_[fill_other[c]++] = static_cast<int>(k);
+    });
+  }
+}
+
+RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  RayHit best = world_.ground_in_lidar() ? ground_hit(o, d, t_max) : RayHit{};
+  if (empty_) return best;
+  // One division per axis for the whole traversal (IEEE: 1/0 = inf keeps the slab logic right).
+  const Eigen::Vector3d inv(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z());
+  double t0 = 0.0, t1 = std::min(t_max, best.t);
+  for (int i = 0; i < 3; ++i) {
+    double a = (lo_[i] - o[i]) * inv[i], b = (hi_[i] - o[i]) * inv[i];
+    if (std::isnan(a) || std::isnan(b)) {  // parallel to this slab: inside or never
+      if (o[i] < lo_[i] || o[i] > hi_[i]) return best;
+      continue;
+    }
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  if (t0 > t1) return best;
+  const auto prims = world_.primitives();
+  const double inv_cell = 1.0 / cell_;
+  const double px = o.x() + t0 * d.x(), py = o.y() + t0 * d.y();
+  int ix = std::clamp(static_cast<int>((px - x0_) * inv_cell), 0, nx_ - 1);
+  int iy = std::clamp(static_cast<int>((py - y0_) * inv_cell), 0, ny_ - 1);
+  const int sx = d.x() > 0.0 ? 1 : -1, sy = d.y() > 0.0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double tmx = d.x() != 0.0 ? (x0_ + (ix + (sx > 0)) * cell_ - o.x()) * inv.x() : inf;
+  double tmy = d.y() != 0.0 ? (y0_ + (iy + (sy > 0)) * cell_ - o.y()) * inv.y() : inf;
+  const double dtx = d.x() != 0.0 ? cell_ * std::abs(inv.x()) : inf;
+  const double dty = d.y() != 0.0 ? cell_ * std::abs(inv.y()) : inf;
+  const double A = d.x() * d.x() + d.y() * d.y();
+  const bool has_side = A > 1e-24;
+  const double inv_A = has_side ? 1.0 / A : 0.0;
+  double limit = t1;
+  for (;;) {
+    const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+    for (int k = cyl_start_[c]; k < cyl_start_[c + 1]; ++k) {
+      const CylinderRecord& r = cyl_items_[k];
+      const double ox = o.x() - r.cx, oy = o.y() - r.cy;
+      const double C = ox * ox + oy * oy - r.r2;
+      const bool in_slab = o.z() >= r.z_lo && o.z() <= r.z_hi;
+      if (C <= 0.0 && in_slab) {  // the origin is inside the solid
+        limit = 0.0, best = {0.0, r.obstacle};
+        break;
+      }
+      if (C > 0.0 && has_side) {
+        const double B = ox * d.x() + oy * d.y();
+        if (B < 0.0) {
+          const double disc = B * B - A * C;
+          if (disc >= 0.0) {
+            const double t = (-B - std::sqrt(disc)) * inv_A;
+            const double z = o.z() + t * d.z();
+            if (t > 0.0 && t < limit && z >= r.z_lo && z <= r.z_hi) {
+              limit = t, best = {t, r.obstacle};
+              continue;
+            }
+          }
+        }
+      }
+      if (!in_slab && d.z() != 0.0) {  // through the top or bottom disc
+        const double zc = o.z() > r.z_hi ? r.z_hi : r.z_lo;
+        const double t = (zc - o.z()) * inv.z();
+        if (t > 0.0 && t < limit) {
+          const double x = ox + t * d.x(), y = oy + t * d.y();
+          if (x * x + y * y <= r.r2) limit = t, best = {t, r.obstacle};
+        }
+      }
+    }
+    for (int k = other_start_[c]; k < other_start_[c + 1]; ++k) {
+      double t;
+      const Primitive& p = prims[other_items_[k]];
+      if (ray_intersect(p, o, d, 0.0, limit, &t)) limit = t, best = {t, p.obstacle};
+    }
+    const double t_exit = std::min(tmx, tmy);
+    if (limit <= t_exit || t_exit >= t1) break;
+    if (tmx < tmy) {
+      ix += sx;
+      tmx += dtx;
+      if (ix < 0 || ix >= nx_) break;
+    } else {
+      iy += sy;
+      tmy += dty;
+      if (iy < 0 || iy >= ny_) break;
+    }
+  }
+  return best;
+}
+
+OctreeRayTracer::OctreeRayTracer(const World& world) : world_(world) {
+  if (!world.octree()) throw std::runtime_error("the octomap ray tracer needs an OctoMap world");
+}
+
+RayHit OctreeRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  RayHit best = world_.ground_in_lidar() ? ground_hit(o, d, t_max) : RayHit{};
+  const octomap::OcTree& tree = *world_.octree();
+  // Clip the walk to the tree's box: misses would otherwise step through hundreds of unknown voxels.
+  double t0 = 0.0, t1 = std::min(t_max, best.t);
+  const Aabb& b = world_.bounds();
+  if (!clip_to_box(b.lo, b.hi, o, d, &t0, &t1)) return best;
+  const Eigen::Vector3d start = o + t0 * d;
+  octomap::point3d end;
+  if (!tree.castRay(octomap::point3d(start.x(), start.y(), start.z()), octomap::point3d(d.x(), d.y(), d.z()), end, true,
+                    t1 - t0))
+    return best;
+  const double h = 0.5 * tree.getResolution();
+  const Primitive voxel = Primitive::box({end.x(), end.y(), end.z()}, Eigen::Vector3d::Constant(h), 0.0, -3);
+  double t;
+  if (!ray_intersect(voxel, o, d, 0.0, t1 + 2.0 * h, &t)) t = (Eigen::Vector3d(end.x(), end.y(), end.z()) - o).norm();
+  if (t < best.t) best = {t, -3};
+  return best;
+}
+
+std::unique_ptr<RayTracer> make_ray_tracer(const World& world, RaycastBackend backend, double cell_size_m) {
+  if (backend == RaycastBackend::octomap || (backend == RaycastBackend::automatic && world.octree()))
+    return std::make_unique<OctreeRayTracer>(world);
+  return std::make_unique<GridRayTracer>(world, cell_size_m);
+}
+
+}  // namespace conisim

@@ -1,0 +1,168 @@
+#include "conisim/world/clearance.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <octomap/OcTree.h>
+
+#include <vector>
+
+namespace conisim {
+
+struct ClearanceQuery::Impl {
+  const World* world = nullptr;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<int> piece_of;  // object index -> primitive index (-1 for the octree)
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::shared_ptr<fcl::Sphered> query_sphere = std::make_shared<fcl::Sphered>(1.0);
+  std::unique_ptr<fcl::CollisionObjectd> query_object;
+
+  struct DistanceData {
+    Impl* self;
+    double radius;
+    Eigen::Vector3d p;
+    Clearance best;
+  };
+
+  static bool distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
+    auto* d = static_cast<DistanceData*>(data);
+    fcl::CollisionObjectd* other = o1 == d->self->query_object.get() ? o2 : o1;
+    const int piece = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
+    double dd;
+    if (piece >= 0) {
+      const Primitive& s = d->self->world->primitives()[piece];
+      fcl::DistanceRequestd req;
+      fcl::DistanceResultd res;
+      fcl::distance(d->self->query_object.get(), other, req, res);
+      // FCL's sphere-primitive distances are exact; on penetration it returns -1: use the SDF.
+      dd = res.min_distance > 0.0 ? res.min_distance : signed_distance(s, d->p) - d->radius;
+      if (dd < d->best.distance_m) d->best = {dd, s.obstacle};
+    } else {
+      dd = d->self->octree_distance(other, d->p, d->radius);
+      if (dd < d->best.distance_m) d->best = {dd, -1};
+    }
+    dist = d->best.distance_m;
+    return false;  // keep going; the manager prunes by `dist`
+  }
+
+  double octree_distance(fcl::CollisionObjectd* tree_object, const Eigen::Vector3d& p, double radius) {
+    fcl::DistanceRequestd req;
+    fcl::DistanceResultd res;
+    fcl::distance(query_object.get(), tree_object, req, res);
+    if (res.min_distance > 0.0) return res.min_distance;
+    // Penetrating: exact signed distance to the occupied voxels around the sphere.
+    const octomap::OcTree& tree = *world->octree();
+    const double reach = radius + 2.0 * tree.getResolution();
+    double best = std::numeric_limits<double>::infinity();
+    for (auto it = tree.begin_leafs_bbx(octomap::point3d(p.x() - reach, p.y() - reach, p.z() - reach),
+                                        octomap::point3d(p.x() + reach, p.y() + reach, p.z() + reach));
+         it != tree.end_leafs_bbx(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const double h = 0.5 * it.getSize();
+      const Primitive voxel = Primitive::box({it.getX(), it.getY(), it.getZ()}, Eigen::Vector3d::Constant(h), 0.0, -1);
+      best = std::min(best, signed_distance(voxel, p) - radius);
+    }
+    return std::isfinite(best) ? best : 0.0;
+  }
+};
+
+ClearanceQuery::ClearanceQuery(const World& world) : impl_(std::make_unique<Impl>()) {
+  impl_->world = &world;
+  std::vector<fcl::CollisionObjectd*> raw;
+  const auto& prims = world.primitives();
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    const Primitive& s = prims[i];
+    std::shared_ptr<fcl::CollisionGeometryd> geom;
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    switch (s.type) {
+      case ShapeType::cylinder:
+        geom = std::make_shared<fcl::Cylinderd>(s.radius, 2.0 * s.half_height);
+        tf.translation() = s.centre;
+        break;
+      case ShapeType::box:
+        geom = std::make_shared<fcl::Boxd>(2.0 * s.half_extents);
+        tf.translation() = s.centre;
+        tf.linear() = Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        break;
+      case ShapeType::sphere:
+        geom = std::make_shared<fcl::Sphered>(s.radius);
+        tf.translation() = s.centre;
+        break;
+      case ShapeType::capsule: {
+        const Eigen::Vector3d ab = s.end - s.centre;
+        geom = std::make_shared<fcl::Capsuled>(s.radius, ab.norm());
+        tf.translation() = 0.5 * (s.centre + s.end);
+        tf.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ab).toRotationMatrix();
+        break;
+      }
+    }
+    auto obj = std::make_unique<fcl::CollisionObjectd>(geom, tf);
+    obj->computeAABB();
+    obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    raw.push_back(obj.get());
+    impl_->objects.push_back(std::move(obj));
+  }
+  if (world.octree()) {
+    auto geom = std::make_shared<fcl::OcTreed>(world.octree());
+    auto obj = std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d::Identity());
+    obj->computeAABB();
+    obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(-1)));
+    raw.push_back(obj.get());
+    impl_->objects.push_back(std::move(obj));
+  }
+  impl_->manager.registerObjects(raw);
+  impl_->manager.setup();
+  impl_->query_object = std::make_unique<fcl::CollisionObjectd>(impl_->query_sphere);
+}
+
+ClearanceQuery::~ClearanceQuery() = default;
+
+Clearance ClearanceQuery::sphere(const Eigen::Vector3d& p_W, double radius) {
+  if (impl_->objects.empty()) return {};
+  if (impl_->query_sphere->radius != radius) {
+    impl_->query_sphere->radius = radius;
+    impl_->query_sphere->computeLocalAABB();
+  }
+  impl_->query_object->setTranslation(p_W);
+  impl_->query_object->computeAABB();  // FCL 0.7: stale AABBs otherwise
+  Impl::DistanceData data{impl_.get(), radius, p_W, {}};
+  impl_->manager.distance(impl_->query_object.get(), &data, &Impl::distance_callback);
+  return data.best;
+}
+
+bool ClearanceQuery::box_collides(const Eigen::Vector3d& size, const Eigen::Vector3d& centre_W,
+                                  const Eigen::Quaterniond& q_W, int* obstacle) {
+  if (impl_->objects.empty()) return false;
+  fcl::CollisionObjectd box(std::make_shared<fcl::Boxd>(size));
+  box.setTranslation(centre_W);
+  box.setRotation(q_W.toRotationMatrix());
+  box.computeAABB();
+  struct Data {
+    const World* world;
+    bool hit = false;
+    int obstacle = -1;
+    fcl::CollisionObjectd* self;
+  } data{impl_->world, false, -1, &box};
+  impl_->manager.collide(&box, &data, [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* d) {
+    auto* cd = static_cast<Data*>(d);
+    fcl::CollisionObjectd* other = o1 == cd->self ? o2 : o1;
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    if (fcl::collide(o1, o2, req, res) > 0) {
+      cd->hit = true;
+      const int piece = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
+      cd->obstacle = piece >= 0 ? cd->world->primitives()[piece].obstacle : -1;
+      return true;  // done
+    }
+    return false;
+  });
+  if (obstacle) *obstacle = data.obstacle;
+  return data.hit;
+}
+
+}  // namespace conisim
