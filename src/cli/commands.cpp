@@ -10,7 +10,12 @@
 #include "conisim/deps/libraries.hpp"
 #include "conisim/io/build_info.hpp"
 #include "conisim/io/h5.hpp"
+#include "conisim/io/pointcloud.hpp"
 #include "conisim/sim/run.hpp"
+#include "conisim/world/world.hpp"
+
+#include <octomap/OcTree.h>
+#include <fstream>
 
 namespace conisim {
 namespace fs = std::filesystem;
@@ -108,6 +113,11 @@ int cmd_version(bool json) {
   return all_ok ? 0 : 1;
 }
 
+void check_out_dir(const fs::path& out) {
+  if (out.has_parent_path() && !fs::is_directory(out.parent_path()))
+    throw InputError("output directory " + out.parent_path().string() + " does not exist");
+}
+
 int cmd_run(const std::string& scenario_path, const std::string& out, bool print_config, const CommonOptions& o) {
   const LoadedScenario loaded = load_any(scenario_path, o);
   if (print_config) {
@@ -115,10 +125,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
     return 0;
   }
   const fs::path out_path = out.empty() ? fs::path(loaded.scenario.name + ".h5") : fs::path(out);
-  if (out_path.has_parent_path() && !fs::is_directory(out_path.parent_path())) {
-    std::cerr << "error: output directory " << out_path.parent_path().string() << " does not exist\n";
-    return kExitBadInput;
-  }
+  check_out_dir(out_path);
   std::cerr << "conisim run: scenario '" << loaded.scenario.name << "' (" << loaded.sources.front() << "), "
             << loaded.scenario.sim.duration_s << " s simulated, seed " << loaded.scenario.sim.seed << "\n";
   const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, out_path);
@@ -126,13 +133,112 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
     std::cout << "{\"outcome\":\"" << to_string(s.outcome) << "\",\"message\":\"" << json_escape(s.message)
               << "\",\"outcome_time_s\":" << json_number(s.outcome_time_s) << ",\"sim_time_s\":" << json_number(s.sim_time_s)
               << ",\"wall_time_s\":" << json_number(s.wall_time_s) << ",\"real_time_factor\":"
-              << json_number(s.real_time_factor) << ",\"samples\":" << s.samples << ",\"seed\":" << s.seed
+              << json_number(s.real_time_factor) << ",\"min_clearance_m\":" << json_number(s.min_clearance_m)
+              << ",\"obstacles\":" << s.obstacles << ",\"lidar_frames\":" << s.lidar_frames << ",\"samples\":" << s.samples << ",\"seed\":" << s.seed
               << ",\"output\":\"" << json_escape(s.output) << "\"}\n";
   } else {
     std::cout << "outcome: " << to_string(s.outcome) << " (" << s.message << ") at t = " << s.outcome_time_s << " s\n"
               << "simulated " << s.sim_time_s << " s in " << s.wall_time_s << " s wall (" << s.real_time_factor
               << "x real time), " << s.samples << " samples\n"
+              << "world: " << s.obstacles << " obstacles; minimum clearance " << s.min_clearance_m << " m at t = "
+              << s.min_clearance_time_s << " s; " << s.lidar_frames << " LiDAR frames\n"
               << "output: " << s.output << "\n";
+  }
+  return 0;
+}
+
+int cmd_world(const std::string& scenario_path, const std::string& out, const std::string& dump, double resolution,
+              const CommonOptions& o) {
+  const LoadedScenario loaded = load_any(scenario_path, o);
+  if (out.empty() && dump.empty()) throw InputError("nothing to write: give --out MAP.bt|MAP.ot and/or --dump FILE.yaml");
+  Rng map_rng(loaded.scenario.sim.seed, "map");
+  const World world = build_world(loaded.scenario.world, map_rng);
+  std::size_t voxels = 0;
+  if (!out.empty()) {
+    const fs::path p(out);
+    check_out_dir(p);
+    if (p.extension() != ".bt" && p.extension() != ".ot") throw InputError(out + ": the map file must end in .bt or .ot");
+    std::unique_ptr<octomap::OcTree> owned;
+    const octomap::OcTree* tree = world.octree().get();
+    if (!tree || !world.primitives().empty()) {
+      owned = voxelize(world, resolution);
+      tree = owned.get();
+    }
+    voxels = tree->getNumLeafNodes();
+    const std::string tmp = out + ".tmp";
+    const bool ok = p.extension() == ".bt" ? const_cast<octomap::OcTree*>(tree)->writeBinary(tmp) : tree->write(tmp);
+    if (!ok) throw InputError("cannot write " + out);
+    fs::rename(tmp, p);
+  }
+  if (!dump.empty()) {
+    check_out_dir(dump);
+    std::ofstream f(dump + ".tmp");
+    f << primitives_yaml(world);
+    f.close();
+    if (!f) throw InputError("cannot write " + dump);
+    fs::rename(dump + ".tmp", dump);
+  }
+  const Aabb& b = world.bounds();
+  if (o.json) {
+    std::cout << "{\"obstacles\":" << world.obstacles().size() << ",\"primitives\":" << world.primitives().size()
+              << ",\"voxels\":" << voxels << ",\"resolution_m\":" << json_number(resolution) << ",\"map\":\""
+              << json_escape(out) << "\",\"dump\":\"" << json_escape(dump) << "\"}\n";
+  } else {
+    std::cout << "world: " << world.obstacles().size() << " obstacles (" << world.primitives().size() << " pieces)";
+    if (!b.empty()) std::cout << " within [" << b.lo.transpose() << "] .. [" << b.hi.transpose() << "] m";
+    std::cout << "\n";
+    if (!out.empty()) std::cout << "map: " << out << " (" << voxels << " leaves at " << resolution << " m)\n";
+    if (!dump.empty()) std::cout << "primitives: " << dump << "\n";
+  }
+  return 0;
+}
+
+int cmd_lidar(const std::string& scenario_path, double time, const std::string& out, bool binary,
+              const std::string& frame_name, const std::string& pattern_out, double pattern_seconds, const CommonOptions& o) {
+  LoadedScenario loaded = load_any(scenario_path, o);
+  Scenario& sc = loaded.scenario;
+  if (!pattern_out.empty()) {
+    check_out_dir(pattern_out);
+    const ScanPattern pattern = ScanPattern::build(sc.lidar.pattern);
+    std::ofstream f(pattern_out + ".tmp");
+    f << "Time/s,Azimuth/deg,Zenith/deg\n";
+    f.precision(9);
+    const auto n = static_cast<std::int64_t>(pattern_seconds * pattern.rate_hz());
+    for (std::int64_t i = 0; i < n; ++i)
+      f << static_cast<double>(i) / pattern.rate_hz() << "," << pattern.azimuth_deg(i) << "," << 90.0 - pattern.elevation_deg(i) << "\n";
+    f.close();
+    if (!f) throw InputError("cannot write " + pattern_out);
+    fs::rename(pattern_out + ".tmp", pattern_out);
+    std::cerr << "conisim lidar: " << n << " pattern rays written to " << pattern_out << "\n";
+    if (out.empty()) return 0;
+  }
+  if (out.empty()) throw InputError("give --out FRAME.pcd (and/or --pattern-out FILE.csv)");
+  check_out_dir(out);
+  if (!sc.lidar.enabled) throw InputError("lidar.enabled is false in this scenario");
+  if (frame_name != "N" && frame_name != "S" && frame_name != "W")
+    throw InputError("--frame must be N (what the UAV stack sees), S (raw sensor frame) or W (true hits)");
+  const double period = 1.0 / sc.lidar.frame_rate_hz;
+  if (time < period) throw InputError("--time must be at least one frame period (" + format_number(period) + " s)");
+  sc.sim.duration_s = std::max(sc.sim.duration_s, time + 2.0 / sc.sim.control_rate_hz);
+  Simulation sim(sc);
+  const auto target = static_cast<std::int64_t>(std::floor(time / period + 1e-9));
+  while (!sim.ended() && (sim.lidar()->frames_completed() < target || sim.last_observation().frame_seq < target)) sim.advance();
+  if (sim.last_observation().frame_seq < target)
+    throw InputError("the run ended (" + sim.outcome_message() + ") before t = " + format_number(time) + " s");
+  const LidarFrame& f = sim.lidar()->last_frame();
+  std::vector<Eigen::Vector3f> pts;
+  if (frame_name == "N") pts = sim.last_observation().points_N;
+  if (frame_name == "S") pts = f.points_S;
+  if (frame_name == "W")
+    for (const auto& p : f.hit_W) pts.push_back(p.cast<float>());
+  io::write_pcd(out, pts, binary);
+  if (o.json) {
+    std::cout << "{\"frame_start_s\":" << json_number(f.t_start) << ",\"frame_end_s\":" << json_number(f.t_end)
+              << ",\"rays\":" << f.rays << ",\"returns\":" << f.points_S.size() << ",\"points\":" << pts.size()
+              << ",\"frame\":\"" << frame_name << "\",\"output\":\"" << json_escape(out) << "\"}\n";
+  } else {
+    std::cout << "frame [" << f.t_start << ", " << f.t_end << ") s: " << f.rays << " rays, " << f.points_S.size()
+              << " returns; wrote " << pts.size() << " points in " << frame_name << " to " << out << "\n";
   }
   return 0;
 }
@@ -160,6 +266,33 @@ int cli_main(int argc, char** argv) {
   run->add_option("--out,-o", run_out, "Output HDF5 file (default: <scenario name>.h5)")->type_name("FILE.h5");
   run->add_flag("--print-config", print_config, "Print the resolved configuration as YAML and exit");
   add_common(run, common);
+
+  std::string world_scenario, world_out, world_dump;
+  double world_resolution = 0.1;
+  CommonOptions world_common;
+  auto* world_cmd = app.add_subcommand("world", "Build a scenario's obstacle world and export it: OctoMap (.bt/.ot, "
+                                                "viewable in octovis) and/or the primitives as YAML");
+  world_cmd->add_option("scenario", world_scenario, "Scenario YAML (default: the embedded default)");
+  world_cmd->add_option("--out,-o", world_out, "OctoMap file to write (.bt binary or .ot full)")->type_name("MAP.bt");
+  world_cmd->add_option("--dump", world_dump, "Write the primitives as a loadable parameter set")->type_name("FILE.yaml");
+  world_cmd->add_option("--resolution", world_resolution, "Voxel size of the OctoMap (m)")->check(CLI::PositiveNumber);
+  add_common(world_cmd, world_common);
+
+  std::string lidar_scenario, lidar_out, lidar_frame = "N", lidar_pattern_out;
+  double lidar_time = 1.0, lidar_pattern_seconds = 1.0;
+  bool lidar_binary = false;
+  CommonOptions lidar_common;
+  auto* lidar_cmd = app.add_subcommand("lidar", "Simulate a scenario up to a time and export the LiDAR frame then "
+                                                "complete as PCD (for CloudCompare or pcl_viewer), or export the scan pattern");
+  lidar_cmd->add_option("scenario", lidar_scenario, "Scenario YAML (default: the embedded default)");
+  lidar_cmd->add_option("--time,-t", lidar_time, "Export the last frame completed by this time (s)");
+  lidar_cmd->add_option("--out,-o", lidar_out, "PCD file to write")->type_name("FRAME.pcd");
+  lidar_cmd->add_flag("--binary", lidar_binary, "Binary PCD instead of ASCII");
+  lidar_cmd->add_option("--frame", lidar_frame, "N: the points the UAV stack sees (default); S: raw sensor frame; W: true hits");
+  lidar_cmd->add_option("--pattern-out", lidar_pattern_out, "Write the scan pattern as a Livox CSV (time, azimuth, zenith)")
+      ->type_name("FILE.csv");
+  lidar_cmd->add_option("--pattern-seconds", lidar_pattern_seconds, "Seconds of pattern to write")->check(CLI::PositiveNumber);
+  add_common(lidar_cmd, lidar_common);
 
   auto* campaign = app.add_subcommand("campaign", "Monte-Carlo campaign from a YAML file [not available yet: "
                                                   "arrives with the Monte-Carlo campaign issue; exits 2]");
@@ -192,6 +325,10 @@ int cli_main(int argc, char** argv) {
   try {
     if (*version) return cmd_version(json_only);
     if (*run) return cmd_run(run_scenario_path, run_out, print_config, common);
+    if (*world_cmd) return cmd_world(world_scenario, world_out, world_dump, world_resolution, world_common);
+    if (*lidar_cmd)
+      return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,
+                       lidar_pattern_seconds, lidar_common);
     if (*campaign) return not_yet("campaign", "the Monte-Carlo campaign issue");
     if (*table) return not_yet("table", "the Monte-Carlo campaign issue");
     if (*plan) return not_yet("plan", "the CoNi-OA planner issue");
@@ -205,6 +342,9 @@ int cli_main(int argc, char** argv) {
       return kExitBadInput;
     }
   } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

@@ -46,8 +46,35 @@ struct ClearanceQuery::Impl {
       dd = d->self->octree_distance(other, d->p, d->radius);
       if (dd < d->best.distance_m) d->best = {dd, -1};
     }
-    dist = d->best.distance_m;
-    return false;  // keep going; the manager prunes by `dist`
+    // The manager prunes subtrees whose AABB distance is >= dist; overlapping AABBs have distance
+    // 0, so a negative best would prune deeper penetrations: never report below a hair above 0.
+    dist = std::max(d->best.distance_m, 1e-12);
+    return false;
+  }
+
+  /// Distance from p (inside occupied space) to the nearest free voxel, searched in growing
+  /// shells of voxels up to 2 m (the depth reported beyond that is 2 m).
+  double free_space_distance(const Eigen::Vector3d& p) const {
+    const octomap::OcTree& tree = *world->octree();
+    const double res = tree.getResolution();
+    const octomap::OcTreeKey c = tree.coordToKey(p.x(), p.y(), p.z());
+    const int max_shell = static_cast<int>(std::ceil(2.0 / res));
+    double best = 2.0;
+    for (int k = 1; k <= max_shell; ++k) {
+      if (best <= (k - 1) * res) break;  // nothing in this shell or beyond can be closer
+      for (int i = -k; i <= k; ++i)
+        for (int j = -k; j <= k; ++j)
+          for (int l = -k; l <= k; ++l) {
+            if (std::max({std::abs(i), std::abs(j), std::abs(l)}) != k) continue;
+            octomap::OcTreeKey key(c[0] + i, c[1] + j, c[2] + l);
+            const octomap::OcTreeNode* n = tree.search(key);
+            if (n && tree.isNodeOccupied(n)) continue;
+            const octomap::point3d v = tree.keyToCoord(key);
+            const Primitive voxel = Primitive::box({v.x(), v.y(), v.z()}, Eigen::Vector3d::Constant(0.5 * res), 0.0, -1);
+            best = std::min(best, std::max(signed_distance(voxel, p), 0.0));
+          }
+    }
+    return best;
   }
 
   double octree_distance(fcl::CollisionObjectd* tree_object, const Eigen::Vector3d& p, double radius) {
@@ -55,8 +82,10 @@ struct ClearanceQuery::Impl {
     fcl::DistanceResultd res;
     fcl::distance(query_object.get(), tree_object, req, res);
     if (res.min_distance > 0.0) return res.min_distance;
-    // Penetrating: exact signed distance to the occupied voxels around the sphere.
     const octomap::OcTree& tree = *world->octree();
+    const octomap::OcTreeNode* here = tree.search(p.x(), p.y(), p.z());
+    if (here && tree.isNodeOccupied(here)) return -free_space_distance(p) - radius;
+    // The centre is free: exact distance to the occupied voxels around the sphere.
     const double reach = radius + 2.0 * tree.getResolution();
     double best = std::numeric_limits<double>::infinity();
     for (auto it = tree.begin_leafs_bbx(octomap::point3d(p.x() - reach, p.y() - reach, p.z() - reach),

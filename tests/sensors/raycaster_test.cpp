@@ -1,0 +1,108 @@
+#include "conisim/sensors/raycaster.hpp"
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "conisim/sensors/scan_pattern.hpp"
+
+namespace conisim {
+namespace {
+
+World mixed_world(int pillars = 200) {
+  RandomForestParams p;
+  p.pillars = pillars;
+  p.rings = 4;
+  p.keep_out = {{0.0, 0.0, 1.0}};
+  Rng rng(21, "map");
+  World w = generate_random_forest(p, 24, rng);
+  w.add(Primitive::box({3.0, 3.0, 1.0}, {0.5, 0.3, 1.0}, 0.4, w.add_obstacle(ShapeType::box, false)));
+  w.add(Primitive::sphere({-2.0, 1.0, 2.5}, 0.4, w.add_obstacle(ShapeType::sphere, false)));
+  return w;
+}
+
+/// The nearest hit over every primitive, no acceleration structure.
+RayHit brute_force(const World& w, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
+  RayHit best;
+  best.t = t_max;
+  for (const Primitive& s : w.primitives()) {
+    double t;
+    if (ray_intersect(s, o, d, 0.0, best.t, &t)) best = {t, s.obstacle};
+  }
+  if (best.obstacle < 0) best.t = std::numeric_limits<double>::infinity();
+  return best;
+}
+
+TEST(Raycaster, GridEqualsBruteForceSoRaysNeverCrossObstacles) {
+  // The grid walk returns the nearest hit over all primitives (so no ray passes through an
+  // obstacle to a farther one), and every hit lies on a surface. 20k Mid-360 rays from three
+  // sensor positions, one of them above the pillars (cap hits).
+  const World w = mixed_world();
+  const GridRayTracer tracer(w, 1.0);
+  const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
+  int hits = 0;
+  for (const Eigen::Vector3d o : {Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(6.3, -2.1, 0.4), Eigen::Vector3d(1.0, 1.0, 4.0)}) {
+    for (int i = 0; i < 20000; ++i) {
+      Eigen::Vector3d d = pattern.direction(i * 7);
+      if (o.z() > 3.5) d.z() = -std::abs(d.z()) - 0.3, d.normalize();  // look down from above
+      const RayHit g = tracer.cast(o, d, 40.0), b = brute_force(w, o, d, 40.0);
+      ASSERT_EQ(std::isinf(g.t), std::isinf(b.t)) << i;
+      if (std::isinf(g.t)) continue;
+      ++hits;
+      ASSERT_NEAR(g.t, b.t, 1e-9) << i;
+      EXPECT_LT(std::abs(w.brute_force_distance(o + g.t * d, nullptr)), 1e-6);
+    }
+  }
+  EXPECT_GT(hits, 20000);
+}
+
+TEST(Raycaster, GroundPlaneOnlyWhenEnabled) {
+  World w = mixed_world(10);
+  const GridRayTracer off(w, 1.0);
+  const Eigen::Vector3d o(30.0, 0.0, 1.0), d = Eigen::Vector3d(1.0, 0.0, -1.0).normalized();
+  EXPECT_TRUE(std::isinf(off.cast(o, d, 40.0).t));
+  w.set_ground_in_lidar(true);
+  const GridRayTracer on(w, 1.0);
+  const RayHit h = on.cast(o, d, 40.0);
+  EXPECT_NEAR(h.t, std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(h.obstacle, -2);
+}
+
+TEST(Raycaster, AnalyticAndOctomapAgreeOnMostRaysWithinOneVoxel) {
+  // The medium forest voxelised at 0.05 m (voxel centres inside an obstacle are occupied), 4000
+  // Mid-360 rays from inside the forest. "Within one voxel": the analytic hit point lies in the
+  // OctoMap hit voxel or one of its 26 neighbours (both missing also agrees). Measured: 96.3 %
+  // at 0.05 m; at 0.1 m 94.7 %, because the voxel staircase sticks out of curved pillars by up to
+  // a half diagonal and rays grazing a silhouette then disagree (see docs/lidar.md).
+  const World prim = mixed_world(150);
+  const double res = 0.05;
+  World oct;
+  auto tree = std::shared_ptr<const octomap::OcTree>(voxelize(prim, res).release());
+  oct.set_octree(tree);
+  const GridRayTracer a(prim, 1.0);
+  const OctreeRayTracer b(oct);
+  const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
+  int agree = 0, range_agree = 0, n = 0;
+  const Eigen::Vector3d o(0.0, 0.0, 1.2);
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d d = pattern.direction(i * 5);
+    const RayHit ha = a.cast(o, d, 40.0), hb = b.cast(o, d, 40.0);
+    ++n;
+    if (std::isinf(ha.t) && std::isinf(hb.t)) {
+      ++agree, ++range_agree;
+      continue;
+    }
+    if (std::isinf(ha.t) || std::isinf(hb.t)) continue;
+    range_agree += std::abs(ha.t - hb.t) <= res;
+    const Eigen::Vector3d pa = o + ha.t * d, pb = o + (hb.t + 1e-9) * d;
+    const octomap::OcTreeKey ka = tree->coordToKey(pa.x(), pa.y(), pa.z()), kb = tree->coordToKey(pb.x(), pb.y(), pb.z());
+    bool near = true;
+    for (int k = 0; k < 3; ++k) near = near && std::abs(static_cast<int>(ka[k]) - static_cast<int>(kb[k])) <= 1;
+    agree += near;
+  }
+  RecordProperty("agreement_neighbour_voxel", std::to_string(static_cast<double>(agree) / n));
+  RecordProperty("agreement_range_within_voxel", std::to_string(static_cast<double>(range_agree) / n));
+  EXPECT_GE(agree, 0.95 * n);
+}
+
+}  // namespace
+}  // namespace conisim
