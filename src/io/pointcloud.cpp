@@ -2,6 +2,7 @@
 
 #include "conisim/config/fields.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -61,7 +62,7 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
   while (data.empty() && std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     std::istringstream ls(line);
     std::string key;
     ls >> key;
@@ -185,7 +186,7 @@ std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     const char* p = line.data();
     const char* end = p + line.size();
     double v[3];
@@ -197,7 +198,7 @@ std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
     }
     if (ok && p < end && *p == ',') p = end;  // extra columns are allowed and ignored
     if (!ok || p != end) {
-      if (lineno == 1 && out.empty()) continue;  // a header such as "x,y,z"
+      if (lineno == 1 && std::isalpha(static_cast<unsigned char>(line[line.find_first_not_of(" \t")]))) continue;  // "x,y,z"
       fail(file, std::to_string(lineno), "expected 'x,y,z' numbers, got '" + line.substr(0, 60) + "'");
     }
     out.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));

@@ -1,5 +1,6 @@
 #include "conisim/sensors/scan_pattern.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -81,7 +82,7 @@ ScanPattern ScanPattern::from_csv(const std::filesystem::path& file, double rate
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     double v[3];
     int k = 0;
     const char* p = line.data();
@@ -98,7 +99,7 @@ ScanPattern ScanPattern::from_csv(const std::filesystem::path& file, double rate
     }
     if (ok) ok = p == end;
     if (!ok) {
-      if (lineno == 1 && az.empty()) continue;  // header line: Time/s,Azimuth/deg,Zenith/deg
+      if (lineno == 1 && std::isalpha(static_cast<unsigned char>(line[line.find_first_not_of(" \t")]))) continue;  // header
       throw InputError(file.string() + ":" + std::to_string(lineno) +
                                ": expected three numbers 'time,azimuth_deg,zenith_deg', got '" + line.substr(0, 80) + "'");
     }

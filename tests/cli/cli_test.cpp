@@ -126,6 +126,42 @@ TEST_F(Cli, UnknownOptionsAndTargetsExit2) {
   EXPECT_EQ(run("").status, 2);
 }
 
+TEST_F(Cli, WorldExportsOctomapAndPrimitives) {
+  const std::string bt = (dir_ / "map.bt").string(), yaml = (dir_ / "map.yaml").string();
+  const Result r = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --out " + bt + " --dump " + yaml + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"obstacles\":150"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(bt));
+  // The exported map loads back as an OctoMap world.
+  const Result again = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" +
+                           bt + " --out " + (dir_ / "again.bt").string() + " --json");
+  ASSERT_EQ(again.status, 0) << again.err;
+  // A file that is not an OctoMap: clear error, status 2.
+  std::ofstream(dir_ / "junk.bt") << "not a map";
+  const Result bad = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" +
+                         (dir_ / "junk.bt").string() + " --out " + (dir_ / "x.bt").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("junk.bt"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.bt"));
+}
+
+TEST_F(Cli, LidarExportsAFrameAsPcd) {
+  const std::string pcd = (dir_ / "frame.pcd").string();
+  const Result r = run("lidar " CONISIM_SOURCE_DIR "/scenarios/default.yaml --time 0.5 --binary --out " + pcd + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"frame_end_s\":0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"rays\":20000"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(pcd));
+  const Result p = run("lidar --pattern-out " + (dir_ / "pattern.csv").string() + " --pattern-seconds 0.01");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(run("lidar --time 0.01 --out " + pcd).status, 2);  // before the first frame
+  std::ofstream(dir_ / "bad.csv") << "1,2\n";
+  const Result bad = run("run --set lidar.pattern.type=csv --set lidar.pattern.csv_file=" + (dir_ / "bad.csv").string() +
+                         " --out " + (dir_ / "r.h5").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad.csv:1:"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, BenchPhysicsPrintsJson) {
   const Result r = run("bench physics --repeats 1 --seconds 0.5 --json");
   ASSERT_EQ(r.status, 0) << r.err;

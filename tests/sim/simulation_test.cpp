@@ -140,3 +140,44 @@ TEST(Simulation, DivergenceEndsTheRunAsAnOutcome) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(Simulation, UavStackReceivesLidarFramesInN) {
+  // Default scenario (medium forest), perfect estimate and noiseless LiDAR, UGV standing: the
+  // points the stack receives are the true hits expressed in N (up to float storage and the
+  // voxel grid being off).
+  LoadOptions o;
+  o.overrides = {"estimate.position_sigma_m=0", "estimate.velocity_sigma_mps=0", "estimate.attitude_sigma_deg=0",
+                 "lidar.range_noise_sigma_m=0", "lidar.angular_noise_sigma_deg=0", "perception.voxel_size_m=0",
+                 "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=0.25"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  while (sim.advance()) {
+  }
+  const Observation& obs = sim.last_observation();
+  EXPECT_EQ(obs.frame_seq, 2);
+  EXPECT_DOUBLE_EQ(obs.points_time_s, 0.2);
+  ASSERT_GT(obs.points_N.size(), 1000u);
+  const FrameKinematics k = sim.ugv_kinematics();
+  for (const auto& p : obs.points_N) {
+    const Eigen::Vector3d p_W = k.p_WN_W + k.q_WN * p.cast<double>();
+    ASSERT_LT(std::abs(sim.world().brute_force_distance(p_W, nullptr)), 1e-4) << p.transpose();
+  }
+  EXPECT_GT(sim.min_clearance().distance_m, 1.0);  // keep-out disc of 3 m around the start
+}
+
+TEST(Simulation, LidarCanBeSwitchedOff) {
+  LoadOptions o;
+  o.overrides = {"lidar.enabled=false", "sim.duration_s=0.3"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  while (sim.advance()) {
+  }
+  EXPECT_EQ(sim.lidar(), nullptr);
+  EXPECT_TRUE(sim.last_observation().points_N.empty());
+}
+
+}  // namespace
+}  // namespace conisim
