@@ -21,6 +21,7 @@ const std::vector<std::pair<std::string, std::size_t>> kDocumented = {
     {"/noninertial/true/a_imu_N", 3}, {"/noninertial/true/omega_N", 3}, {"/noninertial/true/beta_N", 3},
     {"/noninertial/measured/a_imu_N", 3}, {"/noninertial/measured/omega_N", 3}, {"/noninertial/measured/beta_N", 3},
     {"/input/commanded", 4}, {"/input/achieved", 4},
+    {"/uav/clearance_m", 1}, {"/uav/nearest_obstacle", 1}, {"/lidar/points_N", 1},
 };
 
 TEST(Run, DefaultScenarioWritesTheDocumentedFile) {
@@ -48,6 +49,12 @@ TEST(Run, DefaultScenarioWritesTheDocumentedFile) {
     EXPECT_FALSE(r.string_attribute("/", key).empty()) << key;
   EXPECT_EQ(r.string_attribute("/", "seed"), "1");
   EXPECT_EQ(r.text("/config/resolved_yaml"), l.resolved_yaml);
+  std::size_t prow, pcol;
+  r.matrix("/world/primitives", &prow, &pcol);
+  EXPECT_EQ(prow, 150u);  // the medium forest
+  EXPECT_EQ(pcol, 14u);
+  EXPECT_GT(r.number_attribute("/", "min_clearance_m"), 0.0);
+  EXPECT_EQ(r.number_attribute("/", "lidar_frames"), 100.0);
 
   // Time runs at the record rate; the UGV really drove.
   std::size_t rows, cols;
