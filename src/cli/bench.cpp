@@ -12,7 +12,9 @@ namespace conisim {
 
 int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std::ostream& log) {
   LoadOptions opts;
-  opts.overrides = {"sim.duration_s=" + std::to_string(seconds)};
+  // The physics tick alone (both robots, rate loop, IMU, estimate, clearance): LiDAR off, it has
+  // its own benchmark.
+  opts.overrides = {"sim.duration_s=" + std::to_string(seconds), "lidar.enabled=false"};
   const LoadedScenario loaded = load_default_scenario(opts);
   std::vector<double> ns_per_tick;
   std::int64_t ticks = 0;
@@ -35,7 +37,7 @@ int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std
         << ",\"median_ns_per_tick\":" << median << ",\"min_ns_per_tick\":" << ns_per_tick.front()
         << ",\"real_time_factor\":" << rtf << "}\n";
   } else {
-    out << "physics (UAV + UGV RK4, rate loop, IMU, estimate, open-loop stack): median " << median
+    out << "physics (UAV + UGV RK4, rate loop, IMU, estimate, FCL clearance, open-loop stack): median " << median
         << " ns per " << h * 1e3 << " ms tick over " << repeats << " repeats of " << ticks << " ticks ("
         << rtf << "x real time)\n";
   }

@@ -35,7 +35,12 @@ Pose interpolate(const Pose& a, const Pose& b, double s) {
   Pose p;
   p.p = a.p + s * (b.p - a.p);
   const double sign = a.q.dot(b.q) < 0.0 ? -1.0 : 1.0;
-  p.q = Eigen::Quaterniond(a.q.coeffs() + s * (sign * b.q.coeffs() - a.q.coeffs())).normalized();
+  const Eigen::Vector4d qa = a.q.coeffs(), dq = sign * b.q.coeffs() - qa;
+  const Eigen::Vector4d q = qa + s * dq;
+  // For unit a, b: |q|^2 = 1 - s (1 - s) |dq|^2. Within a physics step |dq|^2 ~ 1e-5, where the
+  // first-order inverse is exact to 1e-10; larger steps normalise exactly.
+  const double k = s * (1.0 - s) * dq.squaredNorm();
+  p.q.coeffs() = q * (k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / q.norm());
   return p;
 }
 
@@ -76,9 +81,14 @@ void LidarSensor::fire(std::int64_t ray, double t, const Pose& S_W, const Moving
     const double sig = deg2rad(params_.angular_noise_sigma_deg);
     const double ce = std::sqrt(d_S.x() * d_S.x() + d_S.y() * d_S.y());
     if (ce > 1e-9) {
-      const Eigen::Vector3d e_az(-d_S.y() / ce, d_S.x() / ce, 0.0);
-      const Eigen::Vector3d e_el(-d_S.z() * d_S.x() / ce, -d_S.z() * d_S.y() / ce, ce);
-      d_meas = (d_S + sig * (n_a * e_az + n_e * e_el)).normalized();
+      const double inv_ce = 1.0 / ce;
+      const Eigen::Vector3d e_az(-d_S.y() * inv_ce, d_S.x() * inv_ce, 0.0);
+      const Eigen::Vector3d e_el(-d_S.z() * d_S.x() * inv_ce, -d_S.z() * d_S.y() * inv_ce, ce);
+      // e_az, e_el and d_S are orthonormal, so |d_S + delta|^2 = 1 + eps exactly, and for
+      // eps ~ 1e-5 the series 1 - eps/2 + 3 eps^2/8 is 1/sqrt(1 + eps) to double precision.
+      const double a = sig * n_a, e = sig * n_e, eps = a * a + e * e;
+      const double scale = eps < 1e-4 ? 1.0 - 0.5 * eps + 0.375 * eps * eps : 1.0 / std::sqrt(1.0 + eps);
+      d_meas = (d_S + a * e_az + e * e_el) * scale;
     }
   }
   const double r = params_.range_noise_sigma_m > 0.0 ? hit.t + params_.range_noise_sigma_m * rng_.normal() : hit.t;

@@ -36,7 +36,8 @@ bool clip_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eig
 }
 }  // namespace
 
-GridRayTracer::GridRayTracer(const World& world, double cell_size_m) : world_(world), cell_(cell_size_m) {
+GridRayTracer::GridRayTracer(const World& world, double cell_size_m)
+    : world_(world), cell_(cell_size_m), inv_cell_(1.0 / cell_size_m) {
   const auto prims = world.primitives();
   if (prims.empty()) return;
   empty_ = false;
@@ -82,7 +83,8 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   RayHit best = world_.ground_in_lidar() ? ground_hit(o, d, t_max) : RayHit{};
   if (empty_) return best;
   // One division per axis for the whole traversal (IEEE: 1/0 = inf keeps the slab logic right).
-  const Eigen::Vector3d inv(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z());
+  const Eigen::Array4d inv4 = Eigen::Array4d::Ones() / Eigen::Array4d(d.x(), d.y(), d.z(), 1.0);  // one vector division
+  const Eigen::Vector3d inv = inv4.head<3>().matrix();
   double t0 = 0.0, t1 = std::min(t_max, best.t);
   for (int i = 0; i < 3; ++i) {
     double a = (lo_[i] - o[i]) * inv[i], b = (hi_[i] - o[i]) * inv[i];
@@ -96,7 +98,7 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   }
   if (t0 > t1) return best;
   const auto prims = world_.primitives();
-  const double inv_cell = 1.0 / cell_;
+  const double inv_cell = inv_cell_;
   const double px = o.x() + t0 * d.x(), py = o.y() + t0 * d.y();
   int ix = std::clamp(static_cast<int>((px - x0_) * inv_cell), 0, nx_ - 1);
   int iy = std::clamp(static_cast<int>((py - y0_) * inv_cell), 0, ny_ - 1);
@@ -108,7 +110,6 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   const double dty = d.y() != 0.0 ? cell_ * std::abs(inv.y()) : inf;
   const double A = d.x() * d.x() + d.y() * d.y();
   const bool has_side = A > 1e-24;
-  const double inv_A = has_side ? 1.0 / A : 0.0;
   double limit = t1;
   for (;;) {
     const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
@@ -126,7 +127,7 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         if (B < 0.0) {
           const double disc = B * B - A * C;
           if (disc >= 0.0) {
-            const double t = (-B - std::sqrt(disc)) * inv_A;
+            const double t = (-B - std::sqrt(disc)) / A;  // ~1 candidate per ray: divide only here
             const double z = o.z() + t * d.z();
             if (t > 0.0 && t < limit && z >= r.z_lo && z <= r.z_hi) {
               limit = t, best = {t, r.obstacle};

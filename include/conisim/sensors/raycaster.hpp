@@ -44,7 +44,7 @@ class GridRayTracer final : public RayTracer {
     int obstacle;
   };
   const World& world_;
-  double cell_, x0_ = 0, y0_ = 0;
+  double cell_, inv_cell_, x0_ = 0, y0_ = 0;
   int nx_ = 0, ny_ = 0;
   Eigen::Vector3d lo_, hi_;
   std::vector<int> cyl_start_, other_start_;  // CSR offsets per cell
