@@ -165,6 +165,155 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   return best;
 }
 
+namespace {
+
+/// Monotonic stand-in for atan2 on [0, 4) (the "diamond angle"): one division, no trig.
+inline double diamond_angle(double x, double y) {
+  if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (-x + y);
+  return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+/// Exact cylinder entry along o + t d (d unit), 0 < t < limit; as in the grid walk.
+inline bool cylinder_hit(double cx, double cy, double r2, double z_lo, double z_hi, const Eigen::Vector3d& o,
+                         const Eigen::Vector3d& d, double A, double inv_dz, double limit, double* t_out) {
+  const double ox = o.x() - cx, oy = o.y() - cy;
+  const double C = ox * ox + oy * oy - r2;
+  const bool in_slab = o.z() >= z_lo && o.z() <= z_hi;
+  if (C <= 0.0 && in_slab) {
+    *t_out = 0.0;
+    return true;
+  }
+  if (C > 0.0 && A > 1e-24) {
+    const double B = ox * d.x() + oy * d.y();
+    if (B < 0.0) {
+      const double disc = B * B - A * C;
+      if (disc >= 0.0) {
+        const double t = (-B - std::sqrt(disc)) / A;
+        const double z = o.z() + t * d.z();
+        if (t > 0.0 && t < limit && z >= z_lo && z <= z_hi) {
+          *t_out = t;
+          return true;
+        }
+      }
+    }
+  }
+  if (!in_slab && d.z() != 0.0) {
+    const double zc = o.z() > z_hi ? z_hi : z_lo;
+    const double t = (zc - o.z()) * inv_dz;
+    if (t > 0.0 && t < limit) {
+      const double x = ox + t * d.x(), y = oy + t * d.y();
+      if (x * x + y * y <= r2) {
+        *t_out = t;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+PolarRayTracer::PolarRayTracer(const World& world, double cell_size_m, double rebuild_distance_m, int buckets)
+    : world_(world), grid_(world, cell_size_m), reach_(rebuild_distance_m), buckets_(buckets) {
+  if (world.primitives().empty()) return;
+  empty_ = false;
+  Aabb all;
+  for (const Primitive& p : world.primitives()) all.extend(bounds(p));
+  z_lo_ = all.lo.z();
+  z_hi_ = all.hi.z();
+}
+
+void PolarRayTracer::rebuild(const Eigen::Vector3d& o) const {
+  ref_ = o;
+  ++rebuilds_;
+  scratch_.clear();
+  near_.clear();
+  const auto prims = world_.primitives();
+  const double to_bucket = buckets_ / 4.0;
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    const Primitive& p = prims[i];
+    Entry e{};
+    double cx = 0.0, cy = 0.0, r = 0.0;
+    switch (p.type) {
+      case ShapeType::cylinder: cx = p.centre.x(), cy = p.centre.y(), r = p.radius; break;
+      case ShapeType::box: cx = p.centre.x(), cy = p.centre.y(), r = std::hypot(p.half_extents.x(), p.half_extents.y()); break;
+      case ShapeType::sphere: cx = p.centre.x(), cy = p.centre.y(), r = p.radius; break;
+      case ShapeType::capsule:
+        cx = 0.5 * (p.centre.x() + p.end.x()), cy = 0.5 * (p.centre.y() + p.end.y());
+        r = 0.5 * std::hypot(p.end.x() - p.centre.x(), p.end.y() - p.centre.y()) + p.radius;
+        break;
+    }
+    e.obstacle = p.obstacle;
+    e.prim = p.type == ShapeType::cylinder ? -1 : static_cast<int>(i);
+    if (p.type == ShapeType::cylinder)
+      e.cx = cx, e.cy = cy, e.r2 = r * r, e.z_lo = p.centre.z() - p.half_height, e.z_hi = p.centre.z() + p.half_height;
+    const double dx = cx - o.x(), dy = cy - o.y(), dist = std::hypot(dx, dy), grown = r + reach_;
+    if (dist <= grown * 1.000001 + 1e-9) {  // the reference point is (nearly) inside: test always
+      e.key = 0.0;
+      near_.push_back(e);
+      continue;
+    }
+    e.key = dist - grown;
+    // Tangent directions of the grown circle: the centre direction turned by +-asin(grown / dist).
+    const double s = grown / dist, c = std::sqrt(1.0 - s * s);
+    const double ux = dx / dist, uy = dy / dist;
+    const double lo = diamond_angle(ux * c + uy * s, -ux * s + uy * c);  // clockwise tangent
+    const double hi = diamond_angle(ux * c - uy * s, ux * s + uy * c);   // counter-clockwise tangent
+    int b0 = static_cast<int>(lo * to_bucket), b1 = static_cast<int>(hi * to_bucket);
+    b0 = std::clamp(b0, 0, buckets_ - 1), b1 = std::clamp(b1, 0, buckets_ - 1);
+    if (b1 < b0) b1 += buckets_;  // wraps through azimuth zero
+    for (int b = b0; b <= b1; ++b) scratch_.emplace_back(b % buckets_, e);
+  }
+  // Bucket by bucket, nearest first.
+  std::sort(scratch_.begin(), scratch_.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second.key < b.second.key;
+  });
+  start_.assign(static_cast<std::size_t>(buckets_) + 1, 0);
+  entries_.resize(scratch_.size());
+  for (std::size_t k = 0; k < scratch_.size(); ++k) {
+    ++start_[scratch_[k].first + 1];
+    entries_[k] = scratch_[k].second;
+  }
+  for (int b = 0; b < buckets_; ++b) start_[b + 1] += start_[b];
+}
+
+RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  const double A = d.x() * d.x() + d.y() * d.y();
+  if (empty_ || A < 1e-8) return grid_.cast(o, d, t_max);  // empty world or a near-vertical ray
+  RayHit best = world_.ground_in_lidar() ? ground_hit(o, d, t_max) : RayHit{};
+  if (!((o - ref_).head<2>().squaredNorm() <= reach_ * reach_)) rebuild(o);
+  double limit = std::min(t_max, best.t);
+  // Leave the slab of heights where obstacles are: nothing beyond can be hit.
+  const double inv_dz = d.z() != 0.0 ? 1.0 / d.z() : std::numeric_limits<double>::infinity();
+  if (d.z() > 0.0) {
+    if (o.z() > z_hi_) return best;
+    limit = std::min(limit, (z_hi_ - o.z()) * inv_dz);
+  } else if (d.z() < 0.0) {
+    if (o.z() < z_lo_) return best;
+    limit = std::min(limit, (z_lo_ - o.z()) * inv_dz);
+  } else if (o.z() < z_lo_ || o.z() > z_hi_) {
+    return best;
+  }
+  const double hnorm = std::sqrt(A);
+  const auto prims = world_.primitives();
+  auto test = [&](const Entry& e) {
+    double t;
+    if (e.prim < 0) {
+      if (cylinder_hit(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t)) limit = t, best = {t, e.obstacle};
+    } else if (ray_intersect(prims[e.prim], o, d, 0.0, limit, &t)) {
+      limit = t, best = {t, e.obstacle};
+    }
+  };
+  for (const Entry& e : near_) test(e);
+  const int b = std::min(static_cast<int>(diamond_angle(d.x(), d.y()) * (buckets_ / 4.0)), buckets_ - 1);
+  for (int k = start_[b]; k < start_[b + 1]; ++k) {
+    const Entry& e = entries_[k];
+    if (e.key >= limit * hnorm) break;  // sorted: no later candidate can be nearer
+    test(e);
+  }
+  return best;
+}
+
 OctreeRayTracer::OctreeRayTracer(const World& world) : world_(world) {
   if (!world.octree()) throw std::runtime_error("the octomap ray tracer needs an OctoMap world");
 }
@@ -192,7 +341,7 @@ RayHit OctreeRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 std::unique_ptr<RayTracer> make_ray_tracer(const World& world, RaycastBackend backend, double cell_size_m) {
   if (backend == RaycastBackend::octomap || (backend == RaycastBackend::automatic && world.octree()))
     return std::make_unique<OctreeRayTracer>(world);
-  return std::make_unique<GridRayTracer>(world, cell_size_m);
+  return std::make_unique<PolarRayTracer>(world, cell_size_m);
 }
 
 }  // namespace conisim

@@ -55,6 +55,29 @@ TEST(Raycaster, GridEqualsBruteForceSoRaysNeverCrossObstacles) {
   EXPECT_GT(hits, 20000);
 }
 
+TEST(Raycaster, PolarIndexEqualsBruteForceForAMovingSensor) {
+  // The sensor tracer's polar index is rebuilt as the origin moves; along a 12 m path through the
+  // forest (with rings, a box and a sphere, and stretches above the pillars) every ray's hit must
+  // equal the brute-force nearest hit.
+  const World w = mixed_world();
+  const PolarRayTracer tracer(w, 1.0);
+  const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
+  int hits = 0;
+  for (int k = 0; k < 60000; ++k) {
+    const double s = k / 60000.0;
+    const Eigen::Vector3d o(-6.0 + 12.0 * s, 2.0 * std::sin(6.0 * s), 0.6 + 3.0 * s);  // climbs above 3 m
+    Eigen::Vector3d d = pattern.direction(k * 3);
+    if (k % 7 == 0) d = Eigen::Vector3d(1e-5, 0.0, k % 2 ? 1.0 : -1.0).normalized();  // near-vertical rays
+    const RayHit g = tracer.cast(o, d, 40.0), b = brute_force(w, o, d, 40.0);
+    ASSERT_EQ(std::isinf(g.t), std::isinf(b.t)) << k << " at " << o.transpose();
+    if (std::isinf(g.t)) continue;
+    ++hits;
+    ASSERT_NEAR(g.t, b.t, 1e-9) << k;
+  }
+  EXPECT_GT(hits, 20000);
+  EXPECT_GT(tracer.rebuilds(), 40);  // 12 m at one rebuild per 0.25 m
+}
+
 TEST(Raycaster, GroundPlaneOnlyWhenEnabled) {
   World w = mixed_world(10);
   const GridRayTracer off(w, 1.0);

@@ -3,6 +3,7 @@
 // through a uniform 2-D grid over x-y (obstacles here are mostly vertical), walked with the
 // Amanatides-Woo DDA inside the world's bounding box; OctoMap worlds use OcTree::castRay.
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -51,6 +52,42 @@ class GridRayTracer final : public RayTracer {
   std::vector<CylinderRecord> cyl_items_;
   std::vector<int> other_items_;              // indices into world.primitives()
   bool empty_ = true;
+};
+
+/// The analytic tracer for sensors: rays from one moving origin (a LiDAR) are answered from a
+/// polar index of the primitives as seen from a reference point, rebuilt when the origin has moved
+/// more than `rebuild_distance_m` from it. Each primitive's x-y bounding circle, grown by that
+/// distance, is entered into the azimuth buckets it spans (conservative for any origin within
+/// reach), sorted by a lower bound of its horizontal distance, so a ray tests its few candidates
+/// nearest first and stops at the first one that cannot beat its best hit. Exact: hits are the
+/// primitives' own intersections, and rays too steep for the index go to the grid walk.
+/// Holds a mutable cache: one instance per sensor, not shared between threads.
+class PolarRayTracer final : public RayTracer {
+ public:
+  PolarRayTracer(const World& world, double cell_size_m, double rebuild_distance_m = 0.25, int buckets = 1024);
+  RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const override;
+  std::int64_t rebuilds() const { return rebuilds_; }
+
+ private:
+  struct Entry {
+    double key;            // lower bound of the horizontal distance from any origin in reach (m)
+    double cx, cy, r2, z_lo, z_hi;  // cylinder data (prim < 0)
+    int obstacle;
+    int prim;              // index of a non-cylinder primitive, or -1
+  };
+  void rebuild(const Eigen::Vector3d& o) const;
+  const World& world_;
+  GridRayTracer grid_;
+  double reach_;
+  int buckets_;
+  double z_lo_ = 0, z_hi_ = 0;
+  bool empty_ = true;
+  mutable Eigen::Vector3d ref_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable std::vector<int> start_;       // CSR per bucket, plus the near list at the end
+  mutable std::vector<Entry> entries_;
+  mutable std::vector<Entry> near_;      // primitives whose grown circle holds the reference point
+  mutable std::vector<std::pair<int, Entry>> scratch_;
+  mutable std::int64_t rebuilds_ = 0;
 };
 
 /// OctoMap castRay; the hit distance is where the ray enters the hit voxel.
