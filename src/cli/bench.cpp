@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ostream>
 #include <vector>
 
@@ -81,6 +82,26 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
   }
   const double med_ms = median_of(ms);
 
+  // The same, flying: 3 m/s along x while yawing at 1 rad/s, cast per 1 ms physics step as in a
+  // run (the polar index rebuilds every 0.25 m).
+  LidarSensor flying(sc.lidar, pattern, *tracer, Rng(sc.sim.seed, "lidar_noise_flying"));
+  auto pose_at = [](double t) {
+    Pose p;
+    p.p = Eigen::Vector3d(-1.5 + 3.0 * std::fmod(t, 1.0), 0.0, 1.2);
+    p.q = Eigen::Quaterniond(Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()));
+    return p;
+  };
+  std::vector<double> ms_moving;
+  for (int f = 0; f < frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 100; ++k) {
+      const double ta = f * period + k * 1e-3, tb = ta + 1e-3;
+      flying.cast(ta, tb, pose_at(ta), pose_at(tb));
+    }
+    ms_moving.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double med_moving = median_of(ms_moving);
+
   // FCL clearance queries at random points of the map, 0.5-2.5 m up.
   ClearanceQuery query(world);
   Rng q_rng(7, "bench_clearance");
@@ -98,12 +119,13 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
   if (json) {
     out << "{\"benchmark\":\"lidar\",\"rays\":" << rays << ",\"obstacles\":" << world.obstacles().size()
         << ",\"median_ms_per_frame\":" << med_ms << ",\"ns_per_ray\":" << med_ms * 1e6 / static_cast<double>(rays)
-        << ",\"returns_per_frame\":" << returns << ",\"frames\":" << frames << ",\"clearance_median_ns\":" << clearance_ns
-        << "}\n";
+        << ",\"returns_per_frame\":" << returns << ",\"frames\":" << frames
+        << ",\"median_ms_per_frame_moving\":" << med_moving << ",\"clearance_median_ns\":" << clearance_ns << "}\n";
   } else {
-    out << "lidar (" << rays << " rays/frame, " << world.obstacles().size() << " pillars, analytic grid): median " << med_ms
+    out << "lidar (" << rays << " rays/frame, " << world.obstacles().size() << " pillars, hovering): median " << med_ms
         << " ms per frame (" << med_ms * 1e6 / static_cast<double>(rays) << " ns/ray), " << returns
-        << " returns; FCL clearance: median " << clearance_ns << " ns per query\n";
+        << " returns; flying at 3 m/s: " << med_moving << " ms per frame; FCL clearance: median " << clearance_ns
+        << " ns per query\n";
   }
   return 0;
 }

@@ -226,13 +226,13 @@ PolarRayTracer::PolarRayTracer(const World& world, double cell_size_m, double re
 void PolarRayTracer::rebuild(const Eigen::Vector3d& o) const {
   ref_ = o;
   ++rebuilds_;
-  scratch_.clear();
+  records_.clear();
   near_.clear();
+  spans_.clear();
   const auto prims = world_.primitives();
   const double to_bucket = buckets_ / 4.0;
   for (std::size_t i = 0; i < prims.size(); ++i) {
     const Primitive& p = prims[i];
-    Entry e{};
     double cx = 0.0, cy = 0.0, r = 0.0;
     switch (p.type) {
       case ShapeType::cylinder: cx = p.centre.x(), cy = p.centre.y(), r = p.radius; break;
@@ -243,38 +243,37 @@ void PolarRayTracer::rebuild(const Eigen::Vector3d& o) const {
         r = 0.5 * std::hypot(p.end.x() - p.centre.x(), p.end.y() - p.centre.y()) + p.radius;
         break;
     }
-    e.obstacle = p.obstacle;
-    e.prim = p.type == ShapeType::cylinder ? -1 : static_cast<int>(i);
-    if (p.type == ShapeType::cylinder)
-      e.cx = cx, e.cy = cy, e.r2 = r * r, e.z_lo = p.centre.z() - p.half_height, e.z_hi = p.centre.z() + p.half_height;
+    Record rec{cx, cy, r * r, p.centre.z() - p.half_height, p.centre.z() + p.half_height, p.obstacle,
+               p.type == ShapeType::cylinder ? -1 : static_cast<int>(i)};
+    const int id = static_cast<int>(records_.size());
+    records_.push_back(rec);
     const double dx = cx - o.x(), dy = cy - o.y(), dist = std::hypot(dx, dy), grown = r + reach_;
     if (dist <= grown * 1.000001 + 1e-9) {  // the reference point is (nearly) inside: test always
-      e.key = 0.0;
-      near_.push_back(e);
+      near_.push_back(id);
       continue;
     }
-    e.key = dist - grown;
     // Tangent directions of the grown circle: the centre direction turned by +-asin(grown / dist).
     const double s = grown / dist, c = std::sqrt(1.0 - s * s);
     const double ux = dx / dist, uy = dy / dist;
     const double lo = diamond_angle(ux * c + uy * s, -ux * s + uy * c);  // clockwise tangent
     const double hi = diamond_angle(ux * c - uy * s, ux * s + uy * c);   // counter-clockwise tangent
-    int b0 = static_cast<int>(lo * to_bucket), b1 = static_cast<int>(hi * to_bucket);
-    b0 = std::clamp(b0, 0, buckets_ - 1), b1 = std::clamp(b1, 0, buckets_ - 1);
+    int b0 = std::clamp(static_cast<int>(lo * to_bucket), 0, buckets_ - 1);
+    int b1 = std::clamp(static_cast<int>(hi * to_bucket), 0, buckets_ - 1);
     if (b1 < b0) b1 += buckets_;  // wraps through azimuth zero
-    for (int b = b0; b <= b1; ++b) scratch_.emplace_back(b % buckets_, e);
+    spans_.push_back({dist - grown, id, b0, b1});
   }
-  // Bucket by bucket, nearest first.
-  std::sort(scratch_.begin(), scratch_.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first < b.first : a.second.key < b.second.key;
-  });
+  // Counting sort into buckets, then each (short) bucket nearest first.
   start_.assign(static_cast<std::size_t>(buckets_) + 1, 0);
-  entries_.resize(scratch_.size());
-  for (std::size_t k = 0; k < scratch_.size(); ++k) {
-    ++start_[scratch_[k].first + 1];
-    entries_[k] = scratch_[k].second;
-  }
+  for (const Span& sp : spans_)
+    for (int b = sp.first; b <= sp.last; ++b) ++start_[(b % buckets_) + 1];
   for (int b = 0; b < buckets_; ++b) start_[b + 1] += start_[b];
+  entries_.resize(static_cast<std::size_t>(start_[buckets_]));
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (const Span& sp : spans_)
+    for (int b = sp.first; b <= sp.last; ++b) entries_[fill_[b % buckets_]++] = {sp.key, sp.record};
+  for (int b = 0; b < buckets_; ++b)
+    std::sort(entries_.begin() + start_[b], entries_.begin() + start_[b + 1],
+              [](const Entry& x, const Entry& y) { return x.key < y.key; });
 }
 
 RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
@@ -296,7 +295,7 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   }
   const double hnorm = std::sqrt(A);
   const auto prims = world_.primitives();
-  auto test = [&](const Entry& e) {
+  auto test = [&](const Record& e) {
     double t;
     if (e.prim < 0) {
       if (cylinder_hit(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t)) limit = t, best = {t, e.obstacle};
@@ -304,12 +303,12 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
       limit = t, best = {t, e.obstacle};
     }
   };
-  for (const Entry& e : near_) test(e);
+  for (int id : near_) test(records_[id]);
   const int b = std::min(static_cast<int>(diamond_angle(d.x(), d.y()) * (buckets_ / 4.0)), buckets_ - 1);
   for (int k = start_[b]; k < start_[b + 1]; ++k) {
     const Entry& e = entries_[k];
     if (e.key >= limit * hnorm) break;  // sorted: no later candidate can be nearer
-    test(e);
+    test(records_[e.record]);
   }
   return best;
 }

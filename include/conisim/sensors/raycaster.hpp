@@ -69,11 +69,18 @@ class PolarRayTracer final : public RayTracer {
   std::int64_t rebuilds() const { return rebuilds_; }
 
  private:
-  struct Entry {
-    double key;            // lower bound of the horizontal distance from any origin in reach (m)
+  struct Record {
     double cx, cy, r2, z_lo, z_hi;  // cylinder data (prim < 0)
     int obstacle;
-    int prim;              // index of a non-cylinder primitive, or -1
+    int prim;                       // index of a non-cylinder primitive, or -1
+  };
+  struct Entry {
+    double key;  // lower bound of the horizontal distance from any origin in reach (m)
+    int record;
+  };
+  struct Span {
+    double key;
+    int record, first, last;  // buckets [first, last], last may exceed buckets_ (wrap)
   };
   void rebuild(const Eigen::Vector3d& o) const;
   const World& world_;
@@ -85,8 +92,10 @@ class PolarRayTracer final : public RayTracer {
   mutable Eigen::Vector3d ref_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   mutable std::vector<int> start_;       // CSR per bucket, plus the near list at the end
   mutable std::vector<Entry> entries_;
-  mutable std::vector<Entry> near_;      // primitives whose grown circle holds the reference point
-  mutable std::vector<std::pair<int, Entry>> scratch_;
+  mutable std::vector<Record> records_;
+  mutable std::vector<int> near_;        // records whose grown circle holds the reference point
+  mutable std::vector<Span> spans_;
+  mutable std::vector<int> fill_;
   mutable std::int64_t rebuilds_ = 0;
 };
 
