@@ -188,11 +188,14 @@ inline bool cylinder_hit(double cx, double cy, double r2, double z_lo, double z_
     if (B < 0.0) {
       const double disc = B * B - A * C;
       if (disc >= 0.0) {
-        const double t = (-B - std::sqrt(disc)) / A;
-        const double z = o.z() + t * d.z();
-        if (t > 0.0 && t < limit && z >= z_lo && z <= z_hi) {
-          *t_out = t;
-          return true;
+        const double tA = -B - std::sqrt(disc);  // t * A: divide only for an accepted hit
+        if (tA > 0.0 && tA < limit * A) {
+          const double t = tA / A;
+          const double z = o.z() + t * d.z();
+          if (z >= z_lo && z <= z_hi) {
+            *t_out = t;
+            return true;
+          }
         }
       }
     }
@@ -293,7 +296,6 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   } else if (o.z() < z_lo_ || o.z() > z_hi_) {
     return best;
   }
-  const double hnorm = std::sqrt(A);
   const auto prims = world_.primitives();
   auto test = [&](const Record& e) {
     double t;
@@ -307,7 +309,7 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   const int b = std::min(static_cast<int>(diamond_angle(d.x(), d.y()) * (buckets_ / 4.0)), buckets_ - 1);
   for (int k = start_[b]; k < start_[b + 1]; ++k) {
     const Entry& e = entries_[k];
-    if (e.key >= limit * hnorm) break;  // sorted: no later candidate can be nearer
+    if (e.key * e.key >= limit * limit * A) break;  // key >= limit |d_xy|: no later candidate can be nearer
     test(records_[e.record]);
   }
   return best;
