@@ -26,3 +26,4 @@ lidar:
   mount_rpy_B_deg: [0.0, 0.0, 0.0]    # upright; [180, 0, 0] mounts it inverted (deg)
   backend: auto                       # auto | analytic | octomap
   grid_cell_m: 1.0                    # analytic tracer's x-y grid cell (m)
+  record_truth: false                 # keep true hit points and obstacle ids per return (tests, exports)

@@ -220,6 +220,7 @@ int cmd_lidar(const std::string& scenario_path, double time, const std::string& 
   const double period = 1.0 / sc.lidar.frame_rate_hz;
   if (time < period) throw InputError("--time must be at least one frame period (" + format_number(period) + " s)");
   sc.sim.duration_s = std::max(sc.sim.duration_s, time + 2.0 / sc.sim.control_rate_hz);
+  sc.lidar.record_truth = sc.lidar.record_truth || frame_name == "W";
   Simulation sim(sc);
   const auto target = static_cast<std::int64_t>(std::floor(time / period + 1e-9));
   while (!sim.ended() && (sim.lidar()->frames_completed() < target || sim.last_observation().frame_seq < target)) sim.advance();

@@ -57,12 +57,28 @@ LidarSensor::LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPa
   }
 }
 
+namespace {
+/// Cheap cull before the exact moving-box test: does the ray pass within the box's bounding
+/// sphere (centre interpolated) before t_max? Most rays do not.
+bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
+  const Eigen::Vector3d c = box.start.p + s * (box.end.p - box.start.p);
+  const double r2 = box.half_extents.squaredNorm() * 1.0001 + 1e-9;
+  const Eigen::Vector3d oc = c - o;
+  const double along = oc.dot(d);
+  const double dist2 = oc.squaredNorm();
+  if (dist2 <= r2) return true;
+  if (along <= 0.0) return false;                    // behind the sensor
+  if (along - std::sqrt(r2) >= t_max) return false;  // beyond the best hit
+  return dist2 - along * along <= r2;
+}
+}  // namespace
+
 void LidarSensor::fire(std::int64_t ray, double t, const Pose& S_W, const MovingBox* box, double s) {
   const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
   if (++pattern_pos_ == pattern_->size()) pattern_pos_ = 0;
   const Eigen::Vector3d d_W = S_W.q * d_S;
   RayHit hit = tracer_.cast(S_W.p, d_W, params_.max_range_m);
-  if (box) {
+  if (box && ray_near_box(*box, s, S_W.p, d_W, std::min(hit.t, params_.max_range_m))) {
     const Pose bp = interpolate(box->start, box->end, s);
     const Eigen::Vector3d o_b = bp.q.conjugate() * (S_W.p - bp.p), d_b = bp.q.conjugate() * d_W;
     const Primitive local = Primitive::box(Eigen::Vector3d::Zero(), box->half_extents, 0.0, -4);
@@ -94,8 +110,10 @@ void LidarSensor::fire(std::int64_t ray, double t, const Pose& S_W, const Moving
   const double r = params_.range_noise_sigma_m > 0.0 ? hit.t + params_.range_noise_sigma_m * rng_.normal() : hit.t;
   building_.points_S.push_back((r * d_meas).cast<float>());
   building_.time_s.push_back(static_cast<float>(t - frame_start_));
-  building_.hit_W.push_back(S_W.p + hit.t * d_W);
-  building_.obstacle.push_back(hit.obstacle);
+  if (params_.record_truth) {
+    building_.hit_W.push_back(S_W.p + hit.t * d_W);
+    building_.obstacle.push_back(hit.obstacle);
+  }
 }
 
 void LidarSensor::close_frame() {

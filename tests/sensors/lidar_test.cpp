@@ -26,6 +26,7 @@ LidarParams noiseless() {
   LidarParams p;
   p.range_noise_sigma_m = 0.0;
   p.angular_noise_sigma_deg = 0.0;
+  p.record_truth = true;  // the tests compare with the true hits
   return p;
 }
 

@@ -29,6 +29,7 @@ struct LidarParams {
   Eigen::Vector3d mount_rpy_B_deg{0.0, 0.0, 0.0};  // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
   RaycastBackend backend = RaycastBackend::automatic;  // auto: analytic for primitives, octomap for OctoMap worlds
   double grid_cell_m = 1.0;                    // analytic tracer's x-y grid cell (m)
+  bool record_truth = false;                   // also keep each return's true hit point and obstacle
 
   template <class A> void visit(A& a) {
     a("enabled", enabled, "", Check::any());
@@ -43,6 +44,7 @@ struct LidarParams {
     a("mount_rpy_B_deg", mount_rpy_B_deg, "deg", Check::closed(-180.0, 180.0));
     a("backend", backend, "", Check::any());
     a("grid_cell_m", grid_cell_m, "m", Check{0.05, 100.0, false, false});
+    a("record_truth", record_truth, "", Check::any());
   }
   void validate() const;
   /// Pose of S in B.
@@ -54,8 +56,8 @@ struct Pose {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
 };
 
-/// One frame of raw returns. Truth fields (hit_W, obstacle) are for tests, plots and exports;
-/// the UAV stack reads points_S and time_s only.
+/// One frame of raw returns. Truth fields (hit_W, obstacle; filled with lidar.record_truth) are
+/// for tests, plots and exports; the UAV stack reads points_S and time_s only.
 struct LidarFrame {
   double t_start = 0.0, t_end = 0.0;      // (s)
   std::int64_t rays = 0;                  // rays fired in the frame
