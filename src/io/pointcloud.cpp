@@ -1,5 +1,7 @@
 #include "conisim/io/pointcloud.hpp"
 
+#include "conisim/io/csv.hpp"
+
 #include "conisim/config/fields.hpp"
 
 #include <cctype>
@@ -178,31 +180,10 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
 }
 
 std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open point-cloud file");
   std::vector<Eigen::Vector3f> out;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
-    const char* p = line.data();
-    const char* end = p + line.size();
-    double v[3];
-    bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k) {
-      ok = parse_float(p, end, &v[k]) && std::isfinite(v[k]);
-      while (ok && p < end && (*p == ' ' || *p == '\t')) ++p;
-      if (ok && k < 2) ok = p < end && *p++ == ',';
-    }
-    if (ok && p < end && *p == ',') p = end;  // extra columns are allowed and ignored
-    if (!ok || p != end) {
-      if (lineno == 1 && std::isalpha(static_cast<unsigned char>(line[line.find_first_not_of(" \t")]))) continue;  // "x,y,z"
-      fail(file, std::to_string(lineno), "expected 'x,y,z' numbers, got '" + line.substr(0, 60) + "'");
-    }
+  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double (&v)[3], int) {
     out.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
-  }
+  });
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "conisim/io/csv.hpp"
 #include "conisim/math/rotation.hpp"
 
 namespace conisim {
@@ -74,41 +75,15 @@ ScanPattern ScanPattern::build(const ScanPatternParams& p) {
 }
 
 ScanPattern ScanPattern::from_csv(const std::filesystem::path& file, double rate) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open scan-pattern file");
   std::vector<double> az, el;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
-    double v[3];
-    int k = 0;
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    bool ok = true;
-    while (k < 3 && ok) {
-      while (p < end && (*p == ' ' || *p == '\t')) ++p;
-      const auto r = std::from_chars(p, end, v[k]);
-      ok = r.ec == std::errc() && std::isfinite(v[k]);
-      p = r.ptr;
-      while (p < end && (*p == ' ' || *p == '\t')) ++p;
-      ++k;
-      if (k < 3 && ok) ok = p < end && *p++ == ',';
-    }
-    if (ok) ok = p == end;
-    if (!ok) {
-      if (lineno == 1 && std::isalpha(static_cast<unsigned char>(line[line.find_first_not_of(" \t")]))) continue;  // header
-      throw InputError(file.string() + ":" + std::to_string(lineno) +
-                               ": expected three numbers 'time,azimuth_deg,zenith_deg', got '" + line.substr(0, 80) + "'");
-    }
-    if (v[2] < 0.0 || v[2] > 180.0)
-      throw InputError(file.string() + ":" + std::to_string(lineno) + ": zenith " + format_number(v[2]) +
-                               " deg outside [0, 180]");
-    az.push_back(v[1]);
-    el.push_back(90.0 - v[2]);  // Livox files give zenith; elevation = 90 - zenith
-  }
+  io::for_each_csv_row3(file, "scan-pattern file", "three numbers 'time,azimuth_deg,zenith_deg'", false,
+                        [&](const double (&v)[3], int line) {
+                          if (v[2] < 0.0 || v[2] > 180.0)
+                            throw InputError(file.string() + ":" + std::to_string(line) + ": zenith " +
+                                             format_number(v[2]) + " deg outside [0, 180]");
+                          az.push_back(v[1]);
+                          el.push_back(90.0 - v[2]);  // Livox files give zenith; elevation = 90 - zenith
+                        });
   if (az.empty()) throw InputError(file.string() + ": no pattern rows");
   return from_angles(az, el, rate);
 }
