@@ -73,7 +73,7 @@ bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, cons
 }
 }  // namespace
 
-void LidarSensor::fire(std::int64_t ray, double t, const Pose& S_W, const MovingBox* box, double s) {
+void LidarSensor::fire(double t, const Pose& S_W, const MovingBox* box, double s) {
   const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
   if (++pattern_pos_ == pattern_->size()) pattern_pos_ = 0;
   const Eigen::Vector3d d_W = S_W.q * d_S;
@@ -131,7 +131,7 @@ void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W,
   for (double t = static_cast<double>(next_ray_) / rate; t < t1; t = static_cast<double>(++next_ray_) / rate) {
     while (t >= frame_start_ + period - 1e-12) close_frame();  // the ray belongs to the next frame
     const double s = h > 0.0 ? (t - t0) / h : 0.0;
-    fire(next_ray_, t, interpolate(S0_W, S1_W, s), box, s);
+    fire(t, interpolate(S0_W, S1_W, s), box, s);
   }
   while (t1 >= frame_start_ + period - 1e-12) close_frame();  // every ray of the frame has fired
 }

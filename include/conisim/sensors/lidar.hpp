@@ -88,7 +88,7 @@ class LidarSensor {
   const LidarParams& params() const { return params_; }
 
  private:
-  void fire(std::int64_t ray, double t, const Pose& S_W, const MovingBox* box, double s);
+  void fire(double t, const Pose& S_W, const MovingBox* box, double s);
   void close_frame();
   LidarParams params_;
   std::shared_ptr<const ScanPattern> pattern_;
