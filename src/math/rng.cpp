@@ -26,66 +26,32 @@ Rng::Rng(std::uint64_t seed) {
   for (auto& s : s_) s = splitmix64(state);
 }
 
-static inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-std::uint64_t Rng::next_u64() {  // xoshiro256** (Blackman, Vigna 2018)
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double Rng::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
-
-namespace {
-
-/// Ziggurat tables for the standard normal, 128 layers (Marsaglia and Tsang, J. Stat. Softw. 2000).
-struct ZigguratTables {
-  std::uint32_t kn[128];
-  double wn[128], fn[128];
-  ZigguratTables() {
-    const double m1 = 2147483648.0, vn = 9.91256303526217e-3;
-    double dn = 3.442619855899, tn = dn;
-    const double q = vn / std::exp(-0.5 * dn * dn);
-    kn[0] = static_cast<std::uint32_t>((dn / q) * m1);
-    kn[1] = 0;
-    wn[0] = q / m1;
-    wn[127] = dn / m1;
-    fn[0] = 1.0;
-    fn[127] = std::exp(-0.5 * dn * dn);
-    for (int i = 126; i >= 1; --i) {
-      dn = std::sqrt(-2.0 * std::log(vn / dn + std::exp(-0.5 * dn * dn)));
-      kn[i + 1] = static_cast<std::uint32_t>((dn / tn) * m1);
-      tn = dn;
-      fn[i] = std::exp(-0.5 * dn * dn);
-      wn[i] = dn / m1;
-    }
+ZigguratTables::ZigguratTables() {
+  const double m1 = 2147483648.0, vn = 9.91256303526217e-3;
+  double dn = 3.442619855899, tn = dn;
+  const double q = vn / std::exp(-0.5 * dn * dn);
+  kn[0] = static_cast<std::uint32_t>((dn / q) * m1);
+  kn[1] = 0;
+  wn[0] = q / m1;
+  wn[127] = dn / m1;
+  fn[0] = 1.0;
+  fn[127] = std::exp(-0.5 * dn * dn);
+  for (int i = 126; i >= 1; --i) {
+    dn = std::sqrt(-2.0 * std::log(vn / dn + std::exp(-0.5 * dn * dn)));
+    kn[i + 1] = static_cast<std::uint32_t>((dn / tn) * m1);
+    tn = dn;
+    fn[i] = std::exp(-0.5 * dn * dn);
+    wn[i] = dn / m1;
   }
-};
-
-const ZigguratTables& ziggurat() {
-  static const ZigguratTables t;
-  return t;
 }
 
-}  // namespace
+const ZigguratTables kZiggurat;
 
-double Rng::normal() {
-  const ZigguratTables& z = ziggurat();
+double Rng::normal_slow(std::int32_t hz, int iz) {
   constexpr double r = 3.442619855899;  // start of the tail
   for (;;) {
-    const std::uint64_t bits = next_u64();
-    const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(bits));
-    const int iz = static_cast<int>((bits >> 32) & 127);
-    const std::uint32_t mag = hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
-    const double x = hz * z.wn[iz];
-    if (mag < z.kn[iz]) return x;  // inside the layer's rectangle: most draws end here
-    if (iz == 0) {                 // the tail beyond r
+    const double x = hz * kZiggurat.wn[iz];
+    if (iz == 0) {  // the tail beyond r
       double xt, y;
       do {
         xt = -std::log(1.0 - uniform()) / r;
@@ -93,7 +59,12 @@ double Rng::normal() {
       } while (y + y < xt * xt);
       return hz > 0 ? r + xt : -r - xt;
     }
-    if (z.fn[iz] + uniform() * (z.fn[iz - 1] - z.fn[iz]) < std::exp(-0.5 * x * x)) return x;
+    if (kZiggurat.fn[iz] + uniform() * (kZiggurat.fn[iz - 1] - kZiggurat.fn[iz]) < std::exp(-0.5 * x * x)) return x;
+    const std::uint64_t bits = next_u64();
+    hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(bits));
+    iz = static_cast<int>((bits >> 32) & 127);
+    const std::uint32_t mag = hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
+    if (mag < kZiggurat.kn[iz]) return hz * kZiggurat.wn[iz];
   }
 }
 
