@@ -38,6 +38,8 @@ const RecordedChannel kLayout[] = {
     {"/uav/clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the nearest obstacle (FCL)", "d", {}},
     {"/uav/nearest_obstacle", 1, "-", "", "index of that obstacle in /world/primitives' obstacle column (-1 none)", "id", {}},
     {"/lidar/points_N", 1, "-", "", "points in the latest frame the UAV stack received (after filters)", "n", {}},
+    {"/uav/ugv_clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the UGV body box", "d", {}},
+    {"/ugv/in_collision", 1, "-", "", "1 when the UGV body box intersects an obstacle (checked at the UGV driver rate)", "flag", {}},
 };
 
 constexpr std::size_t kPrimitiveColumns = 14;
@@ -106,6 +108,8 @@ void RunRecorder::sample(const Simulation& sim) {
   (c++)->data.push_back(sim.clearance().distance_m);
   (c++)->data.push_back(sim.clearance().obstacle);
   (c++)->data.push_back(static_cast<double>(obs.points_N.size()));
+  (c++)->data.push_back(sim.ugv_clearance());
+  (c++)->data.push_back(sim.ugv_in_collision() ? 1.0 : 0.0);
   ++rows_;
 }
 

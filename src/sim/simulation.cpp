@@ -88,6 +88,10 @@ MovingBox Simulation::ugv_box_between(const UgvState& a, const UgvState& b) cons
 
 void Simulation::update_clearance() {
   clearance_now_ = clearance_->sphere(uav_.p_WB_W, scenario_.uav.collision_radius_m);
+  // The UGV body is a moving obstacle too: exact box distance in N.
+  const FrameKinematics k = ugv_kinematics();
+  const Primitive body = Primitive::box(ugv_box_centre_N(scenario_.ugv), 0.5 * scenario_.ugv.body_size_m, 0.0, -4);
+  ugv_clearance_ = signed_distance(body, k.q_WN.conjugate() * (uav_.p_WB_W - k.p_WN_W)) - scenario_.uav.collision_radius_m;
   if (clearance_now_.distance_m < clearance_min_.distance_m || tick_ == 0) {
     clearance_min_ = clearance_now_;
     clearance_min_time_ = time();
@@ -118,6 +122,8 @@ void Simulation::run_events() {
     double row[2];
     scenario_.ugv_driver.open_loop.eval(t, row, 2);
     ugv_cmd_ = {row[0], row[1]};
+    const FrameKinematics k = ugv_kinematics();
+    ugv_in_collision_ = clearance_->box_collides(scenario_.ugv.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(scenario_.ugv), k.q_WN);
   }
   if (tick_ % plan_.imu == 0) imu_.sample(t, true_noninertial());
   if (tick_ % plan_.control == 0) {

@@ -22,6 +22,7 @@ const std::vector<std::pair<std::string, std::size_t>> kDocumented = {
     {"/noninertial/measured/a_imu_N", 3}, {"/noninertial/measured/omega_N", 3}, {"/noninertial/measured/beta_N", 3},
     {"/input/commanded", 4}, {"/input/achieved", 4},
     {"/uav/clearance_m", 1}, {"/uav/nearest_obstacle", 1}, {"/lidar/points_N", 1},
+    {"/uav/ugv_clearance_m", 1}, {"/ugv/in_collision", 1},
 };
 
 TEST(Run, DefaultScenarioWritesTheDocumentedFile) {

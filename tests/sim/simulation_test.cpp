@@ -181,3 +181,32 @@ TEST(Simulation, LidarCanBeSwitchedOff) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(Simulation, UgvBodyIsAnObstacleForClearance) {
+  // UAV 0.5 m above the deck top, centred: 0.5 m to the box minus the 0.2 m sphere.
+  LoadOptions o;
+  o.overrides = {"initial.uav_p_NB_N=[0, 0, 0.5]", "sim.duration_s=0.05", "lidar.enabled=false"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  EXPECT_NEAR(sim.ugv_clearance(), 0.3, 1e-9);
+  sim.advance();
+  EXPECT_FALSE(sim.ugv_in_collision());
+}
+
+TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
+  LoadOptions o;
+  o.overrides = {"world.source=primitives", "world.primitives.cylinders=[[1.0, 0.0, 0.0, 3.0, 0.3]]",
+                 "ugv_driver.open_loop.commands=[[0, 0.5, 0]]", "initial.uav_p_NB_N=[-1, 0, 1]", "sim.duration_s=3",
+                 "lidar.enabled=false"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  Simulation sim(sc);
+  bool hit = false;
+  while (sim.advance()) hit = hit || sim.ugv_in_collision();
+  EXPECT_TRUE(hit);  // the box front (0.3 m ahead of N) reaches the pillar (0.7 m ahead) within 3 s
+}
+
+}  // namespace
+}  // namespace conisim

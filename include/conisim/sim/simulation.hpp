@@ -60,6 +60,10 @@ class Simulation {
   /// Clearance of the UAV's collision sphere at the current tick, and the minimum so far.
   const Clearance& clearance() const { return clearance_now_; }
   const Clearance& min_clearance() const { return clearance_min_; }
+  /// Signed distance from the UAV's collision sphere to the UGV's body box (m), now.
+  double ugv_clearance() const { return ugv_clearance_; }
+  /// Whether the UGV's body box intersects an obstacle (checked at the UGV driver rate).
+  bool ugv_in_collision() const { return ugv_in_collision_; }
   double min_clearance_time() const { return clearance_min_time_; }
   const LidarSensor* lidar() const { return lidar_.get(); }
   /// Pose of the LiDAR frame S in W now.
@@ -92,6 +96,8 @@ class Simulation {
   std::unique_ptr<ClearanceQuery> clearance_;
   Clearance clearance_now_, clearance_min_;
   double clearance_min_time_ = 0.0;
+  double ugv_clearance_ = std::numeric_limits<double>::infinity();
+  bool ugv_in_collision_ = false;
   std::shared_ptr<const ScanPattern> pattern_;
   std::unique_ptr<RayTracer> tracer_;
   std::unique_ptr<LidarSensor> lidar_;
