@@ -83,7 +83,7 @@ void LidarSensor::fire(double t, const Pose& S_W, const MovingBox* box, double s
     const Eigen::Vector3d o_b = bp.q.conjugate() * (S_W.p - bp.p), d_b = bp.q.conjugate() * d_W;
     const Primitive local = Primitive::box(Eigen::Vector3d::Zero(), box->half_extents, 0.0, -4);
     double tb;
-    if (ray_intersect(local, o_b, d_b, 0.0, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, -4};
+    if (ray_intersect(local, o_b, d_b, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, -4};
   }
   ++building_.rays;
   // Noise is drawn only for returns (and only the kinds configured): deterministic for a given

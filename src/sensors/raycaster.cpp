@@ -109,46 +109,18 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   const double dtx = d.x() != 0.0 ? cell_ * std::abs(inv.x()) : inf;
   const double dty = d.y() != 0.0 ? cell_ * std::abs(inv.y()) : inf;
   const double A = d.x() * d.x() + d.y() * d.y();
-  const bool has_side = A > 1e-24;
   double limit = t1;
   for (;;) {
     const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
     for (int k = cyl_start_[c]; k < cyl_start_[c + 1]; ++k) {
       const CylinderRecord& r = cyl_items_[k];
-      const double ox = o.x() - r.cx, oy = o.y() - r.cy;
-      const double C = ox * ox + oy * oy - r.r2;
-      const bool in_slab = o.z() >= r.z_lo && o.z() <= r.z_hi;
-      if (C <= 0.0 && in_slab) {  // the origin is inside the solid
-        limit = 0.0, best = {0.0, r.obstacle};
-        break;
-      }
-      if (C > 0.0 && has_side) {
-        const double B = ox * d.x() + oy * d.y();
-        if (B < 0.0) {
-          const double disc = B * B - A * C;
-          if (disc >= 0.0) {
-            const double t = (-B - std::sqrt(disc)) / A;  // ~1 candidate per ray: divide only here
-            const double z = o.z() + t * d.z();
-            if (t > 0.0 && t < limit && z >= r.z_lo && z <= r.z_hi) {
-              limit = t, best = {t, r.obstacle};
-              continue;
-            }
-          }
-        }
-      }
-      if (!in_slab && d.z() != 0.0) {  // through the top or bottom disc
-        const double zc = o.z() > r.z_hi ? r.z_hi : r.z_lo;
-        const double t = (zc - o.z()) * inv.z();
-        if (t > 0.0 && t < limit) {
-          const double x = ox + t * d.x(), y = oy + t * d.y();
-          if (x * x + y * y <= r.r2) limit = t, best = {t, r.obstacle};
-        }
-      }
+      double t;
+      if (ray_vertical_cylinder(r.cx, r.cy, r.r2, r.z_lo, r.z_hi, o, d, A, inv.z(), limit, &t)) limit = t, best = {t, r.obstacle};
     }
     for (int k = other_start_[c]; k < other_start_[c + 1]; ++k) {
       double t;
       const Primitive& p = prims[other_items_[k]];
-      if (ray_intersect(p, o, d, 0.0, limit, &t)) limit = t, best = {t, p.obstacle};
+      if (ray_intersect(p, o, d, limit, &t)) limit = t, best = {t, p.obstacle};
     }
     const double t_exit = std::min(tmx, tmy);
     if (limit <= t_exit || t_exit >= t1) break;
@@ -171,47 +143,6 @@ namespace {
 inline double diamond_angle(double x, double y) {
   if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (-x + y);
   return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
-}
-
-/// Exact cylinder entry along o + t d (d unit), 0 < t < limit; as in the grid walk.
-inline bool cylinder_hit(double cx, double cy, double r2, double z_lo, double z_hi, const Eigen::Vector3d& o,
-                         const Eigen::Vector3d& d, double A, double inv_dz, double limit, double* t_out) {
-  const double ox = o.x() - cx, oy = o.y() - cy;
-  const double C = ox * ox + oy * oy - r2;
-  const bool in_slab = o.z() >= z_lo && o.z() <= z_hi;
-  if (C <= 0.0 && in_slab) {
-    *t_out = 0.0;
-    return true;
-  }
-  if (C > 0.0 && A > 1e-24) {
-    const double B = ox * d.x() + oy * d.y();
-    if (B < 0.0) {
-      const double disc = B * B - A * C;
-      if (disc >= 0.0) {
-        const double tA = -B - std::sqrt(disc);  // t * A: divide only for an accepted hit
-        if (tA > 0.0 && tA < limit * A) {
-          const double t = tA / A;
-          const double z = o.z() + t * d.z();
-          if (z >= z_lo && z <= z_hi) {
-            *t_out = t;
-            return true;
-          }
-        }
-      }
-    }
-  }
-  if (!in_slab && d.z() != 0.0) {
-    const double zc = o.z() > z_hi ? z_hi : z_lo;
-    const double t = (zc - o.z()) * inv_dz;
-    if (t > 0.0 && t < limit) {
-      const double x = ox + t * d.x(), y = oy + t * d.y();
-      if (x * x + y * y <= r2) {
-        *t_out = t;
-        return true;
-      }
-    }
-  }
-  return false;
 }
 
 }  // namespace
@@ -300,8 +231,8 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   auto test = [&](const Record& e) {
     double t;
     if (e.prim < 0) {
-      if (cylinder_hit(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t)) limit = t, best = {t, e.obstacle};
-    } else if (ray_intersect(prims[e.prim], o, d, 0.0, limit, &t)) {
+      if (ray_vertical_cylinder(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t)) limit = t, best = {t, e.obstacle};
+    } else if (ray_intersect(prims[e.prim], o, d, limit, &t)) {
       limit = t, best = {t, e.obstacle};
     }
   };
@@ -334,7 +265,7 @@ RayHit OctreeRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   const double h = 0.5 * tree.getResolution();
   const Primitive voxel = Primitive::box({end.x(), end.y(), end.z()}, Eigen::Vector3d::Constant(h), 0.0, -3);
   double t;
-  if (!ray_intersect(voxel, o, d, 0.0, t1 + 2.0 * h, &t)) t = (Eigen::Vector3d(end.x(), end.y(), end.z()) - o).norm();
+  if (!ray_intersect(voxel, o, d, t1 + 2.0 * h, &t)) t = (Eigen::Vector3d(end.x(), end.y(), end.z()) - o).norm();
   if (t < best.t) best = {t, -3};
   return best;
 }

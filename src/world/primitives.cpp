@@ -133,47 +133,13 @@ double signed_distance(const Primitive& s, const Eigen::Vector3d& p) {
   return 0.0;
 }
 
-bool ray_intersect(const Primitive& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
-                   double* t) {
+bool ray_intersect(const Primitive& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double* t) {
+  const double t_min = 0.0;
   switch (s.type) {
-    case ShapeType::cylinder: {
-      // Side: 2-D circle test, then caps.
-      double best = t_max;
-      bool hit = false;
-      const double ox = o.x() - s.centre.x(), oy = o.y() - s.centre.y();
-      const double A = d.x() * d.x() + d.y() * d.y();
-      const double z_lo = s.centre.z() - s.half_height, z_hi = s.centre.z() + s.half_height;
-      const double C = ox * ox + oy * oy - s.radius * s.radius;
-      if (C <= 0.0 && o.z() >= z_lo && o.z() <= z_hi) {  // origin inside the solid
-        if (t_min < t_max) {
-          *t = t_min;
-          return true;
-        }
-        return false;
-      }
-      if (A > 1e-300) {
-        const double B = ox * d.x() + oy * d.y();
-        const double disc = B * B - A * C;
-        if (disc >= 0.0) {
-          const double tt = (-B - std::sqrt(disc)) / A;
-          if (tt > t_min && tt < best) {
-            const double z = o.z() + tt * d.z();
-            if (z >= z_lo && z <= z_hi) best = tt, hit = true;
-          }
-        }
-      }
-      if (std::abs(d.z()) > 1e-300) {
-        for (double zc : {z_lo, z_hi}) {
-          const double tt = (zc - o.z()) / d.z();
-          if (tt > t_min && tt < best) {
-            const double x = ox + tt * d.x(), y = oy + tt * d.y();
-            if (x * x + y * y <= s.radius * s.radius) best = tt, hit = true;
-          }
-        }
-      }
-      if (hit) *t = best;
-      return hit;
-    }
+    case ShapeType::cylinder:
+      return ray_vertical_cylinder(s.centre.x(), s.centre.y(), s.radius * s.radius, s.centre.z() - s.half_height,
+                                   s.centre.z() + s.half_height, o, d, d.x() * d.x() + d.y() * d.y(),
+                                   d.z() != 0.0 ? 1.0 / d.z() : std::numeric_limits<double>::infinity(), t_max, t);
     case ShapeType::box: return ray_box_local(to_box(s, o), dir_to_box(s, d), s.half_extents, t_min, t_max, t);
     case ShapeType::sphere: return ray_sphere(s.centre, s.radius, o, d, t_min, t_max, t);
     case ShapeType::capsule: {

@@ -26,7 +26,7 @@ RayHit brute_force(const World& w, const Eigen::Vector3d& o, const Eigen::Vector
   best.t = t_max;
   for (const Primitive& s : w.primitives()) {
     double t;
-    if (ray_intersect(s, o, d, 0.0, best.t, &t)) best = {t, s.obstacle};
+    if (ray_intersect(s, o, d, best.t, &t)) best = {t, s.obstacle};
   }
   if (best.obstacle < 0) best.t = std::numeric_limits<double>::infinity();
   return best;

@@ -42,7 +42,7 @@ TEST(Primitives, RayHitsLieOnTheSurfaceAndMissesStayOutside) {
                                                         Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()));
       const Eigen::Vector3d d = (target - o).normalized();
       double t = 0.0;
-      const bool hit = ray_intersect(s, o, d, 0.0, 20.0, &t);
+      const bool hit = ray_intersect(s, o, d, 20.0, &t);
       const double end = hit ? t : 20.0;
       if (hit) {
         ++hits;
@@ -58,7 +58,7 @@ TEST(Primitives, RayFromInsideHitsAtZero) {
   for (const Primitive& s : shapes()) {
     const Eigen::Vector3d inside = s.type == ShapeType::capsule ? s.centre : s.centre;
     double t = 1.0;
-    EXPECT_TRUE(ray_intersect(s, inside, Eigen::Vector3d::UnitX(), 0.0, 10.0, &t)) << to_string(s.type);
+    EXPECT_TRUE(ray_intersect(s, inside, Eigen::Vector3d::UnitX(), 10.0, &t)) << to_string(s.type);
     EXPECT_EQ(t, 0.0);
   }
 }

@@ -3,6 +3,8 @@
 // clearance queries (as the ground truth behind penetration depths), the analytic LiDAR raycaster
 // and the OctoMap voxeliser, so all three see the same geometry.
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <span>
 
 #include "conisim/config/fields.hpp"
@@ -44,9 +46,50 @@ struct Primitive {
 
 /// Exact signed distance from point p to the primitive's surface (m), negative inside.
 double signed_distance(const Primitive& s, const Eigen::Vector3d& p);
-/// Nearest ray parameter t in (t_min, t_max) where o + t d (|d| = 1) enters the primitive.
-bool ray_intersect(const Primitive& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
-                   double* t);
+/// Nearest ray parameter t in (0, t_max) where o + t d (|d| = 1) enters the primitive; t = 0 when
+/// o is inside it.
+bool ray_intersect(const Primitive& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double* t);
+
+/// The vertical-cylinder case of ray_intersect on raw numbers (centre x-y, r^2, z range), inline
+/// for the ray tracers' hot loops. A = d_x^2 + d_y^2 and inv_dz = 1 / d_z are the caller's.
+inline bool ray_vertical_cylinder(double cx, double cy, double r2, double z_lo, double z_hi, const Eigen::Vector3d& o,
+                                  const Eigen::Vector3d& d, double A, double inv_dz, double t_max, double* t_out) {
+  const double ox = o.x() - cx, oy = o.y() - cy;
+  const double C = ox * ox + oy * oy - r2;
+  const bool in_slab = o.z() >= z_lo && o.z() <= z_hi;
+  if (C <= 0.0 && in_slab) {  // the origin is inside the solid
+    *t_out = 0.0;
+    return t_max > 0.0;
+  }
+  if (C > 0.0 && A > 1e-24) {  // the side, entered from outside the infinite cylinder
+    const double B = ox * d.x() + oy * d.y();
+    if (B < 0.0) {
+      const double disc = B * B - A * C;
+      if (disc >= 0.0) {
+        const double tA = -B - std::sqrt(disc);  // t * A: divide only for an accepted hit
+        if (tA > 0.0 && tA < t_max * A) {
+          const double t = tA / A;
+          const double z = o.z() + t * d.z();
+          if (z >= z_lo && z <= z_hi) {
+            *t_out = t;
+            return true;
+          }
+        }
+      }
+    }
+  }
+  if (!in_slab && d.z() != 0.0) {  // through the top or bottom disc
+    const double t = ((o.z() > z_hi ? z_hi : z_lo) - o.z()) * inv_dz;
+    if (t > 0.0 && t < t_max) {
+      const double x = ox + t * d.x(), y = oy + t * d.y();
+      if (x * x + y * y <= r2) {
+        *t_out = t;
+        return true;
+      }
+    }
+  }
+  return false;
+}
 Aabb bounds(const Primitive& s);
 
 }  // namespace conisim
