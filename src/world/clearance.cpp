@@ -21,6 +21,8 @@ struct ClearanceQuery::Impl {
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::shared_ptr<fcl::Sphered> query_sphere = std::make_shared<fcl::Sphered>(1.0);
   std::unique_ptr<fcl::CollisionObjectd> query_object;
+  std::shared_ptr<fcl::Boxd> query_box = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+  std::unique_ptr<fcl::CollisionObjectd> box_object = std::make_unique<fcl::CollisionObjectd>(query_box);
 
   struct DistanceData {
     Impl* self;
@@ -167,7 +169,12 @@ Clearance ClearanceQuery::sphere(const Eigen::Vector3d& p_W, double radius) {
 bool ClearanceQuery::box_collides(const Eigen::Vector3d& size, const Eigen::Vector3d& centre_W,
                                   const Eigen::Quaterniond& q_W, int* obstacle) {
   if (impl_->objects.empty()) return false;
-  fcl::CollisionObjectd box(std::make_shared<fcl::Boxd>(size));
+  // Reused query object: no allocation per call (the simulation asks at the UGV driver rate).
+  if (impl_->query_box->side != size) {
+    impl_->query_box->side = size;
+    impl_->query_box->computeLocalAABB();
+  }
+  fcl::CollisionObjectd& box = *impl_->box_object;
   box.setTranslation(centre_W);
   box.setRotation(q_W.toRotationMatrix());
   box.computeAABB();
