@@ -61,6 +61,10 @@ class GridRayTracer final : public RayTracer {
 /// reach), sorted by a lower bound of its horizontal distance, so a ray tests its few candidates
 /// nearest first and stops at the first one that cannot beat its best hit. Exact: hits are the
 /// primitives' own intersections, and rays too steep for the index go to the grid walk.
+/// Why it is exact: if the ray from o (|o - ref| <= reach) enters a circle C(c, r) at t > 0, the
+/// ray from ref with the same direction is, at that t, within r + reach of c: it meets the grown
+/// circle at positive t, so its direction lies in that circle's tangent cone from ref, unless ref
+/// is inside the grown circle, in which case the primitive is on the always-tested near list.
 /// Holds a mutable cache: one instance per sensor, not shared between threads.
 class PolarRayTracer final : public RayTracer {
  public:
