@@ -26,6 +26,7 @@ target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out 
 conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp
                   DEPENDS conisim::world)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::sensors conisim::dynamics)
+conisim_component(planning SOURCES planning/coni_oa.cpp DEPENDS conisim::control conisim::dynamics)
 conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                   PRIVATE_DEPENDS yaml-cpp)

@@ -1,0 +1,65 @@
+#pragma once
+// CoNi-OA (Zhang, Chen et al.): sample-based modulation of a proportional velocity field by the
+// raw LiDAR points in N (Eqs. 5-12, after Huber et al.'s FOA), rolled out as a trajectory that
+// obeys the non-inertial quadrotor model (Eqs. 13-15, Algorithms 1-2). This file holds the
+// double-precision reference implementation of every step.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
+
+#include "conisim/planning/planner.hpp"
+
+namespace conisim {
+
+struct ConiOaParams {
+  double d_scal_m = 0.5;          // D_scal of Eq. 7 (m)
+  double power_s = 2.0;           // s of Eq. 7 (-)
+  double robot_radius_m = 0.2;    // R of Eq. 7: the UAV's collision sphere (m)
+  double w_max = 2.0;             // w_max of Eq. 6 (-)
+  double min_distance_m = 1e-3;   // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
+  double k_p = 1.0;               // proportional gain of Eq. 13 (1/s)
+  double tail_power_c = 2.0;      // c of Eq. 12 (the paper: 2)
+  double theta_low_deg = 30.0;    // lowest elevation of the thrust axis above N's x-y plane (deg)
+  int horizon = 20;               // h of Algorithm 2 (matches the NMPC horizon)
+  double dt_s = 0.1;              // dt of Algorithm 2 (s)
+
+  template <class A> void visit(A& a) {
+    a("d_scal_m", d_scal_m, "m", Check::positive());
+    a("power_s", power_s, "-", Check::positive());
+    a("robot_radius_m", robot_radius_m, "m", Check::non_negative());
+    a("w_max", w_max, "-", Check::positive());
+    a("min_distance_m", min_distance_m, "m", Check::positive());
+    a("k_p", k_p, "1/s", Check::positive());
+    a("tail_power_c", tail_power_c, "-", Check::positive());
+    a("theta_low_deg", theta_low_deg, "deg", Check{0.0, 90.0, true, true});
+    a("horizon", horizon, "", Check{1.0, 1000.0, false, false});
+    a("dt_s", dt_s, "s", Check::positive());
+  }
+};
+
+/// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N).
+Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points);
+/// Basis E(xi) of Algorithm 1: symmetric, orthonormal, E e1 parallel to r with r^T E e1 >= 0.
+Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r);
+/// lambda_r (Eqs. 8-9) and lambda_t (Eq. 10) before the tail blend.
+double lambda_r(double r_norm, bool flip);
+double lambda_t(double r_norm);
+/// M(xi, v) = E D E^T with the tail-effect blend of Eqs. 11-12; identity when r = 0.
+Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& r, const Eigen::Vector3d& v);
+/// bound() of Eq. 13: the vector clipped to norm 1.
+Eigen::Vector3d bound_unit(const Eigen::Vector3d& x);
+/// Reference attitude from the modulated acceleration (Eq. 15, cone limit, x_C = N's x axis).
+Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector3d& a_ref, const Eigen::Vector3d& p_ref,
+                                      const Eigen::Vector3d& v_ref, const Eigen::Matrix<double, 9, 1>& n);
+
+class ConiOaPlanner final : public LocalPlanner {
+ public:
+  explicit ConiOaPlanner(const ConiOaParams& params) : params_(params) {}
+  const char* name() const override { return "coni_oa"; }
+  PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
+
+ private:
+  ConiOaParams params_;
+};
+
+}  // namespace conisim

@@ -1,0 +1,55 @@
+#pragma once
+// Local planners: one interface for CoNi-OA and the baselines. A planner gets the observation
+// (relative quantities only), the task goal in N and a time budget, and returns a reference
+// trajectory of states (p, v, q) and inputs at a fixed dt for the NMPC. It never owns the clock
+// or the world.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/control/observation.hpp"
+
+namespace conisim {
+
+struct ReferencePoint {
+  double t_s = 0.0;                                       // time after the plan's start (s)
+  Eigen::Vector3d p_NB_N = Eigen::Vector3d::Zero();       // (m)
+  Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero();       // (m/s)
+  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();            // [T (m/s^2), Omega_B (rad/s)]
+};
+
+struct ReferenceTrajectory {
+  double dt_s = 0.1;
+  std::vector<ReferencePoint> points;
+};
+
+enum class PlanStatus { ok, unmodulated, invalid_input };
+inline constexpr EnumLabel<PlanStatus> kPlanStatusLabels[] = {
+    {PlanStatus::ok, "ok"}, {PlanStatus::unmodulated, "unmodulated"}, {PlanStatus::invalid_input, "invalid_input"}};
+inline std::span<const EnumLabel<PlanStatus>> enum_labels(PlanStatus) { return kPlanStatusLabels; }
+
+struct PlanSummary {
+  PlanStatus status = PlanStatus::ok;
+  std::string message;
+};
+
+struct PlannerInput {
+  const Observation* observation = nullptr;
+  Eigen::Vector3d goal_N = Eigen::Vector3d::Zero();  // task goal in N (m)
+  double gravity_mps2 = 9.81;                        // for the hover reference input
+  double budget_s = 0.01;                            // compute budget (s)
+};
+
+class LocalPlanner {
+ public:
+  virtual ~LocalPlanner() = default;
+  virtual const char* name() const = 0;
+  /// Fills `out` (its storage is reused between calls); numerical trouble is a status, not a throw.
+  virtual PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) = 0;
+};
+
+}  // namespace conisim

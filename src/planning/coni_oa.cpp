@@ -1,0 +1,131 @@
+#include "conisim/planning/coni_oa.hpp"
+
+#include <cmath>
+
+#include "conisim/math/rotation.hpp"
+
+namespace conisim {
+
+Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points) {
+  if (points.empty()) return Eigen::Vector3d::Zero();
+  // D_o = |xi - xi_o| - R; when any D_o falls below the floor, all are shifted so the least equals
+  // it (FOA's public code): points inside the robot sphere still push, with the largest weight.
+  double d_min = std::numeric_limits<double>::infinity();
+  for (const auto& q : points) d_min = std::min(d_min, (xi - q.cast<double>()).norm() - p.robot_radius_m);
+  const double shift = d_min < p.min_distance_m ? p.min_distance_m - d_min : 0.0;
+  Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero();
+  double w_sum = 0.0;
+  for (const auto& q : points) {
+    const Eigen::Vector3d diff = xi - q.cast<double>();
+    const double dist = diff.norm();
+    const double D = dist - p.robot_radius_m + shift;
+    const double w = std::pow(p.d_scal_m / D, p.power_s);  // Eq. 7
+    w_sum += w;
+    if (dist > 0.0) sum_dir += w * diff / dist;
+  }
+  // Eq. 6: normalise by min(sum, w_max) when that exceeds 1.
+  const double w_hat_sum = std::min(w_sum, p.w_max);
+  return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
+}
+
+Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r) {
+  const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d rn = r.normalized();
+  const Eigen::Vector3d w = rn.x() > 0.0 ? Eigen::Vector3d(rn + e1) : Eigen::Vector3d(rn - e1);  // never ~0
+  Eigen::Matrix3d E = Eigen::Matrix3d::Identity() - 2.0 * w * w.transpose() / w.squaredNorm();
+  if (r.dot(E * e1) < 0.0) E = -E;  // Algorithm 1: align E e1 with r
+  return E;
+}
+
+double lambda_r(double r_norm, bool flip) {
+  const double l = r_norm < 2.0 ? std::cos(0.5 * kPi * r_norm) : -1.0;  // Eq. 8
+  return flip ? -l : l;                                                  // Eq. 9
+}
+
+double lambda_t(double r_norm) {
+  return r_norm < 1.0 ? 1.0 + std::sin(0.5 * kPi * r_norm) : 2.0 * std::sin(0.5 * kPi / r_norm);  // Eq. 10
+}
+
+Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& r, const Eigen::Vector3d& v) {
+  const double rn = r.norm();
+  if (rn <= 0.0) return Eigen::Matrix3d::Identity();  // no points, or perfectly balanced: no modulation
+  const double rv = r.dot(v);
+  const double lr = lambda_r(rn, rv > 0.0 && rn > 1.0);
+  const double lt = lambda_t(rn);
+  // Eqs. 11-12: moving away from the virtual obstacle, blend both towards unmodulated.
+  const double pw = std::min(1.0, 1.0 / rn);
+  const double vn = v.norm();
+  const double s = vn > 0.0 ? std::pow(std::max(0.0, rv / (rn * vn)), p.tail_power_c) : 0.0;
+  const double sgn = s > 0.0 ? 1.0 : 0.0;
+  const double lt_tilde = pw * s + (1.0 - pw * s) * lt;
+  const double lr_tilde = sgn * pw * lt_tilde + (1.0 - sgn * pw) * lr;
+  const Eigen::Matrix3d E = basis_matrix(r);
+  return E * Eigen::Vector3d(lr_tilde, lt_tilde, lt_tilde).asDiagonal() * E.transpose();
+}
+
+Eigen::Vector3d bound_unit(const Eigen::Vector3d& x) {
+  const double n = x.norm();
+  return n >= 1.0 ? Eigen::Vector3d(x / n) : x;
+}
+
+Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector3d& a_ref, const Eigen::Vector3d& p_ref,
+                                      const Eigen::Vector3d& v_ref, const Eigen::Matrix<double, 9, 1>& n) {
+  const Eigen::Vector3d a_imu = n.segment<3>(0), omega = n.segment<3>(3), beta = n.segment<3>(6);
+  // Eq. 15: t = a_ref - (-beta x p - 2 Omega x v - Omega x (Omega x p) - a_IMU).
+  const Eigen::Vector3d t = a_ref + beta.cross(p_ref) + 2.0 * omega.cross(v_ref) + omega.cross(omega.cross(p_ref)) + a_imu;
+  Eigen::Vector3d z = t.norm() > 1e-9 ? Eigen::Vector3d(t.normalized()) : Eigen::Vector3d::UnitZ();
+  // Cone limit: the thrust axis keeps an elevation of at least theta_low above N's x-y plane.
+  const double theta_low = deg2rad(p.theta_low_deg);
+  const double horiz = std::hypot(z.x(), z.y());
+  if (std::atan2(z.z(), horiz) < theta_low) {
+    const double scale = horiz > 1e-12 ? std::cos(theta_low) / horiz : 0.0;
+    z = Eigen::Vector3d(z.x() * scale, z.y() * scale, std::sin(theta_low));
+    if (horiz <= 1e-12) z = Eigen::Vector3d(std::cos(theta_low), 0.0, std::sin(theta_low));
+  }
+  // Eq. 14-15 onward: x_C = N's x axis; z inside the cone keeps z x x_C away from zero.
+  const Eigen::Vector3d y = z.cross(Eigen::Vector3d::UnitX()).normalized();
+  const Eigen::Vector3d x = y.cross(z);
+  Eigen::Matrix3d R;
+  R << x, y, z;
+  return Eigen::Quaterniond(R).normalized();
+}
+
+PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
+  const Observation& obs = *in.observation;
+  const std::span<const Eigen::Vector3f> pts(obs.points_N);
+  const ConiOaParams& p = params_;
+  out->dt_s = p.dt_s;
+  out->points.resize(static_cast<std::size_t>(p.horizon));
+  if (!obs.x_hat.p_NB_N.allFinite() || !in.goal_N.allFinite())
+    return {PlanStatus::invalid_input, "non-finite position or goal"};
+
+  // Algorithm 2.
+  Eigen::Vector3d p_last = obs.x_hat.p_NB_N;
+  Eigen::Vector3d v_init = bound_unit(-p.k_p * (p_last - in.goal_N));
+  Eigen::Vector3d v_last = modulation_matrix(p, reference_direction(p, p_last, pts), v_init) * v_init;
+  Eigen::Quaterniond q_prev = obs.x_hat.q_NB;
+  bool modulated = false;
+  for (int i = 0; i < p.horizon; ++i) {
+    const Eigen::Vector3d p_ref = p_last + v_last * p.dt_s;
+    v_init = bound_unit(-p.k_p * (p_ref - in.goal_N));
+    const Eigen::Vector3d r = reference_direction(p, p_ref, pts);
+    modulated = modulated || r.norm() > 0.0;
+    const Eigen::Vector3d v_ref = modulation_matrix(p, r, v_init) * v_init;
+    const Eigen::Vector3d a_ref = (v_ref - v_last) / p.dt_s;  // Eq. 14
+    Eigen::Quaterniond q_ref = reference_attitude(p, a_ref, p_ref, v_ref, obs.n_hat);
+    if (q_ref.dot(q_prev) < 0.0) q_ref.coeffs() = -q_ref.coeffs();  // sign continuity along the trajectory
+    ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
+    rp.t_s = (i + 1) * p.dt_s;
+    rp.p_NB_N = p_ref;
+    rp.v_NB_N = v_ref;
+    rp.q_NB = q_ref;
+    rp.u = Eigen::Vector4d(in.gravity_mps2, 0.0, 0.0, 0.0);  // conservative hover input (paper)
+    q_prev = q_ref;
+    p_last = p_ref;
+    v_last = v_ref;
+  }
+  if (!modulated) return {PlanStatus::unmodulated, "no obstacle points: the trajectory is the unmodulated field"};
+  return {PlanStatus::ok, ""};
+}
+
+}  // namespace conisim

@@ -1,0 +1,184 @@
+#include "conisim/planning/coni_oa.hpp"
+
+#include <gtest/gtest.h>
+
+#include "conisim/dynamics/noninertial_model.hpp"
+#include "conisim/math/rng.hpp"
+#include "conisim/math/rotation.hpp"
+
+namespace conisim {
+namespace {
+
+TEST(ConiOa, BasisIsSymmetricOrthonormalAndAlignedWithR) {
+  Rng rng(3, "basis");
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d r = rng.normal3(1.0) * std::exp(rng.normal());
+    const Eigen::Matrix3d E = basis_matrix(r);
+    EXPECT_LT((E - E.transpose()).norm(), 1e-12);
+    EXPECT_LT((E.transpose() * E - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    const Eigen::Vector3d e = E * Eigen::Vector3d::UnitX();
+    EXPECT_LT(e.cross(r.normalized()).norm(), 1e-12);
+    EXPECT_GT(r.dot(e), 0.0);
+  }
+}
+
+TEST(ConiOa, EigenvaluesEqualTheirFormulas) {
+  const double s2 = std::sqrt(0.5);
+  const double r[] = {0.0, 0.5, 1.0, 2.0, 3.0};
+  const double lr[] = {1.0, s2, 0.0, -1.0, -1.0};              // Eq. 8
+  const double lt[] = {1.0, 1.0 + s2, 2.0, 2.0 * s2, 1.0};     // Eq. 10
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(lambda_r(r[i], false), lr[i], 1e-15) << r[i];
+    EXPECT_NEAR(lambda_r(r[i], true), -lr[i], 1e-15) << r[i];
+    EXPECT_NEAR(lambda_t(r[i]), lt[i], 1e-15) << r[i];
+  }
+}
+
+/// Eqs. 8-12 written out again, independently, to check modulation_matrix.
+Eigen::Matrix3d expected_modulation(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double c) {
+  const double rn = r.norm();
+  double l_r = rn < 2.0 ? std::cos(kPi / 2 * rn) : -1.0;
+  if (r.dot(v) > 0.0 && rn > 1.0) l_r = -l_r;
+  const double l_t = rn < 1.0 ? 1.0 + std::sin(kPi / 2 * rn) : 2.0 * std::sin(kPi / (2.0 * rn));
+  const double p = std::min(1.0, 1.0 / rn);
+  const double s = std::pow(std::max(0.0, r.dot(v) / (rn * v.norm())), c);
+  const double sg = s > 0.0 ? 1.0 : 0.0;
+  const double lt2 = p * s + (1 - p * s) * l_t;
+  const double lr2 = sg * p * lt2 + (1 - sg * p) * l_r;
+  const Eigen::Matrix3d E = basis_matrix(r);
+  return E * Eigen::Vector3d(lr2, lt2, lt2).asDiagonal() * E.transpose();
+}
+
+TEST(ConiOa, ModulationFollowsEqs8To12IncludingTheSignFlip) {
+  ConiOaParams p;
+  Rng rng(5, "modulation");
+  int flips = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d r = rng.normal3(1.0) * rng.uniform(0.05, 1.6);
+    const Eigen::Vector3d v = rng.normal3(1.0);
+    EXPECT_LT((modulation_matrix(p, r, v) - expected_modulation(r, v, 2.0)).norm(), 1e-12);
+    flips += r.dot(v) > 0.0 && r.norm() > 1.0;
+  }
+  EXPECT_GT(flips, 50);
+  // Approaching head-on (no tail blend), |r| = 1.5: the normal component reverses, tangential grows.
+  const Eigen::Vector3d r(1.5, 0.0, 0.0), v(-1.0, 0.0, 0.0);
+  const Eigen::Vector3d vm = modulation_matrix(p, r, v) * v;
+  EXPECT_NEAR(vm.x(), std::sqrt(0.5), 1e-12);  // lambda_r = cos(3 pi / 4) = -0.707: reversed
+}
+
+TEST(ConiOa, ModulationHasFullRankAwayFromTheUnitShell) {
+  ConiOaParams p;
+  const Eigen::Vector3d v(-1.0, 0.3, 0.0);  // approaching: no tail blend towards the identity
+  for (double rn : {0.3, 0.7, 1.5, 3.0}) {
+    const Eigen::Matrix3d M = modulation_matrix(p, Eigen::Vector3d(rn, 0.0, 0.0), v);
+    EXPECT_GT(std::abs(M.determinant()), 1e-3) << rn;
+  }
+  EXPECT_NEAR(lambda_r(1.0, false), 0.0, 1e-15);  // on the shell the normal component vanishes
+  EXPECT_EQ(modulation_matrix(p, Eigen::Vector3d::Zero(), v), Eigen::Matrix3d::Identity());
+}
+
+TEST(ConiOa, TailEffectLeavesTheVelocityWhenMovingAway) {
+  ConiOaParams p;
+  for (double rn : {0.2, 0.6, 1.0}) {
+    const Eigen::Vector3d r(0.0, rn, 0.0), v(0.0, 0.8, 0.0);  // moving straight away from the obstacle
+    EXPECT_LT((modulation_matrix(p, r, v) * v - v).norm(), 1e-12) << rn;
+  }
+}
+
+Observation observation_at(const Eigen::Vector3d& p, std::vector<Eigen::Vector3f> points) {
+  Observation o;
+  o.x_hat.p_NB_N = p;
+  o.n_hat = inertial_noninertial(9.81);
+  o.points_N = std::move(points);
+  return o;
+}
+
+/// Plans from `start` to `goal` in the world frame around `points`.
+PlanSummary plan_from(const ConiOaParams& p, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                      std::vector<Eigen::Vector3f> points, ReferenceTrajectory* traj) {
+  ConiOaPlanner planner(p);
+  const Observation obs = observation_at(start, std::move(points));
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = goal;
+  return planner.plan(in, traj);
+}
+
+TEST(ConiOa, BendsAroundAClusterAheadAndKeepsClear) {
+  // A spherical cluster of 400 points (radius 0.3 m) between the UAV and its goal, slightly off
+  // the line so the symmetric saddle is not hit exactly. World frame (inertial N).
+  std::vector<Eigen::Vector3f> cluster;
+  Rng rng(7, "cluster");
+  const Eigen::Vector3d c(2.0, 0.05, 1.0);
+  for (int i = 0; i < 400; ++i) cluster.push_back((c + 0.3 * rng.normal3(1.0).normalized()).cast<float>());
+  ConiOaParams p;
+  p.horizon = 60;
+  // Weights scale with the point count: with 400 points, D_scal = 0.05 m keeps the summed raw
+  // weight below 1 (|r| small) beyond about 1 m, and w_max = 4 lets |r| pass 1 only within about
+  // 0.5 m of the cluster (the calibration of the defaults for LiDAR frames is separate work).
+  p.d_scal_m = 0.05;
+  p.w_max = 4.0;
+  ReferenceTrajectory traj;
+  ASSERT_EQ(plan_from(p, {0.0, 0.0, 1.0}, {4.0, 0.0, 1.0}, cluster, &traj).status, PlanStatus::ok);
+  double closest = 1e9;
+  for (const auto& rp : traj.points)
+    for (const auto& q : cluster) closest = std::min(closest, (rp.p_NB_N - q.cast<double>()).norm());
+  RecordProperty("closest_m", std::to_string(closest));
+  EXPECT_GT(closest, p.robot_radius_m);
+  EXPECT_GT(traj.points.back().p_NB_N.x(), 2.5);  // it got past the cluster
+  double max_lateral = 0.0;
+  for (const auto& rp : traj.points) max_lateral = std::max(max_lateral, std::abs(rp.p_NB_N.y()));
+  EXPECT_GT(max_lateral, 0.3);  // it went around, not through
+}
+
+TEST(ConiOa, WorldFrameStraightUnobstructedFlightIsLevel) {
+  ReferenceTrajectory traj;
+  EXPECT_EQ(plan_from(ConiOaParams{}, {0.0, 0.0, 1.0}, {20.0, 0.0, 1.0}, {}, &traj).status, PlanStatus::unmodulated);
+  ASSERT_EQ(traj.points.size(), 20u);
+  for (std::size_t i = 0; i < traj.points.size(); ++i) {
+    const auto& rp = traj.points[i];
+    EXPECT_NEAR(rp.v_NB_N.x(), 1.0, 1e-12);  // bound(): unit speed towards the goal
+    EXPECT_NEAR(rp.p_NB_N.x(), 0.1 * (i + 1), 1e-12);
+    EXPECT_LT(rp.q_NB.angularDistance(Eigen::Quaterniond::Identity()), 1e-9);  // zero acceleration: level
+    EXPECT_EQ(rp.u, Eigen::Vector4d(9.81, 0, 0, 0));
+  }
+}
+
+TEST(ConiOa, ConeLimitClipsAnExtremeAcceleration) {
+  ConiOaParams p;
+  const Eigen::Quaterniond q = reference_attitude(p, Eigen::Vector3d(100.0, 0.0, 0.0), Eigen::Vector3d::Zero(),
+                                                  Eigen::Vector3d::Zero(), inertial_noninertial(9.81));
+  const Eigen::Vector3d z = q * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(std::atan2(z.z(), std::hypot(z.x(), z.y())), deg2rad(p.theta_low_deg), 1e-12);
+  EXPECT_GT(z.x(), 0.0);
+  // A moderate acceleration is not clipped: z is along a + g.
+  const Eigen::Quaterniond q2 = reference_attitude(p, Eigen::Vector3d(2.0, 0.0, 0.0), Eigen::Vector3d::Zero(),
+                                                   Eigen::Vector3d::Zero(), inertial_noninertial(9.81));
+  EXPECT_LT(((q2 * Eigen::Vector3d::UnitZ()) - Eigen::Vector3d(2.0, 0.0, 9.81).normalized()).norm(), 1e-12);
+}
+
+TEST(ConiOa, NonInertialTermsEnterTheThrustDirection) {
+  // Hovering at a fixed point in a frame spinning at w: the thrust must supply the centripetal
+  // acceleration, so z tilts towards the axis (Eq. 15 with Omega).
+  ConiOaParams p;
+  Eigen::Matrix<double, 9, 1> n = inertial_noninertial(9.81);
+  n[5] = 1.0;  // Omega_z = 1 rad/s
+  const Eigen::Vector3d pos(2.0, 0.0, 1.0);
+  const Eigen::Quaterniond q = reference_attitude(p, Eigen::Vector3d::Zero(), pos, Eigen::Vector3d::Zero(), n);
+  const Eigen::Vector3d z = q * Eigen::Vector3d::UnitZ();
+  // t = Omega x (Omega x p) + a_IMU = (-2, 0, 0) + (0, 0, 9.81).
+  EXPECT_LT((z - Eigen::Vector3d(-2.0, 0.0, 9.81).normalized()).norm(), 1e-12);
+}
+
+TEST(ConiOa, QuaternionSignStaysContinuous) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 50; ++i) pts.emplace_back(1.5f, -0.5f + 0.02f * i, 1.0f);  // a short wall
+  ConiOaParams p;
+  p.horizon = 40;
+  ReferenceTrajectory traj;
+  plan_from(p, {0.0, 0.1, 1.0}, {3.0, 0.0, 1.0}, pts, &traj);
+  for (std::size_t i = 1; i < traj.points.size(); ++i) EXPECT_GE(traj.points[i].q_NB.dot(traj.points[i - 1].q_NB), 0.0);
+}
+
+}  // namespace
+}  // namespace conisim
