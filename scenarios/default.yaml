@@ -3,7 +3,7 @@
 # relative state shows the non-inertial terms of Eq. (1) at work and the LiDAR sees the pillars
 # move in N.
 name: default
-include: [sim, uav, ugv_slow, estimate, forest_medium, lidar, perception]
+include: [sim, uav, ugv_slow, estimate, forest_medium, lidar, perception, planners]
 world:
   random_forest:
     keep_out: [[0.0, 0.0, 3.0]]     # [x, y, radius] (m): the start of both robots

@@ -29,6 +29,7 @@ conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conis
 conisim_component(planning SOURCES planning/coni_oa.cpp DEPENDS conisim::control conisim::dynamics)
 conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
+                          conisim::planning
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
@@ -45,7 +46,7 @@ target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
 add_library(conisim_cli_lib STATIC cli/commands.cpp cli/bench.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps CLI11::CLI11)
+target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
 add_executable(conisim cli/main.cpp)
 target_link_libraries(conisim PRIVATE conisim_cli_lib)

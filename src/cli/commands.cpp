@@ -16,6 +16,9 @@
 
 #include <octomap/OcTree.h>
 #include <fstream>
+#include <charconv>
+#include <chrono>
+#include "conisim/planning/factory.hpp"
 
 namespace conisim {
 namespace fs = std::filesystem;
@@ -244,6 +247,85 @@ int cmd_lidar(const std::string& scenario_path, double time, const std::string& 
   return 0;
 }
 
+Eigen::Vector3d parse_xyz(const std::string& option, const std::string& text) {
+  Eigen::Vector3d v;
+  std::stringstream ss(text);
+  std::string part;
+  int k = 0;
+  while (std::getline(ss, part, ',')) {
+    double x;
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), x);
+    if (k >= 3 || r.ec != std::errc() || r.ptr != part.data() + part.size() || !std::isfinite(x))
+      throw InputError(option + ": expected x,y,z (three numbers), got '" + text + "'");
+    v[k++] = x;
+  }
+  if (k != 3) throw InputError(option + ": expected x,y,z (three numbers), got '" + text + "'");
+  return v;
+}
+
+struct PlanArgs {
+  std::string scenario, points, position, goal, velocity = "0,0,0", a_imu, omega = "0,0,0", method, out;
+};
+
+int cmd_plan(const PlanArgs& a, const CommonOptions& o) {
+  LoadedScenario loaded = load_any(a.scenario, o);
+  PlannerConfig cfg = loaded.scenario.planner;
+  if (!a.method.empty()) {
+    bool found = false;
+    for (const auto& e : enum_labels(PlannerType{}))
+      if (a.method == e.label) cfg.type = e.value, found = true;
+    if (!found) throw InputError("--method: unknown planner '" + a.method + "' (expected coni_oa, foa_pointmass or none)");
+  }
+  if (a.points.empty() || a.position.empty() || a.goal.empty() || a.out.empty())
+    throw InputError("plan needs --points FILE, --position x,y,z, --goal x,y,z and --out traj.csv");
+  Observation obs;
+  const fs::path pts(a.points);
+  if (pts.extension() == ".pcd") obs.points_N = io::read_pcd(pts);
+  else if (pts.extension() == ".csv" || pts.extension() == ".txt") obs.points_N = io::read_xyz_csv(pts);
+  else if (pts.extension() == ".h5")
+    throw InputError(a.points + ": reading a frame from a conisim HDF5 file arrives with the closed-loop issue "
+                     "(frames are recorded there); export one with `conisim lidar --out frame.pcd` meanwhile");
+  else throw InputError(a.points + ": expected a .pcd or .csv (x,y,z) point file");
+  obs.x_hat.p_NB_N = parse_xyz("--position", a.position);
+  obs.x_hat.v_NB_N = parse_xyz("--velocity", a.velocity);
+  const double g = loaded.scenario.sim.gravity_mps2;
+  obs.n_hat.setZero();
+  obs.n_hat.segment<3>(0) = a.a_imu.empty() ? Eigen::Vector3d(0.0, 0.0, g) : parse_xyz("--a-imu", a.a_imu);
+  obs.n_hat.segment<3>(3) = parse_xyz("--omega", a.omega);
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = parse_xyz("--goal", a.goal);
+  in.gravity_mps2 = g;
+  const auto planner = make_planner(cfg);
+  ReferenceTrajectory traj;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanSummary summary = planner->plan(in, &traj);
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  check_out_dir(a.out);
+  {
+    std::ofstream f(a.out + ".tmp");
+    f << "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz\n";
+    f.precision(10);
+    for (const auto& rp : traj.points)
+      f << rp.t_s << "," << rp.p_NB_N.x() << "," << rp.p_NB_N.y() << "," << rp.p_NB_N.z() << "," << rp.v_NB_N.x() << ","
+        << rp.v_NB_N.y() << "," << rp.v_NB_N.z() << "," << rp.q_NB.w() << "," << rp.q_NB.x() << "," << rp.q_NB.y() << ","
+        << rp.q_NB.z() << "\n";
+    f.close();
+    if (!f) throw InputError("cannot write " + a.out);
+  }
+  fs::rename(a.out + ".tmp", a.out);
+  if (o.json) {
+    std::cout << "{\"method\":\"" << planner->name() << "\",\"status\":\"" << to_string(summary.status)
+              << "\",\"points\":" << obs.points_N.size() << ",\"steps\":" << traj.points.size()
+              << ",\"compute_us\":" << json_number(us) << ",\"output\":\"" << json_escape(a.out) << "\"}\n";
+  } else {
+    std::cout << planner->name() << ": " << to_string(summary.status) << (summary.message.empty() ? "" : " (" + summary.message + ")")
+              << ", " << obs.points_N.size() << " points, " << traj.points.size() << " steps in " << us << " us; wrote "
+              << a.out << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cli_main(int argc, char** argv) {
@@ -301,9 +383,20 @@ int cli_main(int argc, char** argv) {
   auto* table = app.add_subcommand("table", "Success-rate table of a campaign file [not available yet: arrives with "
                                             "the Monte-Carlo campaign issue; exits 2]");
   table->allow_extras();
-  auto* plan = app.add_subcommand("plan", "Plan one reference trajectory on recorded points [not available yet: "
-                                          "arrives with the CoNi-OA planner issue; exits 2]");
-  plan->allow_extras();
+  PlanArgs plan_args;
+  CommonOptions plan_common;
+  auto* plan = app.add_subcommand("plan", "Plan one reference trajectory on recorded points (PCD or CSV x,y,z, in N) "
+                                          "and write it as CSV t,px,py,pz,vx,vy,vz,qw,qx,qy,qz");
+  plan->add_option("--scenario", plan_args.scenario, "Scenario whose `planner` section to use (default: embedded)");
+  plan->add_option("--points", plan_args.points, "Point cloud in N: .pcd (ASCII/binary) or .csv x,y,z")->type_name("FILE");
+  plan->add_option("--position", plan_args.position, "UAV position in N (m)")->type_name("x,y,z");
+  plan->add_option("--goal", plan_args.goal, "Goal in N (m)")->type_name("x,y,z");
+  plan->add_option("--velocity", plan_args.velocity, "UAV velocity in N (m/s), default 0,0,0")->type_name("x,y,z");
+  plan->add_option("--a-imu", plan_args.a_imu, "UGV IMU specific force in N (m/s^2), default 0,0,g")->type_name("x,y,z");
+  plan->add_option("--omega", plan_args.omega, "UGV body rate in N (rad/s), default 0,0,0")->type_name("x,y,z");
+  plan->add_option("--method", plan_args.method, "coni_oa (default) | foa_pointmass | none");
+  plan->add_option("--out,-o", plan_args.out, "Trajectory CSV to write")->type_name("traj.csv");
+  add_common(plan, plan_common);
 
   std::string bench_target;
   int bench_repeats = 5;
@@ -332,7 +425,7 @@ int cli_main(int argc, char** argv) {
                        lidar_pattern_seconds, lidar_common);
     if (*campaign) return not_yet("campaign", "the Monte-Carlo campaign issue");
     if (*table) return not_yet("table", "the Monte-Carlo campaign issue");
-    if (*plan) return not_yet("plan", "the CoNi-OA planner issue");
+    if (*plan) return cmd_plan(plan_args, plan_common);
     if (*bench) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);

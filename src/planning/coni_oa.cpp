@@ -1,5 +1,7 @@
 #include "conisim/planning/coni_oa.hpp"
 
+#include "conisim/planning/factory.hpp"
+
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
@@ -112,7 +114,8 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
     modulated = modulated || r.norm() > 0.0;
     const Eigen::Vector3d v_ref = modulation_matrix(p, r, v_init) * v_init;
     const Eigen::Vector3d a_ref = (v_ref - v_last) / p.dt_s;  // Eq. 14
-    Eigen::Quaterniond q_ref = reference_attitude(p, a_ref, p_ref, v_ref, obs.n_hat);
+    Eigen::Quaterniond q_ref =
+        dynamics_aware_ ? reference_attitude(p, a_ref, p_ref, v_ref, obs.n_hat) : Eigen::Quaterniond::Identity();
     if (q_ref.dot(q_prev) < 0.0) q_ref.coeffs() = -q_ref.coeffs();  // sign continuity along the trajectory
     ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
     rp.t_s = (i + 1) * p.dt_s;
@@ -126,6 +129,30 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   }
   if (!modulated) return {PlanStatus::unmodulated, "no obstacle points: the trajectory is the unmodulated field"};
   return {PlanStatus::ok, ""};
+}
+
+PlanSummary GoalPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
+  out->dt_s = dt_;
+  out->points.resize(static_cast<std::size_t>(horizon_));
+  if (!in.goal_N.allFinite()) return {PlanStatus::invalid_input, "non-finite goal"};
+  for (int i = 0; i < horizon_; ++i) {
+    ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
+    rp.t_s = (i + 1) * dt_;
+    rp.p_NB_N = in.goal_N;
+    rp.v_NB_N.setZero();
+    rp.q_NB = Eigen::Quaterniond::Identity();
+    rp.u = Eigen::Vector4d(in.gravity_mps2, 0.0, 0.0, 0.0);
+  }
+  return {PlanStatus::unmodulated, "none: the goal itself, no avoidance"};
+}
+
+std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config) {
+  switch (config.type) {
+    case PlannerType::coni_oa: return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
+    case PlannerType::foa_pointmass: return std::make_unique<ConiOaPlanner>(config.coni_oa, false);
+    case PlannerType::none: return std::make_unique<GoalPlanner>(config.coni_oa);
+  }
+  return nullptr;
 }
 
 }  // namespace conisim

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "conisim/io/h5.hpp"
+#include "conisim/io/pointcloud.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -80,7 +81,7 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5", "plan --points p.pcd", "bench planner", "bench mpc"}) {
+  for (const char* args : {"campaign x.yaml", "table x.h5", "bench planner", "bench mpc"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
@@ -160,6 +161,38 @@ TEST_F(Cli, LidarExportsAFrameAsPcd) {
                          " --out " + (dir_ / "r.h5").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("bad.csv:1:"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, PlanOnPcdAndCsvGivesTheSameTrajectory) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 60; ++i) pts.emplace_back(2.0f, -0.3f + 0.01f * i, 1.0f);
+  const std::string pcd = (dir_ / "p.pcd").string(), csv = (dir_ / "p.csv").string();
+  conisim::io::write_pcd(pcd, pts, true);
+  {
+    std::ofstream f(csv);
+    f << "x,y,z\n";
+    f.precision(9);
+    for (const auto& p : pts) f << p.x() << "," << p.y() << "," << p.z() << "\n";
+  }
+  const std::string common = " --position 0,0.1,1 --goal 4,0,1 --set planner.coni_oa.d_scal_m=0.05 --set planner.coni_oa.w_max=4 --json";
+  const Result a = run("plan --points " + pcd + common + " --out " + (dir_ / "a.csv").string());
+  const Result b = run("plan --points " + csv + common + " --out " + (dir_ / "b.csv").string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(a.out.find("\"method\":\"coni_oa\",\"status\":\"ok\",\"points\":60,\"steps\":20"), std::string::npos) << a.out;
+  std::ifstream fa(dir_ / "a.csv"), fb(dir_ / "b.csv");
+  const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(sa.rfind("t,px,py,pz,vx,vy,vz,qw,qx,qy,qz\n", 0), 0u);
+  // Malformed inputs: exit 2, a message, no trajectory file.
+  std::ofstream(dir_ / "bad.csv") << "1,2,3\n4,oops,6\n";
+  const Result bad = run("plan --points " + (dir_ / "bad.csv").string() + " --position 0,0,1 --goal 1,0,1 --out " +
+                         (dir_ / "c.csv").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad.csv:2:"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.csv"));
+  EXPECT_EQ(run("plan --points " + pcd + " --position 0,0 --goal 1,0,1 --out " + (dir_ / "d.csv").string()).status, 2);
+  EXPECT_EQ(run("plan --points " + pcd + " --position 0,0,1 --goal 1,0,1 --method rrt --out " + (dir_ / "d.csv").string()).status, 2);
 }
 
 TEST_F(Cli, BenchPhysicsPrintsJson) {

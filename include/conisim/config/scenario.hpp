@@ -12,6 +12,7 @@
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
 #include "conisim/perception/frame_assembly.hpp"
+#include "conisim/planning/factory.hpp"
 #include "conisim/sensors/lidar.hpp"
 #include "conisim/world/world.hpp"
 
@@ -102,6 +103,7 @@ struct Scenario {
   WorldParams world;
   LidarParams lidar;
   PerceptionParams perception;
+  PlannerConfig planner;
   InitialState initial;
   ControllerConfig uav_controller;
   UgvDriverConfig ugv_driver;
@@ -115,6 +117,7 @@ struct Scenario {
     a("world", world);
     a("lidar", lidar);
     a("perception", perception);
+    a("planner", planner);
     a("initial", initial);
     a("uav_controller", uav_controller);
     a("ugv_driver", ugv_driver);

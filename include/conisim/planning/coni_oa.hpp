@@ -54,12 +54,27 @@ Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector
 
 class ConiOaPlanner final : public LocalPlanner {
  public:
-  explicit ConiOaPlanner(const ConiOaParams& params) : params_(params) {}
-  const char* name() const override { return "coni_oa"; }
+  /// `dynamics_aware` false gives the foa_pointmass ablation: same field, level attitude.
+  explicit ConiOaPlanner(const ConiOaParams& params, bool dynamics_aware = true)
+      : params_(params), dynamics_aware_(dynamics_aware) {}
+  const char* name() const override { return dynamics_aware_ ? "coni_oa" : "foa_pointmass"; }
   PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
 
  private:
   ConiOaParams params_;
+  bool dynamics_aware_;
+};
+
+/// The `none` planner: every reference point is the goal at rest, level, hover input.
+class GoalPlanner final : public LocalPlanner {
+ public:
+  explicit GoalPlanner(const ConiOaParams& params) : horizon_(params.horizon), dt_(params.dt_s) {}
+  const char* name() const override { return "none"; }
+  PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
+
+ private:
+  int horizon_;
+  double dt_;
 };
 
 }  // namespace conisim

@@ -1,0 +1,15 @@
+# Local planners (PlannerConfig). coni_oa: the paper's planner; foa_pointmass: the same field with
+# a level attitude (ablation of Eq. 15); none: the goal itself, no avoidance.
+planner:
+  type: coni_oa                       # coni_oa | foa_pointmass | none
+  coni_oa:
+    d_scal_m: 0.5                     # D_scal of Eq. 7 (m); not yet calibrated for LiDAR frames
+    power_s: 2.0                      # s of Eq. 7
+    robot_radius_m: 0.2               # R of Eq. 7: the UAV's collision sphere (m)
+    w_max: 2.0                        # w_max of Eq. 6; not yet calibrated for LiDAR frames
+    min_distance_m: 0.001             # D_o floor (FOA: distances shifted so the least is 1e-3 m)
+    k_p: 1.0                          # gain of Eq. 13 (1/s)
+    tail_power_c: 2.0                 # c of Eq. 12 (the paper: 2)
+    theta_low_deg: 30.0               # lowest elevation of the thrust axis (deg)
+    horizon: 20                       # h of Algorithm 2 (the NMPC horizon)
+    dt_s: 0.1                         # dt of Algorithm 2 (s)
