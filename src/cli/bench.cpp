@@ -131,3 +131,55 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
 }
 
 }  // namespace conisim
+
+#include "conisim/dynamics/noninertial_model.hpp"
+#include "conisim/math/rotation.hpp"
+#include "conisim/planning/factory.hpp"
+
+namespace conisim {
+
+int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log) {
+  // Points scattered on pillar-like surfaces ahead of the UAV (a LiDAR-frame-like cloud in N);
+  // sizes 1000..16000 show the O(n h) scaling.
+  PlannerConfig cfg;
+  bool found = false;
+  for (const auto& e : enum_labels(PlannerType{}))
+    if (method == e.label) cfg.type = e.value, found = true;
+  if (!found) throw InputError("bench planner --method: unknown planner '" + method + "'");
+  const auto planner = make_planner(cfg);
+  for (int n : {1000, 4000, 16000}) {
+    Rng rng(11, "bench_planner");
+    Observation obs;
+    obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+    obs.n_hat = inertial_noninertial(9.81);
+    for (int i = 0; i < n; ++i) {
+      const double a = rng.uniform(0.0, 2.0 * kPi);
+      const Eigen::Vector2d c(rng.uniform(1.0, 8.0), rng.uniform(-4.0, 4.0));
+      obs.points_N.emplace_back(static_cast<float>(c.x() + 0.3 * std::cos(a)), static_cast<float>(c.y() + 0.3 * std::sin(a)),
+                                static_cast<float>(rng.uniform(0.0, 3.0)));
+    }
+    PlannerInput in;
+    in.observation = &obs;
+    in.goal_N = Eigen::Vector3d(10.0, 0.0, 1.0);
+    ReferenceTrajectory traj;
+    std::vector<double> us;
+    for (int r = 0; r < std::max(repeats, 5) * 10; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      planner->plan(in, &traj);
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(us.begin(), us.end());
+    const double med = us[us.size() / 2], p95 = us[static_cast<std::size_t>(0.95 * (us.size() - 1))];
+    if (json) {
+      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"path\":\"reference_double\",\"points\":" << n
+          << ",\"steps\":" << traj.points.size() << ",\"median_us\":" << med << ",\"p95_us\":" << p95 << "}\n";
+    } else {
+      out << planner->name() << " (double reference path): " << n << " points x " << traj.points.size() << " steps: median "
+          << med << " us, p95 " << p95 << " us\n";
+    }
+    log << "bench planner: " << n << " points done\n";
+  }
+  return 0;
+}
+
+}  // namespace conisim

@@ -402,12 +402,14 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics (now); lidar, planner, mpc, "
-                                            "trial arrive with their issues and exit 2 until then");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner; mpc and trial "
+                                            "arrive with their issues and exit 2 until then");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
   bench->add_flag("--json", bench_json, "Machine-readable output");
+  std::string bench_method = "coni_oa";
+  bench->add_option("--method", bench_method, "Planner for `bench planner` (coni_oa, foa_pointmass, none)");
 
   try {
     app.parse(argc, argv);
@@ -429,7 +431,7 @@ int cli_main(int argc, char** argv) {
     if (*bench) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);
-      if (bench_target == "planner") return not_yet("bench planner", "the CoNi-OA planner issue");
+      if (bench_target == "planner") return bench_planner(bench_method, bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "mpc") return not_yet("bench mpc", "the CoNi-MPC issue");
       if (bench_target == "trial") return not_yet("bench trial", "the closed-loop issue");
       std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, mpc, trial)\n";

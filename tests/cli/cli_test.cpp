@@ -81,7 +81,7 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5", "bench planner", "bench mpc"}) {
+  for (const char* args : {"campaign x.yaml", "table x.h5", "bench mpc", "bench trial"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;

@@ -182,3 +182,60 @@ TEST(ConiOa, QuaternionSignStaysContinuous) {
 
 }  // namespace
 }  // namespace conisim
+
+#include "conisim/planning/factory.hpp"
+
+namespace conisim {
+namespace {
+
+TEST(Planners, CreatedByNameFromConfig) {
+  PlannerConfig c;
+  for (auto [type, name] : {std::pair{PlannerType::coni_oa, "coni_oa"}, std::pair{PlannerType::foa_pointmass, "foa_pointmass"},
+                            std::pair{PlannerType::none, "none"}}) {
+    c.type = type;
+    EXPECT_STREQ(make_planner(c)->name(), name);
+  }
+}
+
+TEST(Planners, PointMassAblationSharesTheFieldButNotTheAttitude) {
+  // Same positions and velocities as CoNi-OA; attitude level instead of from Eq. 15.
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 50; ++i) pts.emplace_back(1.5f, -0.5f + 0.02f * i, 1.0f);
+  Observation obs;
+  obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.1, 1.0);
+  obs.n_hat = inertial_noninertial(9.81);
+  obs.points_N = pts;
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = Eigen::Vector3d(3.0, 0.0, 1.0);
+  ConiOaParams p;
+  p.d_scal_m = 0.05;
+  p.w_max = 4.0;
+  ReferenceTrajectory a, b;
+  ConiOaPlanner(p, true).plan(in, &a);
+  ConiOaPlanner(p, false).plan(in, &b);
+  double tilt = 0.0;
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].p_NB_N, b.points[i].p_NB_N);
+    EXPECT_EQ(a.points[i].v_NB_N, b.points[i].v_NB_N);
+    EXPECT_TRUE(b.points[i].q_NB.isApprox(Eigen::Quaterniond::Identity()));
+    tilt = std::max(tilt, a.points[i].q_NB.angularDistance(Eigen::Quaterniond::Identity()));
+  }
+  EXPECT_GT(tilt, 0.05);  // CoNi-OA tilts to realise the avoidance acceleration
+}
+
+TEST(Planners, NonePlannerHoldsTheGoal) {
+  PlannerConfig c;
+  c.type = PlannerType::none;
+  Observation obs;
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = Eigen::Vector3d(1.0, 0.0, 0.5);
+  ReferenceTrajectory t;
+  EXPECT_EQ(make_planner(c)->plan(in, &t).status, PlanStatus::unmodulated);
+  ASSERT_EQ(t.points.size(), 20u);
+  for (const auto& rp : t.points) EXPECT_EQ(rp.p_NB_N, in.goal_N);
+}
+
+}  // namespace
+}  // namespace conisim

@@ -3,6 +3,7 @@
 // Exit status: 0 done (a failed trial is data, still 0), 2 bad input or a capability that is not
 // there yet, 1 an internal error.
 #include <iosfwd>
+#include <string>
 
 namespace conisim {
 
@@ -12,5 +13,7 @@ int cli_main(int argc, char** argv);
 int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench lidar`: 20,000-ray Mid-360 frames in the dense forest, and FCL clearance queries.
 int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log);
+/// `conisim bench planner [--method NAME]`: one trajectory (20 steps) on 1000 / 4000 / 16000 points.
+int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log);
 
 }  // namespace conisim
