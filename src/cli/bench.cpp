@@ -171,10 +171,10 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
     std::sort(us.begin(), us.end());
     const double med = us[us.size() / 2], p95 = us[static_cast<std::size_t>(0.95 * (us.size() - 1))];
     if (json) {
-      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"path\":\"reference_double\",\"points\":" << n
+      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"path\":\"" << (cfg.coni_oa.power_s == 2.0 ? "simd_float" : "reference_double") << "\",\"points\":" << n
           << ",\"steps\":" << traj.points.size() << ",\"median_us\":" << med << ",\"p95_us\":" << p95 << "}\n";
     } else {
-      out << planner->name() << " (double reference path): " << n << " points x " << traj.points.size() << " steps: median "
+      out << planner->name() << (cfg.coni_oa.power_s == 2.0 ? " (float SIMD path): " : " (double reference path): ") << n << " points x " << traj.points.size() << " steps: median "
           << med << " us, p95 " << p95 << " us\n";
     }
     log << "bench planner: " << n << " points done\n";

@@ -1,14 +1,14 @@
 #include "conisim/planning/coni_oa.hpp"
 
-#include "conisim/planning/factory.hpp"
-
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
+#include "conisim/planning/factory.hpp"
 
 namespace conisim {
 
-Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points) {
+Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
+                                    std::span<const Eigen::Vector3f> points) {
   if (points.empty()) return Eigen::Vector3d::Zero();
   // D_o = |xi - xi_o| - R; when any D_o falls below the floor, all are shifted so the least equals
   // it (FOA's public code): points inside the robot sphere still push, with the largest weight.
@@ -30,6 +30,92 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
 }
 
+void PointsSoA::assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& o) {
+  origin = o;
+  source = points;
+  x.resize(points.size()), y.resize(points.size()), z.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = points[i].cast<double>() - o;
+    x[i] = static_cast<float>(q.x()), y[i] = static_cast<float>(q.y()), z[i] = static_cast<float>(q.z());
+  }
+}
+
+namespace {
+constexpr float kNearD = 0.05f;  // below this D_o (m), a point's term is summed in double
+
+struct Sums {
+  double w = 0.0, x = 0.0, y = 0.0, z = 0.0;
+  float d_min = std::numeric_limits<float>::infinity();
+  int near = 0;
+};
+
+/// One vectorised pass over the far points: sums of w = (D_scal / (D + shift))^2 and of the
+/// weighted unit directions, the least D and the count of near points (left out). Float lanes
+/// over blocks of 512 points, block sums added in double.
+Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal) {
+  Sums s;
+  const int n = static_cast<int>(pts.size());
+  for (int b0 = 0; b0 < n; b0 += 512) {
+    const float* px = pts.x.data() + b0;
+    const float* py = pts.y.data() + b0;
+    const float* pz = pts.z.data() + b0;
+    const int m = std::min(512, n - b0);
+    float sw = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, dmin = std::numeric_limits<float>::infinity();
+    int near = 0;
+#pragma omp simd reduction(+ : sw, sx, sy, sz, near) reduction(min : dmin)
+    for (int i = 0; i < m; ++i) {
+      const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = xi.z() - pz[i];
+      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float d_raw = dist - R;
+      const bool is_near = d_raw < kNearD;
+      const float q = d_scal / (d_raw + shift);
+      const float w = is_near ? 0.0f : q * q;
+      const float wd = dist > 0.0f ? w / dist : 0.0f;
+      sw += w;
+      sx += wd * dx;
+      sy += wd * dy;
+      sz += wd * dz;
+      dmin = std::min(dmin, d_raw);
+      near += is_near ? 1 : 0;
+    }
+    s.w += sw, s.x += sx, s.y += sy, s.z += sz;
+    s.d_min = std::min(s.d_min, dmin);
+    s.near += near;
+  }
+  return s;
+}
+}  // namespace
+
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points) {
+  if (points.size() == 0) return Eigen::Vector3d::Zero();
+  const float R = static_cast<float>(p.robot_radius_m), d_scal = static_cast<float>(p.d_scal_m);
+  const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
+  Sums s = far_sums(points, xl, R, 0.0f, d_scal);
+  double shift = 0.0;
+  if (s.near > 0) {
+    // Exact floor and exact near terms, in double, from the original points.
+    double d_min = std::numeric_limits<double>::infinity();
+    for (const auto& q : points.source) d_min = std::min(d_min, (xi - q.cast<double>()).norm() - p.robot_radius_m);
+    if (d_min < p.min_distance_m) {
+      shift = p.min_distance_m - d_min;
+      s = far_sums(points, xl, R, static_cast<float>(shift), d_scal);
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      // The same near/far split as the float pass (decided on the float geometry); summed exactly.
+      const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = xl.z() - points.z[i];
+      if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= kNearD) continue;
+      const Eigen::Vector3d diff = xi - points.source[i].cast<double>();
+      const double dist = diff.norm();
+      const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
+      s.w += w;
+      if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
+    }
+  }  // without near points every D_o exceeds 5 cm, so the 1 mm floor cannot apply
+  const double w_hat_sum = std::min(s.w, p.w_max);
+  const Eigen::Vector3d sum_dir(s.x, s.y, s.z);
+  return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
+}
+
 Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r) {
   const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX();
   const Eigen::Vector3d rn = r.normalized();
@@ -41,7 +127,7 @@ Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r) {
 
 double lambda_r(double r_norm, bool flip) {
   const double l = r_norm < 2.0 ? std::cos(0.5 * kPi * r_norm) : -1.0;  // Eq. 8
-  return flip ? -l : l;                                                  // Eq. 9
+  return flip ? -l : l;                                                 // Eq. 9
 }
 
 double lambda_t(double r_norm) {
@@ -74,7 +160,8 @@ Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector
                                       const Eigen::Vector3d& v_ref, const Eigen::Matrix<double, 9, 1>& n) {
   const Eigen::Vector3d a_imu = n.segment<3>(0), omega = n.segment<3>(3), beta = n.segment<3>(6);
   // Eq. 15: t = a_ref - (-beta x p - 2 Omega x v - Omega x (Omega x p) - a_IMU).
-  const Eigen::Vector3d t = a_ref + beta.cross(p_ref) + 2.0 * omega.cross(v_ref) + omega.cross(omega.cross(p_ref)) + a_imu;
+  const Eigen::Vector3d t =
+      a_ref + beta.cross(p_ref) + 2.0 * omega.cross(v_ref) + omega.cross(omega.cross(p_ref)) + a_imu;
   Eigen::Vector3d z = t.norm() > 1e-9 ? Eigen::Vector3d(t.normalized()) : Eigen::Vector3d::UnitZ();
   // Cone limit: the thrust axis keeps an elevation of at least theta_low above N's x-y plane.
   const double theta_low = deg2rad(p.theta_low_deg);
@@ -96,6 +183,12 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   const Observation& obs = *in.observation;
   const std::span<const Eigen::Vector3f> pts(obs.points_N);
   const ConiOaParams& p = params_;
+  // The vectorised kernel needs s = 2 (the paper's value); other powers take the double path.
+  const bool simd = p.power_s == 2.0;
+  if (simd) soa_.assign(pts, obs.x_hat.p_NB_N);
+  auto direction = [&](const Eigen::Vector3d& xi) {
+    return simd ? reference_direction_simd(p, xi, soa_) : reference_direction(p, xi, pts);
+  };
   out->dt_s = p.dt_s;
   out->points.resize(static_cast<std::size_t>(p.horizon));
   if (!obs.x_hat.p_NB_N.allFinite() || !in.goal_N.allFinite())
@@ -104,13 +197,13 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   // Algorithm 2.
   Eigen::Vector3d p_last = obs.x_hat.p_NB_N;
   Eigen::Vector3d v_init = bound_unit(-p.k_p * (p_last - in.goal_N));
-  Eigen::Vector3d v_last = modulation_matrix(p, reference_direction(p, p_last, pts), v_init) * v_init;
+  Eigen::Vector3d v_last = modulation_matrix(p, direction(p_last), v_init) * v_init;
   Eigen::Quaterniond q_prev = obs.x_hat.q_NB;
   bool modulated = false;
   for (int i = 0; i < p.horizon; ++i) {
     const Eigen::Vector3d p_ref = p_last + v_last * p.dt_s;
     v_init = bound_unit(-p.k_p * (p_ref - in.goal_N));
-    const Eigen::Vector3d r = reference_direction(p, p_ref, pts);
+    const Eigen::Vector3d r = direction(p_ref);
     modulated = modulated || r.norm() > 0.0;
     const Eigen::Vector3d v_ref = modulation_matrix(p, r, v_init) * v_init;
     const Eigen::Vector3d a_ref = (v_ref - v_last) / p.dt_s;  // Eq. 14
@@ -148,9 +241,12 @@ PlanSummary GoalPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) 
 
 std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config) {
   switch (config.type) {
-    case PlannerType::coni_oa: return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
-    case PlannerType::foa_pointmass: return std::make_unique<ConiOaPlanner>(config.coni_oa, false);
-    case PlannerType::none: return std::make_unique<GoalPlanner>(config.coni_oa);
+    case PlannerType::coni_oa:
+      return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
+    case PlannerType::foa_pointmass:
+      return std::make_unique<ConiOaPlanner>(config.coni_oa, false);
+    case PlannerType::none:
+      return std::make_unique<GoalPlanner>(config.coni_oa);
   }
   return nullptr;
 }

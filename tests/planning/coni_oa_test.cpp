@@ -239,3 +239,36 @@ TEST(Planners, NonePlannerHoldsTheGoal) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
+  // 4000 points around pillars, 200 query positions (some inside the robot sphere of a point, so
+  // the shift rule fires): float SIMD within 1e-5 relative of the double path.
+  Rng rng(13, "simd");
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 4000; ++i) {
+    const double a = rng.uniform(0.0, 2.0 * kPi);
+    pts.emplace_back(static_cast<float>(rng.uniform(1, 8) + 0.3 * std::cos(a)), static_cast<float>(rng.uniform(-4, 4) + 0.3 * std::sin(a)),
+                     static_cast<float>(rng.uniform(0, 3)));
+  }
+  PointsSoA soa;
+  soa.assign(pts, Eigen::Vector3d(4.0, 0.0, 1.0));
+  for (const ConiOaParams& p : {ConiOaParams{}, [] {
+         ConiOaParams q;
+         q.d_scal_m = 0.05;
+         q.w_max = 4.0;
+         return q;
+       }()}) {
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::Vector3d xi = k % 20 == 0 ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)
+                                             : Eigen::Vector3d(rng.uniform(0, 9), rng.uniform(-4, 4), rng.uniform(0.5, 2.5));
+      const Eigen::Vector3d a = reference_direction(p, xi, pts), b = reference_direction_simd(p, xi, soa);
+      ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3)) << k << ": " << a.transpose() << " vs " << b.transpose();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace conisim

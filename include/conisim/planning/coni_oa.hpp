@@ -39,6 +39,21 @@ struct ConiOaParams {
 
 /// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N).
 Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points);
+/// Points as structure-of-arrays floats, the layout the vectorised kernel reads. Reused storage.
+struct PointsSoA {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
+  std::vector<float> x, y, z;
+  std::span<const Eigen::Vector3f> source;          // the points themselves, for the exact near terms
+  void assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& origin);
+  std::size_t size() const { return x.size(); }
+};
+
+/// The same r(xi) as reference_direction, in float SIMD. Points within 5 cm of the robot sphere,
+/// where float rounding of D_o would show in w = (D_scal / D_o)^2, are summed in double; the
+/// floor shift reruns the pass. Needs power_s == 2 (the paper's setting); within 1e-5 relative of
+/// the double path (test ConiOa.SimdPathMatchesTheDoubleReference).
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points);
+
 /// Basis E(xi) of Algorithm 1: symmetric, orthonormal, E e1 parallel to r with r^T E e1 >= 0.
 Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r);
 /// lambda_r (Eqs. 8-9) and lambda_t (Eq. 10) before the tail blend.
@@ -63,6 +78,7 @@ class ConiOaPlanner final : public LocalPlanner {
  private:
   ConiOaParams params_;
   bool dynamics_aware_;
+  PointsSoA soa_;  // workspace
 };
 
 /// The `none` planner: every reference point is the goal at rest, level, hover input.
