@@ -1,7 +1,7 @@
 # UAV-side frame assembly (PerceptionParams): raw points in S -> the point set in N the planner sees.
 perception:
   voxel_size_m: 0.1                   # voxel-grid downsampling, centroid per voxel (m); 0 = off
-  self_filter_radius_m: 0.3           # drop points within this distance of the UAV's origin (m)
+  self_filter_radius_m: 0.15          # drop points within this distance of the UAV's origin (m); below R = 0.2 m
   filter_ugv_body: false              # drop points inside the UGV's body box (landing)
   ugv_filter_margin_m: 0.05           # margin added to that box (m)
   deskew: false                       # per-point pose from the estimate history (else frame-end pose)

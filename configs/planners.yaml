@@ -3,10 +3,10 @@
 planner:
   type: coni_oa                       # coni_oa | foa_pointmass | none
   coni_oa:
-    d_scal_m: 0.5                     # D_scal of Eq. 7 (m); not yet calibrated for LiDAR frames
+    d_scal_m: 0.13                    # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
     robot_radius_m: 0.2               # R of Eq. 7: the UAV's collision sphere (m)
-    w_max: 2.0                        # w_max of Eq. 6; not yet calibrated for LiDAR frames
+    w_max: 5.2                        # w_max of Eq. 6: |r| passes 1 (normal velocity reverses) at 0.5 m
     min_distance_m: 0.001             # D_o floor (FOA: distances shifted so the least is 1e-3 m)
     k_p: 1.0                          # gain of Eq. 13 (1/s)
     tail_power_c: 2.0                 # c of Eq. 12 (the paper: 2)

@@ -18,7 +18,9 @@
 #include <fstream>
 #include <charconv>
 #include <chrono>
+#include "conisim/perception/frame_assembly.hpp"
 #include "conisim/planning/factory.hpp"
+#include "conisim/sensors/lidar.hpp"
 
 namespace conisim {
 namespace fs = std::filesystem;
@@ -326,6 +328,80 @@ int cmd_plan(const PlanArgs& a, const CommonOptions& o) {
   return 0;
 }
 
+/// The calibration profile of docs/coni_oa.md: one pillar (radius 0.3 m, 3 m tall) seen by the
+/// scenario's LiDAR and perception from a UAV 1.5 m up at distances d from its surface; per d
+/// the frame's point count, S(d) = sum 1 / D_o^2 (the raw weight sum for D_scal = 1, s = 2) and,
+/// with the current parameters, |r|, lambda_r and lambda_t for a velocity towards the pillar.
+int cmd_calibrate(const std::string& scenario_path, const std::string& out, double onset_m, double reverse_m,
+                  const CommonOptions& o) {
+  LoadedScenario loaded = load_any(scenario_path, o);
+  Scenario sc = loaded.scenario;
+  if (!(onset_m > reverse_m && reverse_m > 0.0)) throw InputError("--onset-m must exceed --reverse-m > 0");
+  sc.world = WorldParams{};
+  sc.world.source = WorldSource::primitives;
+  sc.world.primitives.cylinders = {{0.0, 0.0, 0.0, 3.0, 0.3}};
+  sc.lidar.range_noise_sigma_m = 0.0;
+  sc.lidar.angular_noise_sigma_deg = 0.0;
+  Rng map_rng(sc.sim.seed, "map");
+  const World world = build_world(sc.world, map_rng);
+  auto pattern = std::make_shared<const ScanPattern>(ScanPattern::build(sc.lidar.pattern));
+  const auto tracer = make_ray_tracer(world, sc.lidar.backend, sc.lidar.grid_cell_m);
+  const ConiOaParams& p = sc.planner.coni_oa;
+  struct Row {
+    double d, points, S, r, lr, lt;
+  };
+  std::vector<Row> rows;
+  for (double d = 0.05; d <= 5.0 + 1e-9; d += 0.05) {
+    LidarSensor lidar(sc.lidar, pattern, *tracer, Rng(1, "calibration"));
+    Pose pose;  // UAV level, x towards the pillar; N = W here (a standing UGV at the origin of W)
+    pose.p = Eigen::Vector3d(-(0.3 + d), 0.0, 1.5) + sc.lidar.T_BS().translation();
+    lidar.cast(0.0, 1.0 / sc.lidar.frame_rate_hz, pose, pose);
+    FrameAssembler assembler(sc.perception, sc.lidar.T_BS(), Eigen::Vector3d::Constant(-1e3), Eigen::Vector3d::Constant(-1e3));
+    RelativeState x;
+    x.p_NB_N = Eigen::Vector3d(-(0.3 + d), 0.0, 1.5);
+    assembler.push_estimate(0.0, x);
+    std::vector<Eigen::Vector3f> pts;
+    assembler.assemble(lidar.last_frame(), &pts);
+    double S = 0.0;
+    for (const auto& q : pts) S += 1.0 / std::pow(std::max((x.p_NB_N - q.cast<double>()).norm() - p.robot_radius_m, p.min_distance_m), 2.0);
+    const Eigen::Vector3d r = reference_direction(p, x.p_NB_N, pts);
+    const Eigen::Vector3d v(1.0, 0.0, 0.0);
+    rows.push_back({d, static_cast<double>(pts.size()), S, r.norm(), lambda_r(r.norm(), r.dot(v) > 0.0 && r.norm() > 1.0),
+                    lambda_t(r.norm())});
+  }
+  // Suggested values: the raw weight sum reaches 1 at the onset distance, and |r| ~ sum / w_max
+  // reaches 1 (normal velocity stops, then reverses) at the reversal distance.
+  auto S_at = [&](double d) {
+    const Row* best = &rows.front();
+    for (const Row& r : rows)
+      if (std::abs(r.d - d) < std::abs(best->d - d)) best = &r;
+    return best->S;
+  };
+  const double d_scal = 1.0 / std::sqrt(S_at(onset_m));
+  const double w_max = d_scal * d_scal * S_at(reverse_m);
+  if (!out.empty()) {
+    check_out_dir(out);
+    std::ofstream f(out + ".tmp");
+    f << "# conisim calibrate: pillar r = 0.3 m; current d_scal_m = " << p.d_scal_m << ", w_max = " << p.w_max
+      << "; suggested d_scal_m = " << d_scal << ", w_max = " << w_max << " for onset " << onset_m << " m, reversal "
+      << reverse_m << " m\n";
+    f << "distance_m,points,S,r_norm,lambda_r,lambda_t\n";
+    for (const Row& r : rows) f << r.d << "," << r.points << "," << r.S << "," << r.r << "," << r.lr << "," << r.lt << "\n";
+    f.close();
+    if (!f) throw InputError("cannot write " + out);
+    fs::rename(out + ".tmp", out);
+  }
+  if (o.json) {
+    std::cout << "{\"suggested_d_scal_m\":" << json_number(d_scal) << ",\"suggested_w_max\":" << json_number(w_max)
+              << ",\"onset_m\":" << json_number(onset_m) << ",\"reverse_m\":" << json_number(reverse_m)
+              << ",\"points_at_1m\":" << json_number(rows[19].points) << ",\"output\":\"" << json_escape(out) << "\"}\n";
+  } else {
+    std::cout << "suggested planner.coni_oa.d_scal_m = " << d_scal << ", w_max = " << w_max << " (onset " << onset_m
+              << " m, reversal " << reverse_m << " m; " << rows[19].points << " points at 1 m)\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cli_main(int argc, char** argv) {
@@ -376,6 +452,17 @@ int cli_main(int argc, char** argv) {
       ->type_name("FILE.csv");
   lidar_cmd->add_option("--pattern-seconds", lidar_pattern_seconds, "Seconds of pattern to write")->check(CLI::PositiveNumber);
   add_common(lidar_cmd, lidar_common);
+
+  std::string cal_scenario, cal_out;
+  double cal_onset = 1.5, cal_reverse = 0.5;
+  CommonOptions cal_common;
+  auto* calibrate = app.add_subcommand("calibrate", "CoNi-OA weight calibration: |r|, lambda_r, lambda_t against the "
+                                                    "distance to a pillar as the LiDAR sees it, and suggested D_scal, w_max");
+  calibrate->add_option("scenario", cal_scenario, "Scenario whose lidar, perception and planner sections to use");
+  calibrate->add_option("--out,-o", cal_out, "Profile CSV (plot with scripts/plot_calibration.py)")->type_name("profile.csv");
+  calibrate->add_option("--onset-m", cal_onset, "Distance to the surface where modulation should start (m)");
+  calibrate->add_option("--reverse-m", cal_reverse, "Distance where the normal velocity should stop and reverse (m)");
+  add_common(calibrate, cal_common);
 
   auto* campaign = app.add_subcommand("campaign", "Monte-Carlo campaign from a YAML file [not available yet: "
                                                   "arrives with the Monte-Carlo campaign issue; exits 2]");
@@ -428,6 +515,7 @@ int cli_main(int argc, char** argv) {
     if (*campaign) return not_yet("campaign", "the Monte-Carlo campaign issue");
     if (*table) return not_yet("table", "the Monte-Carlo campaign issue");
     if (*plan) return cmd_plan(plan_args, plan_common);
+    if (*calibrate) return cmd_calibrate(cal_scenario, cal_out, cal_onset, cal_reverse, cal_common);
     if (*bench) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);

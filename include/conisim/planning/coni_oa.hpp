@@ -12,10 +12,10 @@
 namespace conisim {
 
 struct ConiOaParams {
-  double d_scal_m = 0.5;          // D_scal of Eq. 7 (m)
+  double d_scal_m = 0.13;         // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
   double power_s = 2.0;           // s of Eq. 7 (-)
   double robot_radius_m = 0.2;    // R of Eq. 7: the UAV's collision sphere (m)
-  double w_max = 2.0;             // w_max of Eq. 6 (-)
+  double w_max = 5.2;             // w_max of Eq. 6 (-); calibrated, docs/coni_oa.md
   double min_distance_m = 1e-3;   // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
   double k_p = 1.0;               // proportional gain of Eq. 13 (1/s)
   double tail_power_c = 2.0;      // c of Eq. 12 (the paper: 2)
