@@ -1,5 +1,9 @@
 # Local planners (PlannerConfig). coni_oa: the paper's planner; foa_pointmass: the same field with
 # a level attitude (ablation of Eq. 15); none: the goal itself, no avoidance.
+# Where the paper is silent (docs/coni_oa.md): points inside the robot sphere (D_o <= 0) are
+# handled by FOA's floor below; an empty cloud, or r = 0, gives no modulation (M = I, status
+# `unmodulated`); every point of the frame enters the sum (no far-point cutoff); the hover input
+# uses sim.gravity_mps2; a thrust axis below theta_low is lifted to it, keeping its azimuth.
 planner:
   type: coni_oa                       # coni_oa | foa_pointmass | none
   coni_oa:

@@ -5,6 +5,7 @@ sim:
   control_rate_hz: 100.0      # UAV stack: planner + controller (Hz); the paper runs CoNi-MPC at >= 100 Hz
   ugv_control_rate_hz: 50.0   # UGV driver (Hz)
   record_rate_hz: 100.0       # output time-series rate (Hz)
+  record_lidar_every: 10      # store every k-th LiDAR frame the UAV stack received, points in N (0 = none)
   seed: 1                     # run seed; the noise streams imu_noise, estimate_noise derive from it
   gravity_mps2: 9.81          # (m/s^2)
   max_relative_distance_m: 100.0  # the run ends as `diverged` when the UAV is this far from the UGV (m)

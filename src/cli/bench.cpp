@@ -146,8 +146,10 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
   for (const auto& e : enum_labels(PlannerType{}))
     if (method == e.label) cfg.type = e.value, found = true;
   if (!found) throw InputError("bench planner --method: unknown planner '" + method + "'");
-  const auto planner = make_planner(cfg);
-  for (int n : {1000, 4000, 16000}) {
+  // (points, steps): n scaling at the NMPC's 20 steps, then h scaling at 4000 points.
+  for (auto [n, h] : {std::pair{1000, 20}, std::pair{4000, 20}, std::pair{16000, 20}, std::pair{4000, 10}, std::pair{4000, 40}}) {
+    cfg.coni_oa.horizon = h;
+    const auto planner = make_planner(cfg);
     Rng rng(11, "bench_planner");
     Observation obs;
     obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 1.0);
@@ -177,7 +179,7 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
       out << planner->name() << (cfg.coni_oa.power_s == 2.0 ? " (float SIMD path): " : " (double reference path): ") << n << " points x " << traj.points.size() << " steps: median "
           << med << " us, p95 " << p95 << " us\n";
     }
-    log << "bench planner: " << n << " points done\n";
+    log << "bench planner: " << n << " points x " << h << " steps done\n";
   }
   return 0;
 }

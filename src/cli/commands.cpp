@@ -267,7 +267,37 @@ Eigen::Vector3d parse_xyz(const std::string& option, const std::string& text) {
 
 struct PlanArgs {
   std::string scenario, points, position, goal, velocity = "0,0,0", a_imu, omega = "0,0,0", method, out;
+  double frame_time = -1.0;  // for .h5 inputs: the stored frame ending at or before this time (< 0: the last)
 };
+
+/// A stored LiDAR frame of a `conisim run` file, and the position estimate it was placed with.
+std::vector<Eigen::Vector3f> read_run_frame(const std::string& file, double t, Eigen::Vector3d* p_NB_N, double* t_frame) {
+  std::unique_ptr<io::H5Reader> r;
+  try {
+    r = std::make_unique<io::H5Reader>(file);
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+  if (!r->exists("/lidar/frames/time"))
+    throw InputError(file + ": holds no LiDAR frames (run with sim.record_lidar_every > 0 and the LiDAR on)");
+  std::size_t n, c, m, k;
+  const auto times = r->matrix("/lidar/frames/time", &n, &c);
+  const auto offsets = r->matrix("/lidar/frames/offsets", &m, &c);
+  const auto pts = r->matrix("/lidar/frames/points_N", &k, &c);
+  const auto pos = r->matrix("/lidar/frames/p_NB_N", &m, &c);
+  if (n == 0) throw InputError(file + ": holds no LiDAR frames");
+  std::size_t f = n - 1;
+  if (t >= 0.0) {
+    if (t < times[0]) throw InputError(file + ": the first stored frame ends at " + format_number(times[0]) + " s");
+    while (times[f] > t) --f;
+  }
+  *t_frame = times[f];
+  *p_NB_N = Eigen::Vector3d(pos[3 * f], pos[3 * f + 1], pos[3 * f + 2]);
+  std::vector<Eigen::Vector3f> out;
+  for (auto i = static_cast<std::size_t>(offsets[f]); i < static_cast<std::size_t>(offsets[f + 1]); ++i)
+    out.emplace_back(static_cast<float>(pts[3 * i]), static_cast<float>(pts[3 * i + 1]), static_cast<float>(pts[3 * i + 2]));
+  return out;
+}
 
 int cmd_plan(const PlanArgs& a, const CommonOptions& o) {
   LoadedScenario loaded = load_any(a.scenario, o);
@@ -278,17 +308,21 @@ int cmd_plan(const PlanArgs& a, const CommonOptions& o) {
       if (a.method == e.label) cfg.type = e.value, found = true;
     if (!found) throw InputError("--method: unknown planner '" + a.method + "' (expected coni_oa, foa_pointmass or none)");
   }
-  if (a.points.empty() || a.position.empty() || a.goal.empty() || a.out.empty())
-    throw InputError("plan needs --points FILE, --position x,y,z, --goal x,y,z and --out traj.csv");
-  Observation obs;
   const fs::path pts(a.points);
+  const bool from_run = pts.extension() == ".h5";
+  if (a.points.empty() || (a.position.empty() && !from_run) || a.goal.empty() || a.out.empty())
+    throw InputError("plan needs --points FILE, --position x,y,z (optional for .h5), --goal x,y,z and --out traj.csv");
+  Observation obs;
   if (pts.extension() == ".pcd") obs.points_N = io::read_pcd(pts);
   else if (pts.extension() == ".csv" || pts.extension() == ".txt") obs.points_N = io::read_xyz_csv(pts);
-  else if (pts.extension() == ".h5")
-    throw InputError(a.points + ": reading a frame from a conisim HDF5 file arrives with the closed-loop issue "
-                     "(frames are recorded there); export one with `conisim lidar --out frame.pcd` meanwhile");
-  else throw InputError(a.points + ": expected a .pcd or .csv (x,y,z) point file");
-  obs.x_hat.p_NB_N = parse_xyz("--position", a.position);
+  else if (from_run) {
+    double t_frame = 0.0;
+    obs.points_N = read_run_frame(a.points, a.frame_time, &obs.x_hat.p_NB_N, &t_frame);
+    std::cerr << "conisim plan: frame ending at " << t_frame << " s of " << a.points << "\n";
+  } else {
+    throw InputError(a.points + ": expected a .pcd, .csv (x,y,z) or conisim run .h5 file");
+  }
+  if (!a.position.empty()) obs.x_hat.p_NB_N = parse_xyz("--position", a.position);
   obs.x_hat.v_NB_N = parse_xyz("--velocity", a.velocity);
   const double g = loaded.scenario.sim.gravity_mps2;
   obs.n_hat.setZero();
@@ -475,7 +509,10 @@ int cli_main(int argc, char** argv) {
   auto* plan = app.add_subcommand("plan", "Plan one reference trajectory on recorded points (PCD or CSV x,y,z, in N) "
                                           "and write it as CSV t,px,py,pz,vx,vy,vz,qw,qx,qy,qz");
   plan->add_option("--scenario", plan_args.scenario, "Scenario whose `planner` section to use (default: embedded)");
-  plan->add_option("--points", plan_args.points, "Point cloud in N: .pcd (ASCII/binary) or .csv x,y,z")->type_name("FILE");
+  plan->add_option("--points", plan_args.points, "Point cloud in N: .pcd (ASCII/binary), .csv x,y,z, or a frame stored in "
+                                                 "a `conisim run` .h5 file")->type_name("FILE");
+  plan->add_option("--frame-time", plan_args.frame_time, "For .h5: the stored frame ending at or before this time (s); "
+                                                         "default the last; --position defaults to its estimate");
   plan->add_option("--position", plan_args.position, "UAV position in N (m)")->type_name("x,y,z");
   plan->add_option("--goal", plan_args.goal, "Goal in N (m)")->type_name("x,y,z");
   plan->add_option("--velocity", plan_args.velocity, "UAV velocity in N (m/s), default 0,0,0")->type_name("x,y,z");

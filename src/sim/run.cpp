@@ -113,6 +113,17 @@ void RunRecorder::sample(const Simulation& sim) {
   ++rows_;
 }
 
+void RunRecorder::sample_frame(const Simulation& sim, int every) {
+  const Observation& obs = sim.last_observation();
+  if (every <= 0 || obs.frame_seq == last_frame_) return;
+  last_frame_ = obs.frame_seq;
+  if (obs.frame_seq % every != 0) return;
+  for (const auto& p : obs.points_N) frame_points.insert(frame_points.end(), {p.x(), p.y(), p.z()});
+  frame_offsets.push_back(static_cast<double>(frame_points.size() / 3));
+  frame_times.push_back(obs.points_time_s);
+  frame_p_NB_N.insert(frame_p_NB_N.end(), {obs.x_hat.p_NB_N.x(), obs.x_hat.p_NB_N.y(), obs.x_hat.p_NB_N.z()});
+}
+
 RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5) {
   const std::string start = utc_now_iso8601();
   const auto wall0 = std::chrono::steady_clock::now();
@@ -121,6 +132,7 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   do {
     sim.run_events();
     if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);
+    if (sim.tick() % sim.plan().control == 0) recorder.sample_frame(sim, scenario.sim.record_lidar_every);
     sim.step_physics();
   } while (!sim.ended());
   if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);  // the final state
@@ -160,6 +172,14 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   for (const auto& c : recorder.channels())
     w.matrix(c.path, c.data.data(), static_cast<std::size_t>(recorder.rows()), static_cast<std::size_t>(c.width),
              {c.units, c.frame, c.description, c.columns});
+  const std::size_t frames = recorder.frame_times.size();
+  w.matrix("/lidar/frames/points_N", recorder.frame_points.data(), recorder.frame_points.size() / 3, 3,
+           {"m", "N", "points of the stored frames as the UAV stack received them, concatenated", "x,y,z"});
+  w.matrix("/lidar/frames/offsets", recorder.frame_offsets.data(), recorder.frame_offsets.size(), 1,
+           {"-", "", "frame k's points are rows [offsets[k], offsets[k+1]) of points_N", "row"});
+  w.matrix("/lidar/frames/time", recorder.frame_times.data(), frames, 1, {"s", "", "end time of each stored frame", "t"});
+  w.matrix("/lidar/frames/p_NB_N", recorder.frame_p_NB_N.data(), frames, 3,
+           {"m", "N", "the relative position estimate the frame was expressed with", "x,y,z"});
   w.text("/config/resolved_yaml", resolved_yaml, "resolved scenario; `conisim run` accepts this file to re-run it");
   std::vector<std::string> labels;
   for (const auto& e : enum_labels(TrialOutcome{})) labels.emplace_back(e.label);

@@ -195,6 +195,24 @@ TEST_F(Cli, PlanOnPcdAndCsvGivesTheSameTrajectory) {
   EXPECT_EQ(run("plan --points " + pcd + " --position 0,0,1 --goal 1,0,1 --method rrt --out " + (dir_ / "d.csv").string()).status, 2);
 }
 
+TEST_F(Cli, PlanReadsAFrameStoredInARunFile) {
+  const std::string h5 = (dir_ / "run.h5").string();
+  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=2.05 --out " + h5).status, 0);
+  const Result r = run("plan --points " + h5 + " --frame-time 1.5 --goal 2,0,1 --json --out " + (dir_ / "t.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("frame ending at 1 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"steps\":20"), std::string::npos) << r.out;
+  EXPECT_EQ(run("plan --points " + h5 + " --frame-time 0.5 --goal 2,0,1 --out " + (dir_ / "u.csv").string()).status, 2);
+}
+
+TEST_F(Cli, CalibrateSuggestsWeights) {
+  const Result r = run("calibrate --json --out " + (dir_ / "profile.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"suggested_d_scal_m\":0.13"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "profile.csv"));
+  EXPECT_EQ(run("calibrate --onset-m 0.2 --reverse-m 0.5").status, 2);
+}
+
 TEST_F(Cli, BenchPhysicsPrintsJson) {
   const Result r = run("bench physics --repeats 1 --seconds 0.5 --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -56,6 +56,16 @@ TEST(Run, DefaultScenarioWritesTheDocumentedFile) {
   EXPECT_EQ(pcol, 14u);
   EXPECT_GT(r.number_attribute("/", "min_clearance_m"), 0.0);
   EXPECT_EQ(r.number_attribute("/", "lidar_frames"), 100.0);
+  std::size_t fr, fc;
+  const auto ft = r.matrix("/lidar/frames/time", &fr, &fc);
+  // Every 10th frame the stack received: frames 10..90; frame 100 completes at the last tick,
+  // after the last control tick, so the stack never received it.
+  ASSERT_EQ(fr, 9u);
+  EXPECT_DOUBLE_EQ(ft[0], 1.0);
+  const auto off = r.matrix("/lidar/frames/offsets", &fr, &fc);
+  EXPECT_EQ(fr, 10u);
+  r.matrix("/lidar/frames/points_N", &fr, &fc);
+  EXPECT_EQ(static_cast<double>(fr), off.back());
 
   // Time runs at the record rate; the UGV really drove.
   std::size_t rows, cols;

@@ -25,6 +25,7 @@ struct SimOptions {
   double control_rate_hz = 100.0;       // UAV stack (planner + controller) rate (Hz)
   double ugv_control_rate_hz = 50.0;    // UGV driver rate (Hz)
   double record_rate_hz = 100.0;        // time-series sample rate in the output (Hz)
+  int record_lidar_every = 10;          // store every k-th LiDAR frame the UAV stack received (points in N); 0 = none
   std::uint64_t seed = 1;               // run seed; named noise streams derive from it
   double gravity_mps2 = 9.81;           // (m/s^2)
   double max_relative_distance_m = 100.0;  // |p_NB_N| beyond this ends the run as diverged (m)
@@ -35,6 +36,7 @@ struct SimOptions {
     a("control_rate_hz", control_rate_hz, "Hz", Check::positive());
     a("ugv_control_rate_hz", ugv_control_rate_hz, "Hz", Check::positive());
     a("record_rate_hz", record_rate_hz, "Hz", Check::positive());
+    a("record_lidar_every", record_lidar_every, "", Check::non_negative());
     a("seed", seed, "", Check::any());
     a("gravity_mps2", gravity_mps2, "m/s^2", Check::positive());
     a("max_relative_distance_m", max_relative_distance_m, "m", Check::positive());

@@ -41,12 +41,20 @@ class RunRecorder {
   /// Reserves room for `samples` rows so recording never reallocates inside the loop.
   explicit RunRecorder(std::int64_t samples);
   void sample(const Simulation& sim);
+  /// Stores the frame the stack received if it is new and its index is a multiple of `every`.
+  void sample_frame(const Simulation& sim, int every);
   const std::vector<RecordedChannel>& channels() const { return channels_; }
   std::int64_t rows() const { return rows_; }
+  // Stored LiDAR frames, ragged: frame k's points are rows [frame_offsets[k], frame_offsets[k+1]).
+  std::vector<double> frame_points;   // (total, 3) row-major, m, in N
+  std::vector<double> frame_offsets{0.0};
+  std::vector<double> frame_times;    // frame end (s)
+  std::vector<double> frame_p_NB_N;   // (frames, 3): the estimate the points were placed with, m
 
  private:
   std::vector<RecordedChannel> channels_;
   std::int64_t rows_ = 0;
+  std::int64_t last_frame_ = 0;
 };
 
 /// Runs the scenario to its end. With a non-empty `out_h5` writes the time series, the resolved
