@@ -1,8 +1,10 @@
 # Common compile settings for every conisim target.
 function(conisim_settings target)
   # -Wno-array-bounds: GCC 12 false positives inside Eigen's AVX-512 loads of 3-vectors.
+  # -fno-math-errno and -fno-trapping-math let branch-free SIMD loops (sqrt, compare-and-select)
+  # vectorise; neither changes a computed value (floating-point traps are never enabled).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-array-bounds
-                         -fopenmp-simd -fno-math-errno)
+                         -fopenmp-simd -fno-math-errno -fno-trapping-math)
   if(CONISIM_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()

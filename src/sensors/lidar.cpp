@@ -31,16 +31,30 @@ void LidarFrame::clear() {
   obstacle.clear();
 }
 
+namespace {
+/// Normalised lerp of unit quaternions qa + s dq (coefficients x, y, z, w; dq2 = |dq|^2), on
+/// scalars so that the batched pose loop vectorises. For unit ends |q|^2 = 1 - s (1 - s) dq2:
+/// within a physics step dq2 ~ 1e-5, where the first-order inverse is exact to 1e-10; larger steps
+/// normalise exactly.
+struct Quat4 {
+  double x, y, z, w;
+};
+inline Quat4 nlerp(const Quat4& qa, const Quat4& dq, double dq2, double s) {
+  Quat4 q{qa.x + s * dq.x, qa.y + s * dq.y, qa.z + s * dq.z, qa.w + s * dq.w};
+  const double k = s * (1.0 - s) * dq2;
+  const double scale = k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  return {q.x * scale, q.y * scale, q.z * scale, q.w * scale};
+}
+inline Quat4 quat4(const Eigen::Vector4d& c) { return {c[0], c[1], c[2], c[3]}; }
+}  // namespace
+
 Pose interpolate(const Pose& a, const Pose& b, double s) {
   Pose p;
   p.p = a.p + s * (b.p - a.p);
   const double sign = a.q.dot(b.q) < 0.0 ? -1.0 : 1.0;
   const Eigen::Vector4d qa = a.q.coeffs(), dq = sign * b.q.coeffs() - qa;
-  const Eigen::Vector4d q = qa + s * dq;
-  // For unit a, b: |q|^2 = 1 - s (1 - s) |dq|^2. Within a physics step |dq|^2 ~ 1e-5, where the
-  // first-order inverse is exact to 1e-10; larger steps normalise exactly.
-  const double k = s * (1.0 - s) * dq.squaredNorm();
-  p.q.coeffs() = q * (k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / q.norm());
+  const Quat4 q = nlerp(quat4(qa), quat4(dq), dq.squaredNorm(), s);
+  p.q.coeffs() << q.x, q.y, q.z, q.w;
   return p;
 }
 
@@ -73,14 +87,11 @@ bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, cons
 }
 }  // namespace
 
-void LidarSensor::fire(double t, const Pose& S_W, const MovingBox* box, double s) {
-  const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
-  if (++pattern_pos_ == pattern_->size()) pattern_pos_ = 0;
-  const Eigen::Vector3d d_W = S_W.q * d_S;
-  RayHit hit = tracer_.cast(S_W.p, d_W, params_.max_range_m);
-  if (box && ray_near_box(*box, s, S_W.p, d_W, std::min(hit.t, params_.max_range_m))) {
+void LidarSensor::record(std::int64_t ray, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
+                         const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s) {
+  if (box && ray_near_box(*box, s, o_W, d_W, std::min(hit.t, params_.max_range_m))) {
     const Pose bp = interpolate(box->start, box->end, s);
-    const Eigen::Vector3d o_b = bp.q.conjugate() * (S_W.p - bp.p), d_b = bp.q.conjugate() * d_W;
+    const Eigen::Vector3d o_b = bp.q.conjugate() * (o_W - bp.p), d_b = bp.q.conjugate() * d_W;
     const Primitive local = Primitive::box(Eigen::Vector3d::Zero(), box->half_extents, 0.0, -4);
     double tb;
     if (ray_intersect(local, o_b, d_b, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, -4};
@@ -91,27 +102,24 @@ void LidarSensor::fire(double t, const Pose& S_W, const MovingBox* box, double s
   if (!(hit.t < params_.max_range_m) || hit.t < params_.min_range_m) return;
   if (params_.dropout_probability > 0.0 && rng_.uniform() < params_.dropout_probability) return;
   Eigen::Vector3d d_meas = d_S;
-  if (params_.angular_noise_sigma_deg > 0.0) {
+  if (params_.angular_noise_sigma_deg > 0.0 && inv_ce > 0.0) {
     const double n_a = rng_.normal(), n_e = rng_.normal();
     // Perturb azimuth and elevation by small angles (first order, then renormalise).
     const double sig = deg2rad(params_.angular_noise_sigma_deg);
-    const double ce = std::sqrt(d_S.x() * d_S.x() + d_S.y() * d_S.y());
-    if (ce > 1e-9) {
-      const double inv_ce = 1.0 / ce;
-      const Eigen::Vector3d e_az(-d_S.y() * inv_ce, d_S.x() * inv_ce, 0.0);
-      const Eigen::Vector3d e_el(-d_S.z() * d_S.x() * inv_ce, -d_S.z() * d_S.y() * inv_ce, ce);
-      // e_az, e_el and d_S are orthonormal, so |d_S + delta|^2 = 1 + eps exactly, and for
-      // eps ~ 1e-5 the series 1 - eps/2 + 3 eps^2/8 is 1/sqrt(1 + eps) to double precision.
-      const double a = sig * n_a, e = sig * n_e, eps = a * a + e * e;
-      const double scale = eps < 1e-4 ? 1.0 - 0.5 * eps + 0.375 * eps * eps : 1.0 / std::sqrt(1.0 + eps);
-      d_meas = (d_S + a * e_az + e * e_el) * scale;
-    }
+    const double ce = (d_S.x() * d_S.x() + d_S.y() * d_S.y()) * inv_ce;
+    const Eigen::Vector3d e_az(-d_S.y() * inv_ce, d_S.x() * inv_ce, 0.0);
+    const Eigen::Vector3d e_el(-d_S.z() * d_S.x() * inv_ce, -d_S.z() * d_S.y() * inv_ce, ce);
+    // e_az, e_el and d_S are orthonormal, so |d_S + delta|^2 = 1 + eps exactly, and for
+    // eps ~ 1e-5 the series 1 - eps/2 + 3 eps^2/8 is 1/sqrt(1 + eps) to double precision.
+    const double a = sig * n_a, e = sig * n_e, eps = a * a + e * e;
+    const double scale = eps < 1e-4 ? 1.0 - 0.5 * eps + 0.375 * eps * eps : 1.0 / std::sqrt(1.0 + eps);
+    d_meas = (d_S + a * e_az + e * e_el) * scale;
   }
   const double r = params_.range_noise_sigma_m > 0.0 ? hit.t + params_.range_noise_sigma_m * rng_.normal() : hit.t;
   building_.points_S.push_back((r * d_meas).cast<float>());
-  building_.time_s.push_back(static_cast<float>(t - frame_start_));
+  building_.time_s.push_back(static_cast<float>(static_cast<double>(ray) / pattern_->rate_hz() - frame_start_));
   if (params_.record_truth) {
-    building_.hit_W.push_back(S_W.p + hit.t * d_W);
+    building_.hit_W.push_back(o_W + hit.t * d_W);
     building_.obstacle.push_back(hit.obstacle);
   }
 }
@@ -125,13 +133,60 @@ void LidarSensor::close_frame() {
   ++frames_;
 }
 
+void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W,
+                             const MovingBox* box) {
+  RayBatch& b = *batch_;
+  b.n = static_cast<int>(end - next_ray_);
+  const double rate = pattern_->rate_hz();
+  // interpolate(S0, S1, s) for every ray, on scalars so the loop vectorises.
+  const Eigen::Vector3d p0 = S0_W.p, dp = S1_W.p - S0_W.p;
+  const double sign = S0_W.q.dot(S1_W.q) < 0.0 ? -1.0 : 1.0;
+  const Eigen::Vector4d qa = S0_W.q.coeffs(), dq = sign * S1_W.q.coeffs() - qa;  // (x, y, z, w)
+  const double dq2 = dq.squaredNorm();
+  const Quat4 qa4 = quat4(qa), dq4 = quat4(dq);
+  alignas(64) double s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity], sy[RayBatch::kCapacity],
+      sz[RayBatch::kCapacity], inv_ce[RayBatch::kCapacity];
+  const std::size_t period = pattern_->size();
+  for (int i = 0; i < b.n; ++i) {
+    const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
+    if (++pattern_pos_ == period) pattern_pos_ = 0;
+    sx[i] = d_S.x(), sy[i] = d_S.y(), sz[i] = d_S.z();
+  }
+#pragma omp simd
+  for (int i = 0; i < b.n; ++i) {
+    const double ce = std::sqrt(sx[i] * sx[i] + sy[i] * sy[i]);  // cos(elevation), for the angular noise
+    inv_ce[i] = ce > 1e-9 ? 1.0 / ce : 0.0;
+    const double t = static_cast<double>(next_ray_ + i) / rate;
+    const double s = h > 0.0 ? (t - t0) / h : 0.0;
+    s_ray[i] = s;
+    b.ox[i] = p0.x() + s * dp.x(), b.oy[i] = p0.y() + s * dp.y(), b.oz[i] = p0.z() + s * dp.z();
+    const Quat4 q = nlerp(qa4, dq4, dq2, s);
+    const double qx = q.x, qy = q.y, qz = q.z, qw = q.w;
+    // v + 2 w (u x v) + 2 u x (u x v), u = (qx, qy, qz): the rotation Eigen's q * v computes.
+    const double vx = sx[i], vy = sy[i], vz = sz[i];
+    const double cx = 2.0 * (qy * vz - qz * vy), cy = 2.0 * (qz * vx - qx * vz), cz = 2.0 * (qx * vy - qy * vx);
+    b.dx[i] = vx + qw * cx + (qy * cz - qz * cy);
+    b.dy[i] = vy + qw * cy + (qz * cx - qx * cz);
+    b.dz[i] = vz + qw * cz + (qx * cy - qy * cx);
+  }
+  tracer_.cast_batch(b, params_.max_range_m, hits_.data());
+  for (int i = 0; i < b.n; ++i)
+    record(next_ray_ + i, {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, hits_[i],
+           box, s_ray[i]);
+  next_ray_ = end;
+}
+
 void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box) {
   if (!params_.enabled) return;
   const double rate = pattern_->rate_hz(), h = t1 - t0, period = 1.0 / params_.frame_rate_hz;
-  for (double t = static_cast<double>(next_ray_) / rate; t < t1; t = static_cast<double>(++next_ray_) / rate) {
-    while (t >= frame_start_ + period - 1e-12) close_frame();  // the ray belongs to the next frame
-    const double s = h > 0.0 ? (t - t0) / h : 0.0;
-    fire(t, interpolate(S0_W, S1_W, s), box, s);
+  auto in_step = [&](std::int64_t ray) { return static_cast<double>(ray) / rate < t1; };
+  auto in_frame = [&](std::int64_t ray) { return static_cast<double>(ray) / rate < frame_start_ + period - 1e-12; };
+  while (in_step(next_ray_)) {
+    while (!in_frame(next_ray_)) close_frame();  // the ray belongs to the next frame
+    // A batch: the rays of this step and frame, at most a batch's capacity.
+    std::int64_t end = next_ray_ + 1;
+    while (end - next_ray_ < RayBatch::kCapacity && in_step(end) && in_frame(end)) ++end;
+    fire_batch(end, t0, h, S0_W, S1_W, box);
   }
   while (t1 >= frame_start_ + period - 1e-12) close_frame();  // every ray of the frame has fired
 }

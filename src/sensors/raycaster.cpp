@@ -16,6 +16,11 @@ RayHit ground_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_m
   return h;
 }
 
+void RayTracer::cast_batch(const RayBatch& rays, double t_max, RayHit* out) const {
+  for (int i = 0; i < rays.n; ++i)
+    out[i] = cast({rays.ox[i], rays.oy[i], rays.oz[i]}, {rays.dx[i], rays.dy[i], rays.dz[i]}, t_max);
+}
+
 namespace {
 /// Entry and exit of o + t d through an axis-aligned box; false when it misses.
 bool clip_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
@@ -210,23 +215,48 @@ void PolarRayTracer::rebuild(const Eigen::Vector3d& o) const {
               [](const Entry& x, const Entry& y) { return x.key < y.key; });
 }
 
-RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
-  const double A = d.x() * d.x() + d.y() * d.y();
-  if (empty_ || A < 1e-8) return grid_.cast(o, d, t_max);  // empty world or a near-vertical ray
-  RayHit best = world_.ground_in_lidar() ? ground_hit(o, d, t_max) : RayHit{};
-  if (!((o - ref_).head<2>().squaredNorm() <= reach_ * reach_)) rebuild(o);
-  double limit = std::min(t_max, best.t);
-  // Leave the slab of heights where obstacles are: nothing beyond can be hit.
-  const double inv_dz = d.z() != 0.0 ? 1.0 / d.z() : std::numeric_limits<double>::infinity();
-  if (d.z() > 0.0) {
-    if (o.z() > z_hi_) return best;
-    limit = std::min(limit, (z_hi_ - o.z()) * inv_dz);
-  } else if (d.z() < 0.0) {
-    if (o.z() < z_lo_) return best;
-    limit = std::min(limit, (z_lo_ - o.z()) * inv_dz);
-  } else if (o.z() < z_lo_ || o.z() > z_hi_) {
-    return best;
-  }
+namespace {
+
+/// What the polar index needs to know of a ray before its candidates: written without branches
+/// so that cast_batch vectorises it, and used by cast() too, so both give the same answers.
+struct RaySetup {
+  double A;       // d_x^2 + d_y^2
+  double inv_dz;  // 1 / d_z (inf for a horizontal ray)
+  double ground;  // ground-plane hit, or inf
+  double limit;   // nothing can be hit beyond: t_max, the ground, the top or bottom of the obstacles
+  int bucket;
+  int kind;       // 0: trace candidates, 1: nothing to hit (only the ground), 2: steep ray (grid walk)
+};
+
+inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy, double dz, double t_max,
+                          bool ground_in_lidar, double z_lo, double z_hi, double to_bucket, int buckets) {
+  const double inf = std::numeric_limits<double>::infinity();
+  RaySetup r;
+  r.A = dx * dx + dy * dy;
+  r.inv_dz = dz != 0.0 ? 1.0 / dz : inf;
+  const double t_ground = -oz * r.inv_dz;
+  r.ground = ground_in_lidar & (dz < 0.0) & (oz > 0.0) & (t_ground < t_max) ? t_ground : inf;
+  const double t_slab = ((dz > 0.0 ? z_hi : z_lo) - oz) * r.inv_dz;  // leaving the obstacles' heights
+  double limit = t_max < r.ground ? t_max : r.ground;
+  limit = dz != 0.0 && t_slab < limit ? t_slab : limit;
+  r.limit = limit;
+  const bool outside = ((dz > 0.0) & (oz > z_hi)) | ((dz < 0.0) & (oz < z_lo)) | ((dz == 0.0) & ((oz < z_lo) | (oz > z_hi)));
+  // diamond_angle without branches: the same operations on |x|, |y| in each quadrant, so the
+  // same bucket as the index's spans.
+  const double ax = std::abs(dx), ay = std::abs(dy), den = ax + ay > 0.0 ? ax + ay : 1.0;
+  const bool q02 = (dy >= 0.0) == (dx >= 0.0);
+  const double base = dy >= 0.0 ? (dx >= 0.0 ? 0.0 : 1.0) : (dx < 0.0 ? 2.0 : 3.0);
+  const double angle = base + (q02 ? ay : ax) / den;
+  const double a = angle * to_bucket;  // NaN (a NaN direction) goes to bucket 0
+  r.bucket = a > 0.0 ? (a < buckets - 1 ? static_cast<int>(a) : buckets - 1) : 0;
+  r.kind = r.A < 1e-8 ? 2 : (outside ? 1 : 0);
+  return r;
+}
+
+}  // namespace
+
+RayHit PolarRayTracer::trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double A, double inv_dz, double limit,
+                             int bucket, RayHit best) const {
   const auto prims = world_.primitives();
   auto test = [&](const Record& e) {
     double t;
@@ -237,13 +267,62 @@ RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
     }
   };
   for (int id : near_) test(records_[id]);
-  const int b = std::min(static_cast<int>(diamond_angle(d.x(), d.y()) * (buckets_ / 4.0)), buckets_ - 1);
-  for (int k = start_[b]; k < start_[b + 1]; ++k) {
+  for (int k = start_[bucket]; k < start_[bucket + 1]; ++k) {
     const Entry& e = entries_[k];
     if (e.key * e.key >= limit * limit * A) break;  // key >= limit |d_xy|: no later candidate can be nearer
     test(records_[e.record]);
   }
   return best;
+}
+
+RayHit PolarRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  if (empty_) return grid_.cast(o, d, t_max);
+  const RaySetup r = setup_ray(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), t_max, world_.ground_in_lidar(), z_lo_, z_hi_,
+                               buckets_ / 4.0, buckets_);
+  if (r.kind == 2) return grid_.cast(o, d, t_max);  // near-vertical
+  const RayHit ground = r.ground < t_max ? RayHit{r.ground, -2} : RayHit{};
+  if (r.kind == 1) return ground;
+  if (!((o - ref_).head<2>().squaredNorm() <= reach_ * reach_)) rebuild(o);
+  return trace(o, d, r.A, r.inv_dz, r.limit, r.bucket, ground);
+}
+
+void PolarRayTracer::cast_batch(const RayBatch& rays, double t_max, RayHit* out) const {
+  const int n = rays.n;
+  if (empty_ || n == 0) return RayTracer::cast_batch(rays, t_max, out);
+  // One index for the whole batch when every origin is within reach of its reference point.
+  auto worst = [&] {
+    double w = 0.0;
+    const double rx = ref_.x(), ry = ref_.y();
+#pragma omp simd reduction(max : w)
+    for (int i = 0; i < n; ++i) {
+      const double ex = rays.ox[i] - rx, ey = rays.oy[i] - ry, e2 = ex * ex + ey * ey;
+      w = !(e2 <= w) ? e2 : w;  // a NaN origin propagates (and forces the per-ray path)
+    }
+    return w;
+  };
+  if (rebuilds_ == 0 || !(worst() <= reach_ * reach_)) {
+    rebuild({rays.ox[0], rays.oy[0], rays.oz[0]});
+    if (!(worst() <= reach_ * reach_)) return RayTracer::cast_batch(rays, t_max, out);  // origins spread too far
+  }
+  alignas(64) double A[RayBatch::kCapacity], inv_dz[RayBatch::kCapacity], ground[RayBatch::kCapacity],
+      limit[RayBatch::kCapacity];
+  alignas(64) int bucket[RayBatch::kCapacity], kind[RayBatch::kCapacity];
+  const bool with_ground = world_.ground_in_lidar();
+  const double to_bucket = buckets_ / 4.0;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const RaySetup r = setup_ray(rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i], t_max, with_ground,
+                                 z_lo_, z_hi_, to_bucket, buckets_);
+    A[i] = r.A, inv_dz[i] = r.inv_dz, ground[i] = r.ground, limit[i] = r.limit, bucket[i] = r.bucket, kind[i] = r.kind;
+  }
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d o(rays.ox[i], rays.oy[i], rays.oz[i]), d(rays.dx[i], rays.dy[i], rays.dz[i]);
+    const RayHit g = ground[i] < t_max ? RayHit{ground[i], -2} : RayHit{};
+    if (kind[i] == 0)
+      out[i] = trace(o, d, A[i], inv_dz[i], limit[i], bucket[i], g);
+    else
+      out[i] = kind[i] == 1 ? g : grid_.cast(o, d, t_max);
+  }
 }
 
 OctreeRayTracer::OctreeRayTracer(const World& world) : world_(world) {

@@ -55,6 +55,41 @@ TEST(Raycaster, GridEqualsBruteForceSoRaysNeverCrossObstacles) {
   EXPECT_GT(hits, 20000);
 }
 
+TEST(Raycaster, BatchCastEqualsSingleRayCast) {
+  // cast_batch (vectorised set-up, one index check per batch) answers exactly what cast() does,
+  // with and without the ground plane, including near-vertical rays, rays above the pillars and
+  // batches whose origins are too far apart for one index (the per-ray fallback).
+  World w = mixed_world();
+  const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
+  for (bool ground : {false, true}) {
+    w.set_ground_in_lidar(ground);
+    const PolarRayTracer batched(w, 1.0), single(w, 1.0);
+    RayBatch batch;
+    std::vector<RayHit> out(RayBatch::kCapacity);
+    int k = 0, compared = 0;
+    for (int step = 0; step < 120; ++step) {
+      // 200 rays per 1 ms step along a climbing path; every 10th step spreads its origins 1 m apart.
+      batch.n = step % 10 == 9 ? RayBatch::kCapacity : 200;
+      for (int i = 0; i < batch.n; ++i, ++k) {
+        const double s = step / 120.0, spread = step % 10 == 9 ? i / static_cast<double>(batch.n) : 1e-3 * i / batch.n;
+        const Eigen::Vector3d o(-6.0 + 12.0 * s + spread, 2.0 * std::sin(6.0 * s), 0.6 + 3.0 * s);
+        Eigen::Vector3d d = pattern.direction(k * 5);
+        if (k % 11 == 0) d = Eigen::Vector3d(1e-5, 0.0, k % 2 ? 1.0 : -1.0).normalized();
+        batch.ox[i] = o.x(), batch.oy[i] = o.y(), batch.oz[i] = o.z(), batch.dx[i] = d.x(), batch.dy[i] = d.y(),
+        batch.dz[i] = d.z();
+      }
+      batched.cast_batch(batch, 40.0, out.data());
+      for (int i = 0; i < batch.n; ++i) {
+        const RayHit h = single.cast({batch.ox[i], batch.oy[i], batch.oz[i]}, {batch.dx[i], batch.dy[i], batch.dz[i]}, 40.0);
+        ASSERT_EQ(out[i].obstacle, h.obstacle) << "step " << step << " ray " << i;
+        ASSERT_EQ(out[i].t, h.t) << "step " << step << " ray " << i;  // bit for bit
+        ++compared;
+      }
+    }
+    EXPECT_EQ(compared, 108 * 200 + 12 * RayBatch::kCapacity);
+  }
+}
+
 TEST(Raycaster, PolarIndexEqualsBruteForceForAMovingSensor) {
   // The sensor tracer's polar index is rebuilt as the origin moves; along a 12 m path through the
   // forest (with rings, a box and a sphere, and stretches above the pillars) every ray's hit must

@@ -88,7 +88,11 @@ class LidarSensor {
   const LidarParams& params() const { return params_; }
 
  private:
-  void fire(double t, const Pose& S_W, const MovingBox* box, double s);
+  /// Fires rays [next_ray_, end) (all in the current frame) as one batch.
+  void fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W, const MovingBox* box);
+  /// The moving box, noise and storage for one ray; inv_ce = 1 / cos(elevation of d_S), 0 at the pole.
+  void record(std::int64_t ray, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
+              const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s);
   void close_frame();
   LidarParams params_;
   std::shared_ptr<const ScanPattern> pattern_;
@@ -99,6 +103,8 @@ class LidarSensor {
   std::int64_t frames_ = 0;
   double frame_start_ = 0.0;
   LidarFrame building_, done_;
+  std::unique_ptr<RayBatch> batch_ = std::make_unique<RayBatch>();
+  std::vector<RayHit> hits_ = std::vector<RayHit>(RayBatch::kCapacity);
 };
 
 /// Linear interpolation of positions and normalised linear interpolation of rotations (exact to

@@ -23,11 +23,22 @@ struct RayHit {
   int obstacle = -1;                                     // -1: none, -2: ground, -3: OctoMap voxel
 };
 
+/// Up to kCapacity rays, structure of arrays (what a LiDAR fires in one physics step), so a
+/// tracer can do the per-ray set-up of a whole batch in SIMD.
+struct RayBatch {
+  static constexpr int kCapacity = 256;
+  int n = 0;
+  alignas(64) double ox[kCapacity], oy[kCapacity], oz[kCapacity];  // origins, W (m)
+  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];  // unit directions, W
+};
+
 class RayTracer {
  public:
   virtual ~RayTracer() = default;
   /// Nearest hit of o + t d, |d| = 1, with 0 < t < t_max.
   virtual RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const = 0;
+  /// cast() for every ray of the batch; out[i] answers ray i. Same results as cast().
+  virtual void cast_batch(const RayBatch& rays, double t_max, RayHit* out) const;
 };
 
 /// Analytic tracing of the world's primitives (plus the ground plane when the world asks for it).
@@ -70,9 +81,15 @@ class PolarRayTracer final : public RayTracer {
  public:
   PolarRayTracer(const World& world, double cell_size_m, double rebuild_distance_m = 0.25, int buckets = 1024);
   RayHit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const override;
+  /// The per-ray set-up (slab limit, bucket) of the whole batch runs vectorised; the index is
+  /// checked once per batch.
+  void cast_batch(const RayBatch& rays, double t_max, RayHit* out) const override;
   std::int64_t rebuilds() const { return rebuilds_; }
 
  private:
+  /// The candidates of one ray after set-up: near list, then its bucket nearest first.
+  RayHit trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double A, double inv_dz, double limit, int bucket,
+               RayHit best) const;
   struct Record {
     double cx, cy, r2, z_lo, z_hi;  // cylinder data (prim < 0)
     int obstacle;
