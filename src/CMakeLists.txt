@@ -26,17 +26,19 @@ target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out 
 conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp
                   DEPENDS conisim::world)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::sensors conisim::dynamics)
-conisim_component(planning SOURCES planning/coni_oa.cpp DEPENDS conisim::control conisim::dynamics)
+conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp DEPENDS conisim::dynamics)
+conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
+                  DEPENDS conisim::control conisim::planning conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
 conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
-                          conisim::planning
+                          conisim::planning conisim::mpc
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
 conisim_component(sim SOURCES sim/simulation.cpp sim/run.cpp
                   DEPENDS conisim::config conisim::control conisim::dynamics conisim::io conisim::world
-                          conisim::sensors conisim::perception)
+                          conisim::sensors conisim::perception conisim::mpc conisim::planning)
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11
                                   Eigen3::Eigen)

@@ -185,3 +185,86 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
 }
 
 }  // namespace conisim
+
+namespace conisim {
+
+namespace {
+LoadedScenario load_embedded(const std::string& path, const LoadOptions& opts) {
+  for (const auto& [name, text] : embedded_files())
+    if (name == path) return load_scenario_text(text, name, opts);
+  throw InputError(path + " is not embedded in this binary");
+}
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+}  // namespace
+
+int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log) {
+  // Closed loop with the simulator (body-rate loop and motor lag between the NMPC and the rigid
+  // body): the orbit of scenarios/mpc_orbit.yaml (r = 1 m at 0.5 rad/s about a UGV that turns at
+  // 0.5 rad/s and accelerates), 20 s = 2000 warm-started solves; then a stressed start 5 m from
+  // the reference (500 solves).
+  struct Case {
+    const char* name;
+    std::vector<std::string> set;
+  };
+  const Case cases[] = {{"orbit", {}},
+                        {"far_start", {"sim.duration_s=5.0", "initial.uav_p_NB_N=[-2.0, -3.0, 3.0]"}}};
+  std::vector<double> ms, ms_case[2];
+  std::vector<double> iters;
+  std::int64_t failures = 0, solves = 0;
+  int horizon = 0;
+  double rmse_orbit = 0.0;
+  HessianKind hessian = HessianKind::gauss_newton;
+  for (int c = 0; c < 2; ++c) {
+    LoadOptions opts;
+    opts.overrides = cases[c].set;
+    opts.overrides.insert(opts.overrides.end(), overrides.begin(), overrides.end());
+    const LoadedScenario loaded = load_embedded("scenarios/mpc_orbit.yaml", opts);
+    horizon = loaded.scenario.uav_controller.mpc.horizon;
+    hessian = loaded.scenario.uav_controller.mpc.hessian;
+    Simulation sim(loaded.scenario);
+    const auto* mpc = dynamic_cast<const MpcController*>(&sim.controller());
+    if (!mpc) throw InputError("bench mpc needs uav_controller.type: mpc");
+    double se = 0.0;
+    std::int64_t n_se = 0;
+    while (!sim.ended()) {
+      const bool control = sim.tick() % sim.plan().control == 0;
+      sim.run_events();
+      if (control) {
+        const NmpcSummary& s = mpc->last_summary();
+        ms.push_back(s.solve_time_s * 1e3);
+        ms_case[c].push_back(s.solve_time_s * 1e3);
+        iters.push_back(s.iterations);
+        ++solves;
+        if (!s.usable()) ++failures;
+        if (c == 0 && sim.time() >= 5.0) {
+          const TaskSample goal = task_sample(loaded.scenario.task, sim.time());
+          se += (sim.true_relative().p_NB_N - goal.p_N).squaredNorm();
+          ++n_se;
+        }
+      }
+      sim.step_physics();
+    }
+    if (c == 0) rmse_orbit = std::sqrt(se / static_cast<double>(std::max<std::int64_t>(n_se, 1)));
+    log << "bench mpc: " << cases[c].name << ": " << ms_case[c].size() << " solves, median " << percentile(ms_case[c], 0.5)
+        << " ms, p99 " << percentile(ms_case[c], 0.99) << " ms\n";
+  }
+  const double med = percentile(ms, 0.5), p95 = percentile(ms, 0.95), p99 = percentile(ms, 0.99);
+  if (json) {
+    out << "{\"benchmark\":\"mpc\",\"horizon\":" << horizon << ",\"hessian\":\"" << to_string(hessian) << "\",\"solves\":" << solves
+        << ",\"median_ms\":" << med << ",\"p95_ms\":" << p95 << ",\"p99_ms\":" << p99
+        << ",\"max_ms\":" << percentile(ms, 1.0) << ",\"median_iterations\":" << percentile(iters, 0.5)
+        << ",\"failures\":" << failures << ",\"orbit_median_ms\":" << percentile(ms_case[0], 0.5)
+        << ",\"far_start_median_ms\":" << percentile(ms_case[1], 0.5) << ",\"far_start_p99_ms\":" << percentile(ms_case[1], 0.99)
+        << ",\"orbit_rmse_m\":" << rmse_orbit << "}\n";
+  } else {
+    out << "mpc (H = " << horizon << ", " << to_string(hessian) << " Hessian, closed loop): " << solves << " solves, median "
+        << med << " ms, p95 " << p95 << " ms, p99 " << p99 << " ms, median " << percentile(iters, 0.5) << " iterations, "
+        << failures << " failures; orbit tracking RMSE after 5 s " << rmse_orbit << " m\n";
+  }
+  return 0;
+}
+
+}  // namespace conisim

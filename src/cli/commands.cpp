@@ -526,14 +526,17 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner; mpc and trial "
-                                            "arrive with their issues and exit 2 until then");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, mpc; trial "
+                                            "arrives with the closed-loop issue and exits 2 until then");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
   bench->add_flag("--json", bench_json, "Machine-readable output");
   std::string bench_method = "coni_oa";
   bench->add_option("--method", bench_method, "Planner for `bench planner` (coni_oa, foa_pointmass, none)");
+  std::vector<std::string> bench_set;
+  bench->add_option("--set", bench_set, "Override for `bench mpc`, key.path=value (repeatable), e.g. "
+                                        "uav_controller.mpc.hessian=exact")->type_name("KEY=VALUE");
 
   try {
     app.parse(argc, argv);
@@ -557,7 +560,7 @@ int cli_main(int argc, char** argv) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "planner") return bench_planner(bench_method, bench_repeats, bench_json, std::cout, std::cerr);
-      if (bench_target == "mpc") return not_yet("bench mpc", "the CoNi-MPC issue");
+      if (bench_target == "mpc") return bench_mpc(bench_set, bench_json, std::cout, std::cerr);
       if (bench_target == "trial") return not_yet("bench trial", "the closed-loop issue");
       std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, mpc, trial)\n";
       return kExitBadInput;

@@ -37,6 +37,7 @@ void Scenario::validate() const {
   if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
+  if (uav_controller.type == ControllerType::mpc) within("uav_controller.mpc", [&] { uav_controller.mpc.validate(); });
   if (ugv_driver.type == UgvDriverType::open_loop)
     within("ugv_driver.open_loop", [&] { ugv_driver.open_loop.validate(2); });
 }

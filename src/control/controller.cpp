@@ -2,19 +2,12 @@
 
 namespace conisim {
 
-ControlStatus OpenLoopController::compute(const Observation& obs, ControlInput* u) {
+ControlStatus OpenLoopController::compute(const Observation& obs, const ReferenceTrajectory&, double, ControlInput* u) {
   double row[4];
   schedule_.eval(obs.t_s, row, 4);
   u->thrust_mps2 = row[0];
   u->omega_B = Eigen::Vector3d(row[1], row[2], row[3]);
   return ControlStatus::ok;
-}
-
-std::unique_ptr<UavController> make_controller(const ControllerConfig& config) {
-  switch (config.type) {
-    case ControllerType::open_loop: return std::make_unique<OpenLoopController>(config.open_loop);
-  }
-  return nullptr;
 }
 
 }  // namespace conisim

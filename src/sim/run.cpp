@@ -40,6 +40,12 @@ const RecordedChannel kLayout[] = {
     {"/lidar/points_N", 1, "-", "", "points in the latest frame the UAV stack received (after filters)", "n", {}},
     {"/uav/ugv_clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the UGV body box", "d", {}},
     {"/ugv/in_collision", 1, "-", "", "1 when the UGV body box intersects an obstacle (checked at the UGV driver rate)", "flag", {}},
+    {"/reference/p_NB_N", 3, "m", "N", "the task's goal position now (what the reference tracks)", "x,y,z", {}},
+    {"/reference/first_p_NB_N", 3, "m", "N", "first point of the reference the controller received (one dt ahead)", "x,y,z", {}},
+    {"/control/status", 1, "-", "", "ControlStatus of the latest control tick (enum table /enums/control_status)", "status", {}},
+    {"/control/solver_status", 1, "-", "", "the controller's solver status (mpc: /enums/nmpc_status)", "status", {}},
+    {"/control/iterations", 1, "-", "", "solver iterations at the latest control tick", "n", {}},
+    {"/control/compute_time_s", 1, "s", "", "wall time of the latest controller call", "t", {}},
 };
 
 constexpr std::size_t kPrimitiveColumns = 14;
@@ -110,6 +116,13 @@ void RunRecorder::sample(const Simulation& sim) {
   (c++)->data.push_back(static_cast<double>(obs.points_N.size()));
   (c++)->data.push_back(sim.ugv_clearance());
   (c++)->data.push_back(sim.ugv_in_collision() ? 1.0 : 0.0);
+  push(*c++, task_sample(sim.scenario().task, t).p_N);
+  push(*c++, sim.reference().points.empty() ? Eigen::Vector3d::Constant(std::nan("")) : sim.reference().points.front().p_NB_N);
+  const ControlReport& rep = sim.controller().report();
+  (c++)->data.push_back(static_cast<double>(rep.status));
+  (c++)->data.push_back(static_cast<double>(rep.solver_status));
+  (c++)->data.push_back(static_cast<double>(rep.iterations));
+  (c++)->data.push_back(rep.compute_time_s);
   ++rows_;
 }
 
@@ -181,9 +194,14 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   w.matrix("/lidar/frames/p_NB_N", recorder.frame_p_NB_N.data(), frames, 3,
            {"m", "N", "the relative position estimate the frame was expressed with", "x,y,z"});
   w.text("/config/resolved_yaml", resolved_yaml, "resolved scenario; `conisim run` accepts this file to re-run it");
-  std::vector<std::string> labels;
-  for (const auto& e : enum_labels(TrialOutcome{})) labels.emplace_back(e.label);
-  w.strings("/enums/trial_outcome", labels, "label of each TrialOutcome value, indexed by value");
+  auto enum_table = [&](const std::string& path, auto value, const std::string& what) {
+    std::vector<std::string> labels;
+    for (const auto& e : enum_labels(value)) labels.emplace_back(e.label);
+    w.strings(path, labels, "label of each " + what + " value, indexed by value");
+  };
+  enum_table("/enums/trial_outcome", TrialOutcome{}, "TrialOutcome");
+  enum_table("/enums/control_status", ControlStatus{}, "ControlStatus");
+  enum_table("/enums/nmpc_status", NmpcStatus{}, "NmpcStatus");
 
   const BuildInfo& b = build_info();
   w.attribute("/", "format", std::string("conisim-run"));

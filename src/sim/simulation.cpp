@@ -40,7 +40,7 @@ Simulation::Simulation(const Scenario& scenario)
       ugv_model_(scenario.ugv),
       imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
       estimator_(scenario.estimate, Rng(scenario.sim.seed, "estimate_noise")),
-      controller_(make_controller(scenario.uav_controller)) {
+      controller_(make_controller(scenario.uav_controller, scenario.sim.gravity_mps2)) {
   const InitialState& init = scenario.initial;
   ugv_.x_m = init.ugv_xy_W_m.x();
   ugv_.y_m = init.ugv_xy_W_m.y();
@@ -136,7 +136,9 @@ void Simulation::run_events() {
       obs_.points_time_s = lidar_->last_frame().t_end;
       obs_.frame_seq = lidar_->frames_completed();
     }
-    if (controller_->compute(obs_, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
+    const NmpcParams& mpc = scenario_.uav_controller.mpc;
+    task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
+    if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
   }
   if (tick_ % plan_.rate_loop == 0)
     rotor_cmd_ = rate_loop_.update(uav_model_, u_cmd_.thrust_mps2, u_cmd_.omega_B, uav_.omega_B,

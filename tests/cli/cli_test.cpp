@@ -81,11 +81,28 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5", "bench mpc", "bench trial"}) {
+  for (const char* args : {"campaign x.yaml", "table x.h5", "bench trial"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
   }
+}
+
+TEST_F(Cli, RunsTheMpcScenarioWithTheRealController) {
+  const fs::path out = dir_ / "mpc.h5";
+  const Result r = run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=1 --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"outcome\":\"completed\"", 0), 0u) << r.out;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(Cli, BenchMpcPrintsItsJsonRecord) {
+  // Shortened (1 s per case) so the test stays quick; the benchmark itself runs 20 s + 5 s.
+  const Result r = run("bench mpc --json --set sim.duration_s=1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"benchmark\":\"mpc\"", "\"horizon\":20", "\"median_ms\":", "\"p95_ms\":", "\"p99_ms\":",
+                          "\"median_iterations\":", "\"failures\":0"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
 }
 
 TEST_F(Cli, RunWritesFileAndJsonSummary) {

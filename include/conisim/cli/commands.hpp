@@ -4,6 +4,7 @@
 // there yet, 1 an internal error.
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace conisim {
 
@@ -15,5 +16,7 @@ int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std
 int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench planner [--method NAME]`: one trajectory (20 steps) on 1000 / 4000 / 16000 points.
 int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log);
+/// `conisim bench mpc [--set k=v]`: closed-loop CoNi-MPC solve times (orbit + far start).
+int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
 
 }  // namespace conisim

@@ -11,8 +11,10 @@
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
+#include "conisim/mpc/nmpc.hpp"
 #include "conisim/perception/frame_assembly.hpp"
 #include "conisim/planning/factory.hpp"
+#include "conisim/planning/task.hpp"
 #include "conisim/sensors/lidar.hpp"
 #include "conisim/world/world.hpp"
 
@@ -66,18 +68,24 @@ struct InitialState {
   }
 };
 
-/// The UAV stack's controller. Later issues add `mpc`.
-enum class ControllerType { open_loop };
-inline constexpr EnumLabel<ControllerType> kControllerTypeLabels[] = {{ControllerType::open_loop, "open_loop"}};
+/// The UAV stack's controller: open_loop replays a command table (dynamics checks); mpc is
+/// CoNi-MPC (configs/mpc.yaml, docs/mpc.md).
+enum class ControllerType { open_loop, mpc };
+inline constexpr EnumLabel<ControllerType> kControllerTypeLabels[] = {{ControllerType::open_loop, "open_loop"},
+                                                                      {ControllerType::mpc, "mpc"}};
 inline std::span<const EnumLabel<ControllerType>> enum_labels(ControllerType) { return kControllerTypeLabels; }
 
 struct ControllerConfig {
   ControllerType type = ControllerType::open_loop;
   CommandSchedule open_loop{Interpolation::hold, {{0.0, 9.81, 0.0, 0.0, 0.0}}};  // rows [t (s), T (m/s^2), Omega_B (rad/s)]; default hover
+  double budget_s = 0.0;  // wall-time budget per control tick (s); 0 = none, so results never depend on the machine
+  NmpcParams mpc;
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());
     a("open_loop", open_loop);
+    a("budget_s", budget_s, "s", Check::non_negative());
+    a("mpc", mpc);
   }
 };
 
@@ -107,6 +115,7 @@ struct Scenario {
   PerceptionParams perception;
   PlannerConfig planner;
   InitialState initial;
+  TaskParams task;
   ControllerConfig uav_controller;
   UgvDriverConfig ugv_driver;
 
@@ -121,6 +130,7 @@ struct Scenario {
     a("perception", perception);
     a("planner", planner);
     a("initial", initial);
+    a("task", task);
     a("uav_controller", uav_controller);
     a("ugv_driver", ugv_driver);
   }

@@ -13,6 +13,7 @@
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
+#include "conisim/mpc/mpc_controller.hpp"
 #include "conisim/perception/frame_assembly.hpp"
 #include "conisim/sensors/lidar.hpp"
 #include "conisim/world/clearance.hpp"
@@ -77,6 +78,10 @@ class Simulation {
   // UAV-stack side (what it was given and what it sent).
   const Observation& last_observation() const { return obs_; }
   const ControlInput& command() const { return u_cmd_; }
+  /// The reference the controller tracked at the latest control tick (the task's, in N).
+  const ReferenceTrajectory& reference() const { return ref_; }
+  const UavController& controller() const { return *controller_; }
+  /// Control ticks whose command was not the controller's own answer (fallback or failed).
   std::int64_t controller_failures() const { return controller_failures_; }
 
   TrialOutcome outcome() const { return outcome_; }
@@ -114,6 +119,7 @@ class Simulation {
   RelativeStateEstimator estimator_;
   std::unique_ptr<UavController> controller_;
   Observation obs_;
+  ReferenceTrajectory ref_;
   ControlInput u_cmd_;
   std::int64_t controller_failures_ = 0;
   std::int64_t tick_ = 0;

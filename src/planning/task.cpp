@@ -1,0 +1,45 @@
+#include "conisim/planning/task.hpp"
+
+#include <cmath>
+
+#include "conisim/math/rotation.hpp"
+#include "conisim/planning/coni_oa.hpp"
+
+namespace conisim {
+
+TaskSample task_sample(const TaskParams& task, double t_s) {
+  switch (task.type) {
+    case TaskType::leader_following: return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    case TaskType::orbit: {
+      const double w = task.omega_radps, r = task.radius_m, th = deg2rad(task.phase_deg) + w * t_s;
+      const Eigen::Vector3d e(std::cos(th), std::sin(th), 0.0), e_t(-std::sin(th), std::cos(th), 0.0);
+      return {task.centre_N + r * e, r * w * e_t, -r * w * w * e};
+    }
+  }
+  return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+}
+
+void task_reference(const TaskParams& task, double t_s, const Eigen::Matrix<double, 9, 1>& n_hat, double theta_low_deg,
+                    int horizon, double dt_s, ReferenceTrajectory* out) {
+  out->dt_s = dt_s;
+  out->points.resize(static_cast<std::size_t>(horizon));
+  ConiOaParams attitude;
+  attitude.theta_low_deg = theta_low_deg;
+  const Eigen::Vector3d a_imu = n_hat.segment<3>(0), omega = n_hat.segment<3>(3), beta = n_hat.segment<3>(6);
+  Eigen::Quaterniond q_prev = Eigen::Quaterniond::Identity();
+  for (int i = 0; i < horizon; ++i) {
+    const double t = (i + 1) * dt_s;
+    const TaskSample s = task_sample(task, t_s + t);
+    ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
+    rp.t_s = t;
+    rp.p_NB_N = s.p_N;
+    rp.v_NB_N = s.v_N;
+    rp.q_NB = reference_attitude(attitude, s.a_N, s.p_N, s.v_N, n_hat);
+    if (rp.q_NB.dot(q_prev) < 0.0) rp.q_NB.coeffs() = -rp.q_NB.coeffs();
+    q_prev = rp.q_NB;
+    const Eigen::Vector3d thrust = s.a_N + beta.cross(s.p_N) + 2.0 * omega.cross(s.v_N) + omega.cross(omega.cross(s.p_N)) + a_imu;
+    rp.u = Eigen::Vector4d(thrust.norm(), 0.0, 0.0, 0.0);
+  }
+}
+
+}  // namespace conisim
