@@ -22,5 +22,7 @@ ugv_driver:
       - [20.0, 0.0, 0.0]
 uav_controller:
   type: mpc
+planner:
+  type: none                        # the NMPC tracks the task's own reference (no obstacles here)
 lidar:
   enabled: false

@@ -46,6 +46,8 @@ const RecordedChannel kLayout[] = {
     {"/control/solver_status", 1, "-", "", "the controller's solver status (mpc: /enums/nmpc_status)", "status", {}},
     {"/control/iterations", 1, "-", "", "solver iterations at the latest control tick", "n", {}},
     {"/control/compute_time_s", 1, "s", "", "wall time of the latest controller call", "t", {}},
+    {"/planner/status", 1, "-", "", "PlanStatus of the latest planner call (/enums/plan_status); 0 when planner.type is none", "status", {}},
+    {"/planner/compute_time_s", 1, "s", "", "wall time of the latest planner call (0 when planner.type is none)", "t", {}},
 };
 
 constexpr std::size_t kPrimitiveColumns = 14;
@@ -123,6 +125,8 @@ void RunRecorder::sample(const Simulation& sim) {
   (c++)->data.push_back(static_cast<double>(rep.solver_status));
   (c++)->data.push_back(static_cast<double>(rep.iterations));
   (c++)->data.push_back(rep.compute_time_s);
+  (c++)->data.push_back(static_cast<double>(sim.plan_summary().status));
+  (c++)->data.push_back(sim.plan_time_s());
   ++rows_;
 }
 
@@ -202,6 +206,7 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   enum_table("/enums/trial_outcome", TrialOutcome{}, "TrialOutcome");
   enum_table("/enums/control_status", ControlStatus{}, "ControlStatus");
   enum_table("/enums/nmpc_status", NmpcStatus{}, "NmpcStatus");
+  enum_table("/enums/plan_status", PlanStatus{}, "PlanStatus");
 
   const BuildInfo& b = build_info();
   w.attribute("/", "format", std::string("conisim-run"));

@@ -1,5 +1,6 @@
 #include "conisim/sim/simulation.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
@@ -41,6 +42,9 @@ Simulation::Simulation(const Scenario& scenario)
       imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
       estimator_(scenario.estimate, Rng(scenario.sim.seed, "estimate_noise")),
       controller_(make_controller(scenario.uav_controller, scenario.sim.gravity_mps2)) {
+  // The open-loop controller ignores references; a planner is only worth running for the NMPC.
+  if (scenario.planner.type != PlannerType::none && scenario.uav_controller.type == ControllerType::mpc)
+    planner_ = make_planner(scenario.planner);
   const InitialState& init = scenario.initial;
   ugv_.x_m = init.ugv_xy_W_m.x();
   ugv_.y_m = init.ugv_xy_W_m.y();
@@ -137,7 +141,19 @@ void Simulation::run_events() {
       obs_.frame_seq = lidar_->frames_completed();
     }
     const NmpcParams& mpc = scenario_.uav_controller.mpc;
-    task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
+    if (planner_) {
+      // LiDAR points, estimate and N in, a reference in N out; the goal is the task's, now.
+      PlannerInput in;
+      in.observation = &obs_;
+      in.goal_N = task_sample(scenario_.task, t).p_N;
+      in.gravity_mps2 = scenario_.sim.gravity_mps2;
+      in.budget_s = scenario_.uav_controller.budget_s;
+      const auto w0 = std::chrono::steady_clock::now();
+      plan_summary_ = planner_->plan(in, &ref_);
+      plan_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    } else {
+      task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
+    }
     if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
   }
   if (tick_ % plan_.rate_loop == 0)

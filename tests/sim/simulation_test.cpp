@@ -210,3 +210,37 @@ TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(Simulation, PlannerSitsBetweenTheTaskAndTheNmpcOnLidarPoints) {
+  // The default scenario (medium forest, UGV driving) with the NMPC: CoNi-OA plans on the
+  // LiDAR frames the stack receives, its trajectory is the NMPC's reference, and with
+  // planner.type none the task's own reference is passed through instead.
+  for (const char* planner : {"coni_oa", "none"}) {
+    LoadOptions o;
+    o.overrides = {"sim.duration_s=3.0", "uav_controller.type=mpc", std::string("planner.type=") + planner};
+    const LoadedScenario l = load_default_scenario(o);
+    Simulation sim(l.scenario);
+    int modulated = 0;
+    while (sim.advance()) {
+      if (sim.tick() % sim.plan().control != 1) continue;  // just after a control tick
+      if (sim.plan_summary().status == PlanStatus::ok) ++modulated;
+      ReferenceTrajectory task;
+      task_reference(l.scenario.task, sim.last_observation().t_s, sim.last_observation().n_hat,
+                     l.scenario.planner.coni_oa.theta_low_deg, 20, 0.1, &task);
+      const double diff = (sim.reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
+      if (std::string(planner) == "none") ASSERT_EQ(diff, 0.0);
+    }
+    EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
+    EXPECT_EQ(sim.controller_failures(), 0);
+    if (std::string(planner) == "coni_oa")
+      EXPECT_GT(modulated, 250);  // every tick once the first frame arrived (t > 0.1 s)
+    else
+      EXPECT_EQ(modulated, 300);  // none reports ok
+  }
+}
+
+}  // namespace
+}  // namespace conisim

@@ -78,8 +78,12 @@ class Simulation {
   // UAV-stack side (what it was given and what it sent).
   const Observation& last_observation() const { return obs_; }
   const ControlInput& command() const { return u_cmd_; }
-  /// The reference the controller tracked at the latest control tick (the task's, in N).
+  /// The reference the controller tracked at the latest control tick, in N: the planner's
+  /// (planner.type coni_oa | foa_pointmass) or the task's own (planner.type none).
   const ReferenceTrajectory& reference() const { return ref_; }
+  /// The latest planner call (status ok for planner.type none) and its wall time (s).
+  const PlanSummary& plan_summary() const { return plan_summary_; }
+  double plan_time_s() const { return plan_time_s_; }
   const UavController& controller() const { return *controller_; }
   /// Control ticks whose command was not the controller's own answer (fallback or failed).
   std::int64_t controller_failures() const { return controller_failures_; }
@@ -119,7 +123,10 @@ class Simulation {
   RelativeStateEstimator estimator_;
   std::unique_ptr<UavController> controller_;
   Observation obs_;
+  std::unique_ptr<LocalPlanner> planner_;  // null: the task's reference goes to the controller as is
   ReferenceTrajectory ref_;
+  PlanSummary plan_summary_;
+  double plan_time_s_ = 0.0;
   ControlInput u_cmd_;
   std::int64_t controller_failures_ = 0;
   std::int64_t tick_ = 0;
