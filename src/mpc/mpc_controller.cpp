@@ -12,12 +12,12 @@ ControlStatus MpcController::compute(const Observation& obs, const ReferenceTraj
   const auto t0 = std::chrono::steady_clock::now();
   StateVec<double> x0;
   x0 << obs.x_hat.p_NB_N, obs.x_hat.v_NB_N, to_wxyz(obs.x_hat.q_NB);
-  summary_ = solver_.solve(obs.t_s, x0, obs.n_hat, ref, budget_s > 0.0 ? budget_s : 1e6);
+  const NmpcSummary& summary = solver_.solve(obs.t_s, x0, obs.n_hat, ref, budget_s > 0.0 ? budget_s : 1e6);
   ++counters_.solves;
-  ++counters_.by_status[static_cast<int>(summary_.status)];
+  ++counters_.by_status[static_cast<int>(summary.status)];
   InputVec<double> cmd(gravity_, 0.0, 0.0, 0.0);
   ControlStatus status = ControlStatus::ok;
-  if (summary_.usable()) {
+  if (summary.usable()) {
     cmd = solver_.inputs().front();
   } else {
     status = ControlStatus::fallback;
@@ -36,9 +36,9 @@ ControlStatus MpcController::compute(const Observation& obs, const ReferenceTraj
                                std::clamp(cmd[2], -params_.rate_rp_max_radps, params_.rate_rp_max_radps),
                                std::clamp(cmd[3], -params_.rate_yaw_max_radps, params_.rate_yaw_max_radps));
   report_.status = status;
-  report_.solver_status = static_cast<int>(summary_.status);
-  report_.iterations = summary_.iterations;
-  report_.message = summary_.message;
+  report_.solver_status = static_cast<int>(summary.status);
+  report_.iterations = summary.iterations;
+  report_.message = summary.message;
   report_.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return status;
 }

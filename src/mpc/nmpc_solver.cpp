@@ -50,12 +50,12 @@ class CondensedTnlp final : public Ipopt::TNLP {
   void shift(double s) {
     if (!(s > 0.0)) return;
     const int H = params_.horizon;
-    const std::vector<double> old = u_;
+    // In place: step k reads intervals a, b >= k, which no earlier step has written.
     for (int k = 0; k < H; ++k) {
       const double pos = std::min(k + s, static_cast<double>(H - 1));
       const int a = static_cast<int>(pos), b = std::min(a + 1, H - 1);
       const double f = pos - a;
-      for (int i = 0; i < 4; ++i) u_[4 * k + i] = (1.0 - f) * old[4 * a + i] + f * old[4 * b + i];
+      for (int i = 0; i < 4; ++i) u_[4 * k + i] = (1.0 - f) * u_[4 * a + i] + f * u_[4 * b + i];
     }
   }
   Ipopt::SolverReturn last_status() const { return status_; }
@@ -187,6 +187,8 @@ struct NmpcSolver::Impl {
   Eigen::Matrix<double, kStateDim, Eigen::Dynamic> ref;
   std::vector<InputVec<double>> inputs;
   double solution_time = std::numeric_limits<double>::quiet_NaN();
+  NmpcSummary summary;         // the latest solve's; reused so its message keeps its storage
+  std::string injected_message;
   bool initialised = false;  // OptimizeTNLP has run once (later solves re-optimise)
   bool warm = false;         // the stored solution is a valid warm start
   int options_mode = -1;     // set_options' argument last applied (options are set only on a change)
@@ -232,6 +234,7 @@ NmpcSolver::NmpcSolver(const NmpcParams& params, double gravity_mps2) : impl_(st
   s.app->Options()->SetIntegerValue("print_level", 0);
   if (s.app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");
   s.tnlp = new CondensedTnlp(params, gravity_mps2);
+  s.injected_message = "failure injected (mpc.inject_failure_every = " + std::to_string(params.inject_failure_every) + ")";
   s.ref.setZero(kStateDim, params.horizon);
   s.inputs.assign(static_cast<std::size_t>(params.horizon), InputVec<double>(gravity_mps2, 0.0, 0.0, 0.0));
 }
@@ -249,17 +252,23 @@ void NmpcSolver::reset() {
   impl_->solution_time = std::numeric_limits<double>::quiet_NaN();
 }
 
-NmpcSummary NmpcSolver::solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n,
+const NmpcSummary& NmpcSolver::last_summary() const { return impl_->summary; }
+
+const NmpcSummary& NmpcSolver::solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n,
                               const ReferenceTrajectory& ref, double budget_s) {
   Impl& s = *impl_;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   ++s.solves;
-  NmpcSummary sum;
+  NmpcSummary& sum = s.summary;
+  sum.status = NmpcStatus::converged;
+  sum.message.clear();
+  sum.iterations = 0;
+  sum.cost = 0.0;
   const int H = s.params.horizon;
   if (s.params.inject_failure_every > 0 && s.solves % s.params.inject_failure_every == 0) {
     sum.status = NmpcStatus::injected_failure;
-    sum.message = "failure injected (mpc.inject_failure_every = " + std::to_string(s.params.inject_failure_every) + ")";
+    sum.message = s.injected_message;
     sum.solve_time_s = elapsed();
     return sum;
   }

@@ -87,7 +87,7 @@ bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, cons
 }
 }  // namespace
 
-void LidarSensor::record(std::int64_t ray, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
+void LidarSensor::record(double t, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
                          const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s) {
   if (box && ray_near_box(*box, s, o_W, d_W, std::min(hit.t, params_.max_range_m))) {
     const Pose bp = interpolate(box->start, box->end, s);
@@ -117,7 +117,7 @@ void LidarSensor::record(std::int64_t ray, const Eigen::Vector3d& d_S, double in
   }
   const double r = params_.range_noise_sigma_m > 0.0 ? hit.t + params_.range_noise_sigma_m * rng_.normal() : hit.t;
   building_.points_S.push_back((r * d_meas).cast<float>());
-  building_.time_s.push_back(static_cast<float>(static_cast<double>(ray) / pattern_->rate_hz() - frame_start_));
+  building_.time_s.push_back(static_cast<float>(t - frame_start_));
   if (params_.record_truth) {
     building_.hit_W.push_back(o_W + hit.t * d_W);
     building_.obstacle.push_back(hit.obstacle);
@@ -144,7 +144,7 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   const Eigen::Vector4d qa = S0_W.q.coeffs(), dq = sign * S1_W.q.coeffs() - qa;  // (x, y, z, w)
   const double dq2 = dq.squaredNorm();
   const Quat4 qa4 = quat4(qa), dq4 = quat4(dq);
-  alignas(64) double s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity], sy[RayBatch::kCapacity],
+  alignas(64) double t_ray[RayBatch::kCapacity], s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity], sy[RayBatch::kCapacity],
       sz[RayBatch::kCapacity], inv_ce[RayBatch::kCapacity];
   const std::size_t period = pattern_->size();
   for (int i = 0; i < b.n; ++i) {
@@ -158,7 +158,7 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
     inv_ce[i] = ce > 1e-9 ? 1.0 / ce : 0.0;
     const double t = static_cast<double>(next_ray_ + i) / rate;
     const double s = h > 0.0 ? (t - t0) / h : 0.0;
-    s_ray[i] = s;
+    t_ray[i] = t, s_ray[i] = s;
     b.ox[i] = p0.x() + s * dp.x(), b.oy[i] = p0.y() + s * dp.y(), b.oz[i] = p0.z() + s * dp.z();
     const Quat4 q = nlerp(qa4, dq4, dq2, s);
     const double qx = q.x, qy = q.y, qz = q.z, qw = q.w;
@@ -171,7 +171,7 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   }
   tracer_.cast_batch(b, params_.max_range_m, hits_.data());
   for (int i = 0; i < b.n; ++i)
-    record(next_ray_ + i, {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, hits_[i],
+    record(t_ray[i], {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, hits_[i],
            box, s_ray[i]);
   next_ray_ = end;
 }

@@ -26,7 +26,7 @@ class MpcController final : public UavController {
   ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) override;
   const ControlReport& report() const override { return report_; }
   const MpcCounters& counters() const { return counters_; }
-  const NmpcSummary& last_summary() const { return summary_; }
+  const NmpcSummary& last_summary() const { return solver_.last_summary(); }
   const NmpcSolver& solver() const { return solver_; }
 
  private:
@@ -34,7 +34,6 @@ class MpcController final : public UavController {
   double gravity_;
   NmpcSolver solver_;
   ControlReport report_;
-  NmpcSummary summary_;
   MpcCounters counters_;
 };
 

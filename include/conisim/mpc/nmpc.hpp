@@ -235,8 +235,10 @@ class NmpcSolver {
 
   /// Solves from state x0 under N for the reference (its first H points; the last is repeated
   /// when shorter) at time t_s (used for the warm-start shift), within budget_s of wall time.
-  NmpcSummary solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n, const ReferenceTrajectory& ref,
+  const NmpcSummary& solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n, const ReferenceTrajectory& ref,
                     double budget_s);
+  /// The latest solve's summary (what solve() returned).
+  const NmpcSummary& last_summary() const;
   /// The latest usable solution, u_0..u_{H-1} (hover before the first).
   std::span<const InputVec<double>> inputs() const;
   /// Time of the latest usable solution (s); NaN before the first.

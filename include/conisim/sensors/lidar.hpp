@@ -90,8 +90,9 @@ class LidarSensor {
  private:
   /// Fires rays [next_ray_, end) (all in the current frame) as one batch.
   void fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W, const MovingBox* box);
-  /// The moving box, noise and storage for one ray; inv_ce = 1 / cos(elevation of d_S), 0 at the pole.
-  void record(std::int64_t ray, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
+  /// The moving box, noise and storage for the ray fired at t (s); inv_ce = 1 / cos(elevation of
+  /// d_S), 0 at the pole.
+  void record(double t, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
               const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s);
   void close_frame();
   LidarParams params_;
