@@ -9,3 +9,6 @@ sim:
   seed: 1                     # run seed; the noise streams imu_noise, estimate_noise derive from it
   gravity_mps2: 9.81          # (m/s^2)
   max_relative_distance_m: 100.0  # the run ends as `diverged` when the UAV is this far from the UGV (m)
+  collision_clearance_m: 0.1      # UAV sphere nearer than this to an obstacle / the UGV body: collision (m) (paper: 0.1)
+  control_latency_s: 0.0          # delay from a control tick to its command reaching the rate loop (s)
+  end_on_contact: true            # collision, UGV collision and ground contact end the run (false: dynamics checks)

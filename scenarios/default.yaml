@@ -1,30 +1,8 @@
-# Default scenario. Until the planner and the NMPC land, the UAV is driven open loop: it hovers
-# while the UGV below it drives an accelerating curve through the paper's medium forest, so the
-# relative state shows the non-inertial terms of Eq. (1) at work and the LiDAR sees the pillars
-# move in N.
+# The default scenario: one trial of the paper's comparison. Leader-following at (1, 0, 0.5) in
+# the slow UGV's frame while it drives to a random goal through the medium forest (150 pillars);
+# CoNi-OA plans on single LiDAR frames in N, CoNi-MPC tracks. The same as leader_following_medium.
+# Other planners: --set planner.type=...; fast UGV: include ugv_fast (see leader_following_*.yaml).
 name: default
-include: [sim, uav, ugv_slow, estimate, forest_medium, lidar, perception, planners]
-world:
-  random_forest:
-    keep_out: [[0.0, 0.0, 3.0]]     # [x, y, radius] (m): the start of both robots
-sim:
-  duration_s: 10.0
-  seed: 1
-initial:
-  uav_p_NB_N: [1.0, 0.0, 0.5]       # the paper's leader-following point (simulation)
-ugv_driver:
-  type: open_loop
-  open_loop:
-    interpolation: linear
-    commands:                       # [t (s), v (m/s), omega (rad/s)]
-      - [0.0, 0.0, 0.0]
-      - [2.0, 0.5, 0.0]
-      - [5.0, 0.5, 0.5]
-      - [8.0, 0.3, -0.3]
-      - [10.0, 0.0, 0.0]
-uav_controller:
-  type: open_loop
-  open_loop:
-    interpolation: hold
-    commands:                       # [t (s), T (m/s^2), Omega_B x, y, z (rad/s)]
-      - [0.0, 9.81, 0.0, 0.0, 0.0]
+include: [sim, uav, estimate, lidar, perception, planners, task, mpc, ugv_driver, forest_medium, ugv_slow, trial]
+task:
+  type: leader_following

@@ -4,6 +4,7 @@ name: open_loop_aggressive
 include: [sim, uav, ugv_fast, estimate]
 sim:
   duration_s: 6.0
+  end_on_contact: false             # flown open loop past the UGV: a dynamics check, not a trial
   record_rate_hz: 1000.0
 initial:
   uav_p_NB_N: [0.0, 0.0, 2.0]

@@ -11,12 +11,20 @@
 
 namespace conisim {
 
+namespace {
+LoadedScenario load_embedded(const std::string& path, const LoadOptions& opts) {
+  for (const auto& [name, text] : embedded_files())
+    if (name == path) return load_scenario_text(text, name, opts);
+  throw InputError(path + " is not embedded in this binary");
+}
+}  // namespace
+
 int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std::ostream& log) {
   LoadOptions opts;
-  // The physics tick alone (both robots, rate loop, IMU, estimate, clearance): LiDAR off, it has
-  // its own benchmark.
+  // The physics tick alone (both robots, rate loop, IMU, estimate, clearance) under the open-loop
+  // stack of scenarios/open_loop_hover.yaml: LiDAR off, it has its own benchmark.
   opts.overrides = {"sim.duration_s=" + std::to_string(seconds), "lidar.enabled=false"};
-  const LoadedScenario loaded = load_default_scenario(opts);
+  const LoadedScenario loaded = load_embedded("scenarios/open_loop_hover.yaml", opts);
   std::vector<double> ns_per_tick;
   std::int64_t ticks = 0;
   for (int r = 0; r < repeats; ++r) {
@@ -34,7 +42,7 @@ int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std
   const double h = 1.0 / loaded.scenario.sim.physics_rate_hz;
   const double rtf = h * 1e9 / median;
   if (json) {
-    out << "{\"benchmark\":\"physics\",\"scenario\":\"default\",\"ticks\":" << ticks << ",\"repeats\":" << repeats
+    out << "{\"benchmark\":\"physics\",\"scenario\":\"open_loop_hover\",\"ticks\":" << ticks << ",\"repeats\":" << repeats
         << ",\"median_ns_per_tick\":" << median << ",\"min_ns_per_tick\":" << ns_per_tick.front()
         << ",\"real_time_factor\":" << rtf << "}\n";
   } else {
@@ -189,11 +197,6 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
 namespace conisim {
 
 namespace {
-LoadedScenario load_embedded(const std::string& path, const LoadOptions& opts) {
-  for (const auto& [name, text] : embedded_files())
-    if (name == path) return load_scenario_text(text, name, opts);
-  throw InputError(path + " is not embedded in this binary");
-}
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
@@ -263,6 +266,48 @@ int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream
     out << "mpc (H = " << horizon << ", " << to_string(hessian) << " Hessian, closed loop): " << solves << " solves, median "
         << med << " ms, p95 " << p95 << " ms, p99 " << p99 << " ms, median " << percentile(iters, 0.5) << " iterations, "
         << failures << " failures; orbit tracking RMSE after 5 s " << rmse_orbit << " m\n";
+  }
+  return 0;
+}
+
+}  // namespace conisim
+
+namespace conisim {
+
+int bench_trial(int repeats, const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log) {
+  // One whole trial of the default scenario (random goal, medium forest, CoNi-OA + CoNi-MPC,
+  // LiDAR, FCL): wall time per simulated second and where it goes.
+  LoadOptions opts;
+  opts.overrides = overrides;
+  const LoadedScenario loaded = load_default_scenario(opts);
+  std::vector<double> rtf, wall;
+  TrialMetrics m;
+  double sim_s = 0.0;
+  TrialOutcome outcome = TrialOutcome::completed;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Simulation sim(loaded.scenario);
+    while (sim.advance()) {
+    }
+    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    wall.push_back(w);
+    rtf.push_back(sim.time() / w);
+    m = sim.metrics();
+    sim_s = sim.time();
+    outcome = sim.outcome();
+    log << "bench trial: repeat " << r + 1 << "/" << repeats << ": " << to_string(outcome) << " after " << sim_s << " s, "
+        << w << " s wall\n";
+  }
+  if (json) {
+    out << "{\"benchmark\":\"trial\",\"scenario\":\"" << loaded.scenario.name << "\",\"outcome\":\"" << to_string(outcome)
+        << "\",\"sim_time_s\":" << sim_s << ",\"repeats\":" << repeats << ",\"median_wall_s\":" << percentile(wall, 0.5)
+        << ",\"median_real_time_factor\":" << percentile(rtf, 0.5) << ",\"planner_median_ms\":" << m.planner_median_ms
+        << ",\"control_median_ms\":" << m.control_median_ms << ",\"control_p99_ms\":" << m.control_p99_ms
+        << ",\"lidar_points_per_frame\":" << m.lidar_points_per_frame << "}\n";
+  } else {
+    out << "trial (" << loaded.scenario.name << ", " << to_string(outcome) << " after " << sim_s << " s): median "
+        << percentile(wall, 0.5) << " s wall, " << percentile(rtf, 0.5) << "x real time; planner " << m.planner_median_ms
+        << " ms, NMPC " << m.control_median_ms << " ms median per 10 ms tick\n";
   }
   return 0;
 }

@@ -140,7 +140,13 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
               << ",\"wall_time_s\":" << json_number(s.wall_time_s) << ",\"real_time_factor\":"
               << json_number(s.real_time_factor) << ",\"min_clearance_m\":" << json_number(s.min_clearance_m)
               << ",\"obstacles\":" << s.obstacles << ",\"lidar_frames\":" << s.lidar_frames << ",\"samples\":" << s.samples << ",\"seed\":" << s.seed
-              << ",\"output\":\"" << json_escape(s.output) << "\"}\n";
+              << ",\"output\":\"" << json_escape(s.output) << "\",\"metrics\":{";
+    bool first = true;
+    for (const auto& [name, value] : metric_values(s.metrics)) {
+      std::cout << (first ? "" : ",") << "\"" << name << "\":" << json_number(value);
+      first = false;
+    }
+    std::cout << "}}\n";
   } else {
     std::cout << "outcome: " << to_string(s.outcome) << " (" << s.message << ") at t = " << s.outcome_time_s << " s\n"
               << "simulated " << s.sim_time_s << " s in " << s.wall_time_s << " s wall (" << s.real_time_factor
@@ -526,8 +532,7 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, mpc; trial "
-                                            "arrives with the closed-loop issue and exits 2 until then");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, mpc, trial");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
@@ -535,7 +540,7 @@ int cli_main(int argc, char** argv) {
   std::string bench_method = "coni_oa";
   bench->add_option("--method", bench_method, "Planner for `bench planner` (coni_oa, foa_pointmass, none)");
   std::vector<std::string> bench_set;
-  bench->add_option("--set", bench_set, "Override for `bench mpc`, key.path=value (repeatable), e.g. "
+  bench->add_option("--set", bench_set, "Override for `bench mpc` and `bench trial`, key.path=value (repeatable), e.g. "
                                         "uav_controller.mpc.hessian=exact")->type_name("KEY=VALUE");
 
   try {
@@ -561,7 +566,7 @@ int cli_main(int argc, char** argv) {
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "planner") return bench_planner(bench_method, bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "mpc") return bench_mpc(bench_set, bench_json, std::cout, std::cerr);
-      if (bench_target == "trial") return not_yet("bench trial", "the closed-loop issue");
+      if (bench_target == "trial") return bench_trial(bench_repeats, bench_set, bench_json, std::cout, std::cerr);
       std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, mpc, trial)\n";
       return kExitBadInput;
     }

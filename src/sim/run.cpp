@@ -170,6 +170,7 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   s.min_clearance_time_s = sim.min_clearance_time();
   s.lidar_frames = sim.lidar() ? sim.lidar()->frames_completed() : 0;
   s.obstacles = static_cast<std::int64_t>(sim.world().obstacles().size());
+  s.metrics = sim.metrics();
   if (!out_h5.empty()) {
     write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.world());
     s.output = out_h5.string();
@@ -229,6 +230,14 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   w.attribute("/", "min_clearance_m", summary.min_clearance_m);
   w.attribute("/", "min_clearance_time_s", summary.min_clearance_time_s);
   w.attribute("/", "lidar_frames", summary.lidar_frames);
+  std::vector<double> values;
+  std::string names;
+  for (const auto& [name, value] : metric_values(summary.metrics)) {
+    values.push_back(value);
+    names += (names.empty() ? "" : ",") + name;
+  }
+  w.matrix("/metrics/values", values.data(), values.size(), 1,
+           {"-", "", "per-trial metrics, one value per name in `columns` (units in the names; NaN: not applicable)", names});
   w.commit();
 }
 

@@ -1,5 +1,6 @@
 #include "conisim/sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -16,6 +17,7 @@ TickPlan TickPlan::from(const SimOptions& sim, const QuadrotorParams& uav, const
   p.rate_loop = div(uav.rate_loop.rate_hz);
   p.imu = div(ugv.imu.rate_hz);
   p.record = div(sim.record_rate_hz);
+  p.latency = std::llround(sim.control_latency_s * sim.physics_rate_hz);
   p.total = std::llround(sim.duration_s * sim.physics_rate_hz);
   return p;
 }
@@ -69,6 +71,69 @@ Simulation::Simulation(const Scenario& scenario)
     lidar_ = std::make_unique<LidarSensor>(scenario.lidar, pattern_, *tracer_, Rng(scenario.sim.seed, "lidar_noise"));
   }
   update_clearance();
+  const std::size_t control_ticks = static_cast<std::size_t>(plan_.total / plan_.control + 1);
+  plan_ms_.reserve(control_ticks);
+  control_ms_.reserve(control_ticks);
+  if (scenario.ugv_driver.type == UgvDriverType::random_goal) {
+    driver_ = std::make_unique<RandomGoalDriver>(scenario.ugv_driver.random_goal, scenario.ugv, world_, ugv_,
+                                                 Rng(scenario.sim.seed, "ugv_goal"));
+    if (driver_->status() == UgvDriverStatus::no_goal) end(TrialOutcome::no_ugv_goal, driver_->message());
+  }
+}
+
+namespace {
+void median_p99(std::vector<double> v, double* median, double* p99) {
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  *median = v[v.size() / 2];
+  *p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> metric_values(const TrialMetrics& m) {
+  return {{"min_clearance_m", m.min_clearance_m},
+          {"min_clearance_time_s", m.min_clearance_time_s},
+          {"min_clearance_x_m", m.min_clearance_p_W.x()},
+          {"min_clearance_y_m", m.min_clearance_p_W.y()},
+          {"min_clearance_z_m", m.min_clearance_p_W.z()},
+          {"min_clearance_obstacle", static_cast<double>(m.min_clearance_obstacle)},
+          {"min_ugv_clearance_m", m.min_ugv_clearance_m},
+          {"tracking_rmse_m", m.tracking_rmse_m},
+          {"uav_path_m", m.uav_path_m},
+          {"ugv_path_m", m.ugv_path_m},
+          {"ugv_goal_distance_m", m.ugv_goal_distance_m},
+          {"ugv_planned_path_m", m.ugv_planned_path_m},
+          {"planner_median_ms", m.planner_median_ms},
+          {"planner_p99_ms", m.planner_p99_ms},
+          {"control_median_ms", m.control_median_ms},
+          {"control_p99_ms", m.control_p99_ms},
+          {"control_ticks", static_cast<double>(m.control_ticks)},
+          {"controller_failures", static_cast<double>(m.controller_failures)},
+          {"lidar_frames", static_cast<double>(m.lidar_frames)},
+          {"lidar_points_per_frame", m.lidar_points_per_frame}};
+}
+
+TrialMetrics Simulation::metrics() const {
+  TrialMetrics m;
+  m.min_clearance_m = clearance_min_.distance_m;
+  m.min_clearance_time_s = clearance_min_time_;
+  m.min_clearance_p_W = clearance_min_p_W_;
+  m.min_clearance_obstacle = clearance_min_.obstacle;
+  m.min_ugv_clearance_m = ugv_clearance_min_;
+  m.control_ticks = static_cast<std::int64_t>(control_ms_.size());
+  m.tracking_rmse_m = m.control_ticks ? std::sqrt(track_se_ / static_cast<double>(m.control_ticks)) : 0.0;
+  m.uav_path_m = uav_path_;
+  m.ugv_path_m = ugv_path_;
+  median_p99(plan_ms_, &m.planner_median_ms, &m.planner_p99_ms);
+  median_p99(control_ms_, &m.control_median_ms, &m.control_p99_ms);
+  m.controller_failures = controller_failures_;
+  m.lidar_frames = frames_seen_;
+  m.lidar_points_per_frame = frames_seen_ ? points_sum_ / static_cast<double>(frames_seen_) : 0.0;
+  if (driver_ && driver_->status() != UgvDriverStatus::no_goal) {
+    m.ugv_goal_distance_m = (driver_->goal_W() - Eigen::Vector2d(scenario_.initial.ugv_xy_W_m)).norm();
+    m.ugv_planned_path_m = driver_->path_length_m();
+  }
+  return m;
 }
 
 Pose Simulation::sensor_pose_W() const {
@@ -99,7 +164,9 @@ void Simulation::update_clearance() {
   if (clearance_now_.distance_m < clearance_min_.distance_m || tick_ == 0) {
     clearance_min_ = clearance_now_;
     clearance_min_time_ = time();
+    clearance_min_p_W_ = uav_.p_WB_W;
   }
+  ugv_clearance_min_ = std::min(ugv_clearance_min_, ugv_clearance_);
 }
 
 Eigen::Matrix<double, 9, 1> Simulation::true_noninertial() const {
@@ -123,9 +190,13 @@ void Simulation::run_events() {
   events_done_ = true;
   const double t = time();
   if (tick_ % plan_.ugv_control == 0) {
-    double row[2];
-    scenario_.ugv_driver.open_loop.eval(t, row, 2);
-    ugv_cmd_ = {row[0], row[1]};
+    if (driver_) {
+      ugv_cmd_ = driver_->command(ugv_);
+    } else {
+      double row[2];
+      scenario_.ugv_driver.open_loop.eval(t, row, 2);
+      ugv_cmd_ = {row[0], row[1]};
+    }
     const FrameKinematics k = ugv_kinematics();
     ugv_in_collision_ = clearance_->box_collides(scenario_.ugv.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(scenario_.ugv), k.q_WN);
   }
@@ -139,6 +210,8 @@ void Simulation::run_events() {
       assembler_.assemble(lidar_->last_frame(), &obs_.points_N);
       obs_.points_time_s = lidar_->last_frame().t_end;
       obs_.frame_seq = lidar_->frames_completed();
+      ++frames_seen_;
+      points_sum_ += static_cast<double>(obs_.points_N.size());
     }
     const NmpcParams& mpc = scenario_.uav_controller.mpc;
     if (planner_) {
@@ -151,10 +224,19 @@ void Simulation::run_events() {
       const auto w0 = std::chrono::steady_clock::now();
       plan_summary_ = planner_->plan(in, &ref_);
       plan_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      plan_ms_.push_back(plan_time_s_ * 1e3);
     } else {
       task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
     }
-    if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u_cmd_) != ControlStatus::ok) ++controller_failures_;
+    ControlInput u;
+    if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u) != ControlStatus::ok) ++controller_failures_;
+    pending_.emplace_back(tick_ + plan_.latency, u);
+    control_ms_.push_back(controller_->report().compute_time_s * 1e3);
+    track_se_ += (true_relative().p_NB_N - task_sample(scenario_.task, t).p_N).squaredNorm();
+  }
+  while (!pending_.empty() && pending_.front().first <= tick_) {  // commands whose latency has passed
+    u_cmd_ = pending_.front().second;
+    pending_.pop_front();
   }
   if (tick_ % plan_.rate_loop == 0)
     rotor_cmd_ = rate_loop_.update(uav_model_, u_cmd_.thrust_mps2, u_cmd_.omega_B, uav_.omega_B,
@@ -166,10 +248,13 @@ void Simulation::step_physics() {
   const double t0 = time();
   const Pose s0 = sensor_pose_W();
   const UgvState ugv0 = ugv_;
+  const Eigen::Vector3d uav0 = uav_.p_WB_W;
   uav_model_.step(uav_, rotor_cmd_, plan_.h);
   ugv_model_.step(ugv_, ugv_cmd_, plan_.h);
   ++tick_;
   events_done_ = false;
+  uav_path_ += (uav_.p_WB_W - uav0).norm();
+  ugv_path_ += std::hypot(ugv_.x_m - ugv0.x_m, ugv_.y_m - ugv0.y_m);
   if (lidar_) {
     const MovingBox box = ugv_box_between(ugv0, ugv_);
     lidar_->cast(t0, time(), s0, sensor_pose_W(), &box);
@@ -182,7 +267,25 @@ void Simulation::step_physics() {
   if (dist > scenario_.sim.max_relative_distance_m)
     return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
                                            format_number(scenario_.sim.max_relative_distance_m) + " m)");
-  if (tick_ >= plan_.total) end(TrialOutcome::completed, "ran the full duration");
+  const SimOptions& so = scenario_.sim;
+  auto at = [](const Eigen::Vector3d& p) {
+    return "(" + format_number(p.x()) + ", " + format_number(p.y()) + ", " + format_number(p.z()) + ") m in W";
+  };
+  if (so.end_on_contact && clearance_now_.distance_m < so.collision_clearance_m)
+    return end(TrialOutcome::collision, "UAV sphere " + format_number(clearance_now_.distance_m) + " m from obstacle " +
+                                            std::to_string(clearance_now_.obstacle) + " at " + at(uav_.p_WB_W) + " (limit " +
+                                            format_number(so.collision_clearance_m) + " m)");
+  if (so.end_on_contact && ugv_clearance_ < so.collision_clearance_m)
+    return end(TrialOutcome::ugv_collision, "UAV sphere " + format_number(ugv_clearance_) + " m from the UGV body at " +
+                                                at(uav_.p_WB_W) + " (limit " + format_number(so.collision_clearance_m) + " m)");
+  if (so.end_on_contact && uav_.p_WB_W.z() <= scenario_.uav.collision_radius_m)
+    return end(TrialOutcome::ground_contact, "UAV sphere touched the ground at " + at(uav_.p_WB_W));
+  if (driver_ && driver_->status() == UgvDriverStatus::reached)
+    return end(TrialOutcome::success, "the UGV reached its goal (" + format_number(driver_->goal_W().x()) + ", " +
+                                          format_number(driver_->goal_W().y()) + ") m");
+  if (tick_ >= plan_.total)
+    end(driver_ ? TrialOutcome::timeout : TrialOutcome::completed,
+        driver_ ? "the UGV had not reached its goal after " + format_number(so.duration_s) + " s" : "ran the full duration");
 }
 
 bool Simulation::advance() {

@@ -81,7 +81,7 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5", "bench trial"}) {
+  for (const char* args : {"campaign x.yaml", "table x.h5"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
@@ -105,11 +105,24 @@ TEST_F(Cli, BenchMpcPrintsItsJsonRecord) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
 }
 
+TEST_F(Cli, BenchTrialPrintsItsJsonRecord) {
+  const Result r = run("bench trial --json --repeats 1 --set sim.duration_s=1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"benchmark\":\"trial\"", "\"outcome\":\"timeout\"", "\"median_real_time_factor\":",
+                          "\"planner_median_ms\":", "\"control_median_ms\":"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+}
+
 TEST_F(Cli, RunWritesFileAndJsonSummary) {
   const fs::path out = dir_ / "default.h5";
+  // The default scenario is a random-goal trial: cut to 1 s, the UGV has not arrived (timeout, a
+  // failed trial is data: exit status 0).
   const Result r = run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --json --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(r.out.rfind("{\"outcome\":\"completed\"", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.rfind("{\"outcome\":\"timeout\"", 0), 0u) << r.out;
+  for (const char* key : {"\"min_clearance_m\":", "\"real_time_factor\":", "\"metrics\":{", "\"tracking_rmse_m\":",
+                          "\"planner_median_ms\":", "\"control_p99_ms\":", "\"lidar_points_per_frame\":"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
   EXPECT_NE(r.out.find("\"sim_time_s\":1,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"real_time_factor\":"), std::string::npos);
   EXPECT_TRUE(fs::exists(out));

@@ -28,7 +28,7 @@ const std::vector<std::pair<std::string, std::size_t>> kDocumented = {
 TEST(Run, DefaultScenarioWritesTheDocumentedFile) {
   const fs::path out = fs::temp_directory_path() / "conisim_run_default.h5";
   fs::remove(out);
-  const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml");
+  const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml");
   const RunSummary s = run_scenario(l.scenario, l.resolved_yaml, out);
   EXPECT_EQ(s.outcome, TrialOutcome::completed);
   EXPECT_DOUBLE_EQ(s.sim_time_s, 10.0);
@@ -78,7 +78,7 @@ TEST(Run, DefaultScenarioWritesTheDocumentedFile) {
 
 TEST(Run, ResolvedConfigInTheFileReproducesTheRun) {
   const fs::path a = fs::temp_directory_path() / "conisim_run_a.h5";
-  const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml");
+  const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml");
   run_scenario(l.scenario, l.resolved_yaml, a);
   const std::string stored = io::H5Reader(a).text("/config/resolved_yaml");
   const LoadedScenario again = load_scenario_text(stored, "stored");

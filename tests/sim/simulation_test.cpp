@@ -90,7 +90,7 @@ TEST(Simulation, Eq1CheckDetectsAMissingNonInertialTerm) {
 TEST(Simulation, HoverOverStandingUgvHoldsRelativePosition) {
   LoadOptions o;
   o.overrides = {"ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=10"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   const Eigen::Vector3d p0 = sim.true_relative().p_NB_N;
   double worst = 0.0;
@@ -129,13 +129,14 @@ TEST(Simulation, ObservationCarriesMeasuredNoninertialQuantities) {
 
 TEST(Simulation, DivergenceEndsTheRunAsAnOutcome) {
   LoadOptions o;
-  o.overrides = {"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "sim.max_relative_distance_m=2"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  // Full thrust, straight up: (20 - 9.81) m/s^2 carries the UAV past a 2 m limit in about 0.6 s.
+  o.overrides = {"uav_controller.open_loop.commands=[[0, 20, 0, 0, 0]]", "sim.max_relative_distance_m=2"};
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   while (sim.advance()) {
   }
   EXPECT_EQ(sim.outcome(), TrialOutcome::diverged);
-  EXPECT_LT(sim.outcome_time(), 2.0);  // free fall from 0.5 m above a 2 m limit: about 0.7 s
+  EXPECT_LT(sim.outcome_time(), 2.0);
 }
 
 }  // namespace
@@ -152,7 +153,7 @@ TEST(Simulation, UavStackReceivesLidarFramesInN) {
   o.overrides = {"estimate.position_sigma_m=0", "estimate.velocity_sigma_mps=0", "estimate.attitude_sigma_deg=0",
                  "lidar.range_noise_sigma_m=0", "lidar.angular_noise_sigma_deg=0", "perception.voxel_size_m=0",
                  "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=0.25"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   while (sim.advance()) {
   }
@@ -171,7 +172,7 @@ TEST(Simulation, UavStackReceivesLidarFramesInN) {
 TEST(Simulation, LidarCanBeSwitchedOff) {
   LoadOptions o;
   o.overrides = {"lidar.enabled=false", "sim.duration_s=0.3"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   while (sim.advance()) {
   }
@@ -189,7 +190,7 @@ TEST(Simulation, UgvBodyIsAnObstacleForClearance) {
   // UAV 0.5 m above the deck top, centred: 0.5 m to the box minus the 0.2 m sphere.
   LoadOptions o;
   o.overrides = {"initial.uav_p_NB_N=[0, 0, 0.5]", "sim.duration_s=0.05", "lidar.enabled=false"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   EXPECT_NEAR(sim.ugv_clearance(), 0.3, 1e-9);
   sim.advance();
@@ -201,7 +202,7 @@ TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
   o.overrides = {"world.source=primitives", "world.primitives.cylinders=[[1.0, 0.0, 0.0, 3.0, 0.3]]",
                  "ugv_driver.open_loop.commands=[[0, 0.5, 0]]", "initial.uav_p_NB_N=[-1, 0, 1]", "sim.duration_s=3",
                  "lidar.enabled=false"};
-  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario;
+  const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   bool hit = false;
   while (sim.advance()) hit = hit || sim.ugv_in_collision();
@@ -233,13 +234,92 @@ TEST(Simulation, PlannerSitsBetweenTheTaskAndTheNmpcOnLidarPoints) {
       const double diff = (sim.reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
       if (std::string(planner) == "none") ASSERT_EQ(diff, 0.0);
     }
-    EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
+    EXPECT_EQ(sim.outcome(), TrialOutcome::timeout);  // 3 s of a random-goal trial: the UGV is still driving
     EXPECT_EQ(sim.controller_failures(), 0);
     if (std::string(planner) == "coni_oa")
       EXPECT_GT(modulated, 250);  // every tick once the first frame arrived (t > 0.1 s)
     else
       EXPECT_EQ(modulated, 300);  // none reports ok
   }
+}
+
+}  // namespace
+}  // namespace conisim
+
+namespace conisim {
+namespace {
+
+Simulation run_hover(std::vector<std::string> overrides) {
+  LoadOptions o;
+  o.overrides = {"lidar.enabled=false", "sim.duration_s=3"};
+  o.overrides.insert(o.overrides.end(), overrides.begin(), overrides.end());
+  Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario);
+  while (sim.advance()) {
+  }
+  return sim;
+}
+
+TEST(SimulationOutcome, APillarWithinTheClearanceIsACollisionAtItsFirstTick) {
+  // The UAV starts at (1, 0, 0.8) in W; a pillar surface 0.25 m from its centre leaves 0.05 m of
+  // clearance, below the 0.1 m limit.
+  const Simulation sim = run_hover({"world.source=primitives", "world.primitives.cylinders=[[1.55, 0, 0, 3, 0.3]]",
+                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::collision);
+  EXPECT_LT(sim.outcome_time(), 0.01);
+  EXPECT_NE(sim.outcome_message().find("from obstacle 0"), std::string::npos) << sim.outcome_message();
+}
+
+TEST(SimulationOutcome, FreeFallEndsAsGroundContact) {
+  // No thrust, 2 m to the side of the UGV: the sphere meets the ground after about 0.3 s.
+  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[2, 0, 0.5]",
+                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::ground_contact);
+  EXPECT_NEAR(sim.outcome_time(), std::sqrt(2.0 * (0.8 - 0.2) / 9.81), 0.05);
+}
+
+TEST(SimulationOutcome, FallingOntoTheDeckIsAUgvCollision) {
+  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[0, 0, 0.6]",
+                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::ugv_collision);
+  EXPECT_NE(sim.outcome_message().find("UGV body"), std::string::npos) << sim.outcome_message();
+}
+
+TEST(SimulationOutcome, ContactChecksCanBeSwitchedOffForDynamicsRuns) {
+  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[2, 0, 0.5]",
+                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.end_on_contact=false",
+                                    "sim.duration_s=0.5"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
+}
+
+TEST(SimulationOutcome, ControlLatencyDelaysEveryCommandByItsTicks) {
+  // A thrust step at t = 1 s reaches the rate loop 30 ms later with sim.control_latency_s = 0.03.
+  for (double latency : {0.0, 0.03}) {
+    LoadOptions o;
+    o.overrides = {"lidar.enabled=false", "sim.duration_s=1.2", "sim.control_latency_s=" + std::to_string(latency),
+                   "uav_controller.open_loop.commands=[[0, 9.81, 0, 0, 0], [1, 12, 0, 0, 0]]"};
+    Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario);
+    double switched = -1.0;
+    while (sim.advance())
+      if (switched < 0.0 && sim.command().thrust_mps2 > 11.0) switched = sim.time();
+    EXPECT_NEAR(switched, 1.0 + latency + 1e-3, 1.5e-3) << latency;  // seen after the step of the tick it applied
+  }
+}
+
+TEST(SimulationOutcome, TheDefaultTrialSucceedsWhenTheUgvArrivesUntouched) {
+  // scenarios/default.yaml, seed 1: the UGV reaches its goal (measured: 26.7 s), CoNi-OA and
+  // CoNi-MPC keep the UAV more than 0.1 m from every pillar (measured minimum 0.43 m).
+  LoadOptions o;
+  const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o);
+  Simulation sim(l.scenario);
+  while (sim.advance()) {
+  }
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  const TrialMetrics m = sim.metrics();
+  EXPECT_GE(m.min_clearance_m, l.scenario.sim.collision_clearance_m);
+  EXPECT_GT(m.ugv_path_m, l.scenario.ugv_driver.random_goal.min_goal_distance_m);
+  EXPECT_LT(m.tracking_rmse_m, 0.3);
+  EXPECT_GT(m.lidar_points_per_frame, 1000.0);
+  EXPECT_EQ(m.controller_failures, 0);
 }
 
 }  // namespace

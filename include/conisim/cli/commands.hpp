@@ -18,5 +18,7 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log);
 int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench mpc [--set k=v]`: closed-loop CoNi-MPC solve times (orbit + far start).
 int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
+/// `conisim bench trial [--repeats N] [--set k=v]`: whole default trials, wall time and real-time factor.
+int bench_trial(int repeats, const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
 
 }  // namespace conisim

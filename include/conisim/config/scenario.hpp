@@ -16,6 +16,7 @@
 #include "conisim/planning/factory.hpp"
 #include "conisim/planning/task.hpp"
 #include "conisim/sensors/lidar.hpp"
+#include "conisim/sim/ugv_driver.hpp"
 #include "conisim/world/world.hpp"
 
 namespace conisim {
@@ -31,6 +32,9 @@ struct SimOptions {
   std::uint64_t seed = 1;               // run seed; named noise streams derive from it
   double gravity_mps2 = 9.81;           // (m/s^2)
   double max_relative_distance_m = 100.0;  // |p_NB_N| beyond this ends the run as diverged (m)
+  double collision_clearance_m = 0.1;   // the UAV sphere nearer than this to an obstacle or the UGV is a collision (m)
+  double control_latency_s = 0.0;       // commands reach the body-rate loop this long after their control tick (s)
+  bool end_on_contact = true;           // collision, UGV collision and ground contact end the run (off: dynamics checks)
 
   template <class A> void visit(A& a) {
     a("duration_s", duration_s, "s", Check::positive());
@@ -42,6 +46,9 @@ struct SimOptions {
     a("seed", seed, "", Check::any());
     a("gravity_mps2", gravity_mps2, "m/s^2", Check::positive());
     a("max_relative_distance_m", max_relative_distance_m, "m", Check::positive());
+    a("collision_clearance_m", collision_clearance_m, "m", Check::any());
+    a("control_latency_s", control_latency_s, "s", Check::non_negative());
+    a("end_on_contact", end_on_contact, "", Check::any());
   }
 };
 
@@ -89,18 +96,22 @@ struct ControllerConfig {
   }
 };
 
-/// What drives the UGV. Later issues add random goals with path planning.
-enum class UgvDriverType { open_loop };
-inline constexpr EnumLabel<UgvDriverType> kUgvDriverTypeLabels[] = {{UgvDriverType::open_loop, "open_loop"}};
+/// What drives the UGV: open_loop replays a command table; random_goal draws a free, reachable
+/// goal, plans an A* path and tracks it (sim/ugv_driver.hpp); the trial succeeds when it arrives.
+enum class UgvDriverType { open_loop, random_goal };
+inline constexpr EnumLabel<UgvDriverType> kUgvDriverTypeLabels[] = {{UgvDriverType::open_loop, "open_loop"},
+                                                                    {UgvDriverType::random_goal, "random_goal"}};
 inline std::span<const EnumLabel<UgvDriverType>> enum_labels(UgvDriverType) { return kUgvDriverTypeLabels; }
 
 struct UgvDriverConfig {
   UgvDriverType type = UgvDriverType::open_loop;
   CommandSchedule open_loop{Interpolation::hold, {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
+  RandomGoalParams random_goal;
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());
     a("open_loop", open_loop);
+    a("random_goal", random_goal);
   }
 };
 

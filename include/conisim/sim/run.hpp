@@ -26,6 +26,7 @@ struct RunSummary {
   std::int64_t lidar_frames = 0;
   std::int64_t obstacles = 0;
   std::string output;            // file written ("" when none)
+  TrialMetrics metrics;
 };
 
 /// Time series sampled at sim.record_rate_hz: one row per sample, row-major, fixed width.

@@ -3,6 +3,7 @@
 // estimate) and the UAV stack wired together by an integer-tick scheduler. Simulated time is
 // tick / physics_rate_hz and never reads the wall clock.
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <span>
 #include <string>
@@ -16,19 +17,54 @@
 #include "conisim/mpc/mpc_controller.hpp"
 #include "conisim/perception/frame_assembly.hpp"
 #include "conisim/sensors/lidar.hpp"
+#include "conisim/sim/ugv_driver.hpp"
 #include "conisim/world/clearance.hpp"
 #include "conisim/world/world.hpp"
 
 namespace conisim {
 
-enum class TrialOutcome { completed, diverged };
-inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome::completed, "completed"},
-                                                                  {TrialOutcome::diverged, "diverged"}};
+/// How a run ended. success: the UGV reached its goal (random_goal driver) with the UAV never
+/// nearer than sim.collision_clearance_m to anything; completed: the full duration ran and there
+/// was no goal to reach; timeout: the goal was not reached in time; collision / ugv_collision: the
+/// UAV sphere came within the clearance of an obstacle / the UGV body; ground_contact: the sphere
+/// touched z = 0; diverged: non-finite state or the UAV too far from the UGV; no_ugv_goal: the
+/// map had no free, reachable goal for the UGV.
+enum class TrialOutcome { completed, diverged, success, timeout, collision, ugv_collision, ground_contact, no_ugv_goal };
+inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {
+    {TrialOutcome::completed, "completed"},        {TrialOutcome::diverged, "diverged"},
+    {TrialOutcome::success, "success"},            {TrialOutcome::timeout, "timeout"},
+    {TrialOutcome::collision, "collision"},        {TrialOutcome::ugv_collision, "ugv_collision"},
+    {TrialOutcome::ground_contact, "ground_contact"}, {TrialOutcome::no_ugv_goal, "no_ugv_goal"}};
 inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
+
+/// Per-trial metrics (what campaigns store per trial). Times are wall clock, everything else
+/// is deterministic for a seed.
+struct TrialMetrics {
+  double min_clearance_m = std::numeric_limits<double>::infinity();  // UAV sphere to obstacles (m)
+  double min_clearance_time_s = 0.0;
+  Eigen::Vector3d min_clearance_p_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // where (m)
+  int min_clearance_obstacle = -1;
+  double min_ugv_clearance_m = std::numeric_limits<double>::infinity();  // UAV sphere to the UGV body (m)
+  double tracking_rmse_m = 0.0;        // true relative position vs the task's goal, at control ticks (m)
+  double uav_path_m = 0.0, ugv_path_m = 0.0;  // distance travelled in W (m)
+  double planner_median_ms = 0.0, planner_p99_ms = 0.0;  // planner wall time per control tick (0: none ran)
+  double control_median_ms = 0.0, control_p99_ms = 0.0;  // controller wall time per control tick
+  std::int64_t control_ticks = 0;
+  std::int64_t controller_failures = 0;  // control ticks answered by a fallback
+  double lidar_points_per_frame = 0.0;   // mean points the stack received per frame (after its filters)
+  std::int64_t lidar_frames = 0;
+  double ugv_goal_distance_m = std::numeric_limits<double>::quiet_NaN();  // start to goal (random_goal)
+  double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
+};
+
+/// The metrics as (name with unit suffix, value) pairs, in a fixed order: what `conisim run
+/// --json` prints and run files store (/metrics/values).
+std::vector<std::pair<std::string, double>> metric_values(const TrialMetrics& m);
 
 /// Tick divisors of the scheduler (physics ticks per event).
 struct TickPlan {
   std::int64_t control = 1, ugv_control = 1, rate_loop = 1, imu = 1, record = 1;
+  std::int64_t latency = 0;  // physics ticks between a control tick and its command's use
   std::int64_t total = 0;  // physics ticks in the run
   double h = 1e-3;         // physics step (s)
   static TickPlan from(const SimOptions& sim, const QuadrotorParams& uav, const UgvParams& ugv);
@@ -66,6 +102,8 @@ class Simulation {
   /// Whether the UGV's body box intersects an obstacle (checked at the UGV driver rate).
   bool ugv_in_collision() const { return ugv_in_collision_; }
   double min_clearance_time() const { return clearance_min_time_; }
+  /// Metrics so far (medians and percentiles computed on the call).
+  TrialMetrics metrics() const;
   const LidarSensor* lidar() const { return lidar_.get(); }
   /// Pose of the LiDAR frame S in W now.
   Pose sensor_pose_W() const;
@@ -77,6 +115,8 @@ class Simulation {
 
   // UAV-stack side (what it was given and what it sent).
   const Observation& last_observation() const { return obs_; }
+  /// The UGV's own driver when ugv_driver.type is random_goal (truth side), else null.
+  const RandomGoalDriver* ugv_driver() const { return driver_.get(); }
   const ControlInput& command() const { return u_cmd_; }
   /// The reference the controller tracked at the latest control tick, in N: the planner's
   /// (planner.type coni_oa | foa_pointmass) or the task's own (planner.type none).
@@ -123,10 +163,18 @@ class Simulation {
   RelativeStateEstimator estimator_;
   std::unique_ptr<UavController> controller_;
   Observation obs_;
+  std::unique_ptr<RandomGoalDriver> driver_;
+  std::deque<std::pair<std::int64_t, ControlInput>> pending_;  // commands waiting out the latency (apply tick, command)
   std::unique_ptr<LocalPlanner> planner_;  // null: the task's reference goes to the controller as is
   ReferenceTrajectory ref_;
   PlanSummary plan_summary_;
   double plan_time_s_ = 0.0;
+  // Metric accumulators.
+  Eigen::Vector3d clearance_min_p_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double ugv_clearance_min_ = std::numeric_limits<double>::infinity();
+  double track_se_ = 0.0, uav_path_ = 0.0, ugv_path_ = 0.0, points_sum_ = 0.0;
+  std::int64_t frames_seen_ = 0;
+  std::vector<double> plan_ms_, control_ms_;
   ControlInput u_cmd_;
   std::int64_t controller_failures_ = 0;
   std::int64_t tick_ = 0;

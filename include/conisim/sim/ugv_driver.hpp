@@ -1,0 +1,88 @@
+#pragma once
+// The UGV's own autonomy, truth side: a uniformly drawn free and reachable goal, an A* path on
+// the occupancy grid inflated by the UGV's radius, and pure-pursuit tracking within its speed and
+// turn limits (the drive model adds the acceleration limits and lags). The UAV stack never sees
+// any of this: only the UGV's motion, through its IMU and the relative-state estimate.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/dynamics/ugv.hpp"
+#include "conisim/math/rng.hpp"
+#include "conisim/world/world.hpp"
+
+namespace conisim {
+
+struct RandomGoalParams {
+  Eigen::Vector4d area_xy_m{-12.0, 12.0, -9.0, 9.0};  // goals drawn in [x_min, x_max] x [y_min, y_max] (m)
+  double min_goal_distance_m = 8.0;                  // goal at least this far from the start (m)
+  double grid_resolution_m = 0.1;                    // occupancy grid cell (m)
+  double inflation_margin_m = 0.15;                  // added to the UGV's half diagonal when inflating (m)
+  double grid_margin_m = 2.0;                        // the grid extends this far beyond area and start (m)
+  double lookahead_m = 0.8;                          // pure-pursuit lookahead (m)
+  double goal_tolerance_m = 0.3;                     // the goal is reached within this distance (m)
+  double turn_in_place_deg = 60.0;                   // heading error above which the UGV turns on the spot (deg)
+  int max_goal_draws = 1000;                         // draws before the map is declared to have no goal
+
+  template <class A> void visit(A& a) {
+    a("area_xy_m", area_xy_m, "m", Check::any());
+    a("min_goal_distance_m", min_goal_distance_m, "m", Check::non_negative());
+    a("grid_resolution_m", grid_resolution_m, "m", Check{0.01, 1.0, false, false});
+    a("inflation_margin_m", inflation_margin_m, "m", Check::non_negative());
+    a("grid_margin_m", grid_margin_m, "m", Check::non_negative());
+    a("lookahead_m", lookahead_m, "m", Check::positive());
+    a("goal_tolerance_m", goal_tolerance_m, "m", Check::positive());
+    a("turn_in_place_deg", turn_in_place_deg, "deg", Check{0.0, 180.0, true, false});
+    a("max_goal_draws", max_goal_draws, "", Check::at_least(1));
+  }
+};
+
+/// Obstacles the UGV must avoid, rasterised at the UGV's height and inflated: an x-y grid.
+class OccupancyGrid2D {
+ public:
+  /// Cells whose centre is within `inflation_m` of any primitive reaching below `height_m`.
+  OccupancyGrid2D(const World& world, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double resolution_m,
+                  double height_m, double inflation_m);
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_; }
+  bool occupied(int ix, int iy) const { return !inside(ix, iy) || occ_[index(ix, iy)] != 0; }
+  Eigen::Vector2i cell(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d centre(int ix, int iy) const;
+  /// 8-connected A* (octile heuristic, no corner cutting) from cell to cell; empty when unreachable.
+  std::vector<Eigen::Vector2d> astar(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+
+ private:
+  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
+  Eigen::Vector2d lo_;
+  double res_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint8_t> occ_;
+};
+
+enum class UgvDriverStatus { driving, reached, no_goal };
+
+/// Draws a goal and plans once at construction; command() tracks the path every driver tick.
+class RandomGoalDriver {
+ public:
+  RandomGoalDriver(const RandomGoalParams& params, const UgvParams& ugv, const World& world, const UgvState& start, Rng rng);
+  UgvCommand command(const UgvState& s);
+  UgvDriverStatus status() const { return status_; }
+  const std::string& message() const { return message_; }
+  const Eigen::Vector2d& goal_W() const { return goal_; }
+  const std::vector<Eigen::Vector2d>& path_W() const { return path_; }
+  double path_length_m() const;
+
+ private:
+  RandomGoalParams params_;
+  UgvParams ugv_;
+  Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> path_;
+  std::size_t progress_ = 0;  // index of the path point nearest the UGV so far
+  UgvDriverStatus status_ = UgvDriverStatus::no_goal;
+  std::string message_;
+};
+
+}  // namespace conisim
