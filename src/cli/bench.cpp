@@ -6,6 +6,7 @@
 
 #include "conisim/cli/commands.hpp"
 #include "conisim/config/loader.hpp"
+#include "conisim/sim/run.hpp"
 #include "conisim/sim/simulation.hpp"
 #include "conisim/math/rng.hpp"
 
@@ -281,15 +282,27 @@ int bench_trial(int repeats, const std::vector<std::string>& overrides, bool jso
   opts.overrides = overrides;
   const LoadedScenario loaded = load_default_scenario(opts);
   std::vector<double> rtf, wall;
+  std::vector<ComponentTimes> parts;
+  std::vector<double> record_s;
   TrialMetrics m;
   double sim_s = 0.0;
   TrialOutcome outcome = TrialOutcome::completed;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     Simulation sim(loaded.scenario);
-    while (sim.advance()) {
-    }
+    RunRecorder recorder(sim.plan().total / sim.plan().record + 2, loaded.scenario.uav_controller.mpc.horizon);
+    double rec = 0.0;
+    do {  // as run_scenario does, recording included
+      sim.run_events();
+      const auto tr = std::chrono::steady_clock::now();
+      if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);
+      if (sim.tick() % sim.plan().control == 0) recorder.sample_frame(sim, loaded.scenario.sim.record_lidar_every);
+      rec += std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+      sim.step_physics();
+    } while (!sim.ended());
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    parts.push_back(sim.component_times());
+    record_s.push_back(rec);
     wall.push_back(w);
     rtf.push_back(sim.time() / w);
     m = sim.metrics();
@@ -298,16 +311,30 @@ int bench_trial(int repeats, const std::vector<std::string>& overrides, bool jso
     log << "bench trial: repeat " << r + 1 << "/" << repeats << ": " << to_string(outcome) << " after " << sim_s << " s, "
         << w << " s wall\n";
   }
+  // Per-component budget of the median repeat: wall seconds per simulated second.
+  const std::size_t mid = static_cast<std::size_t>(std::min_element(wall.begin(), wall.end(), [&](double a, double b) {
+                                                     return std::abs(a - percentile(wall, 0.5)) < std::abs(b - percentile(wall, 0.5));
+                                                   }) - wall.begin());
+  const ComponentTimes& c = parts[mid];
+  const double per = 1.0 / std::max(sim_s, 1e-9);
+  const std::pair<const char*, double> budget[] = {
+      {"physics", c.physics_s * per},     {"lidar", c.lidar_s * per},   {"clearance", c.clearance_s * per},
+      {"perception", c.perception_s * per}, {"planner", c.planner_s * per}, {"nmpc", c.control_s * per},
+      {"recording", record_s[mid] * per}};
   if (json) {
     out << "{\"benchmark\":\"trial\",\"scenario\":\"" << loaded.scenario.name << "\",\"outcome\":\"" << to_string(outcome)
         << "\",\"sim_time_s\":" << sim_s << ",\"repeats\":" << repeats << ",\"median_wall_s\":" << percentile(wall, 0.5)
         << ",\"median_real_time_factor\":" << percentile(rtf, 0.5) << ",\"planner_median_ms\":" << m.planner_median_ms
         << ",\"control_median_ms\":" << m.control_median_ms << ",\"control_p99_ms\":" << m.control_p99_ms
-        << ",\"lidar_points_per_frame\":" << m.lidar_points_per_frame << "}\n";
+        << ",\"lidar_points_per_frame\":" << m.lidar_points_per_frame << ",\"wall_s_per_sim_s\":{";
+    for (std::size_t i = 0; i < std::size(budget); ++i) out << (i ? "," : "") << "\"" << budget[i].first << "\":" << budget[i].second;
+    out << "}}\n";
   } else {
     out << "trial (" << loaded.scenario.name << ", " << to_string(outcome) << " after " << sim_s << " s): median "
         << percentile(wall, 0.5) << " s wall, " << percentile(rtf, 0.5) << "x real time; planner " << m.planner_median_ms
-        << " ms, NMPC " << m.control_median_ms << " ms median per 10 ms tick\n";
+        << " ms, NMPC " << m.control_median_ms << " ms median per 10 ms tick; wall s per simulated s:";
+    for (const auto& [name, v] : budget) out << " " << name << " " << v;
+    out << "\n";
   }
   return 0;
 }

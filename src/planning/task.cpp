@@ -15,6 +15,26 @@ TaskSample task_sample(const TaskParams& task, double t_s) {
       const Eigen::Vector3d e(std::cos(th), std::sin(th), 0.0), e_t(-std::sin(th), std::cos(th), 0.0);
       return {task.centre_N + r * e, r * w * e_t, -r * w * w * e};
     }
+    case TaskType::directional_landing: {
+      // Hold A, fly A -> B (over the pad) at approach speed, descend B -> C, hold C.
+      const double az = deg2rad(task.approach_azimuth_deg);
+      const Eigen::Vector3d A(task.approach_distance_m * std::cos(az), task.approach_distance_m * std::sin(az), task.approach_height_m);
+      const Eigen::Vector3d B(0.0, 0.0, task.approach_height_m), C(0.0, 0.0, task.touchdown_target_z_m);
+      const double t1 = task.approach_hold_s, t2 = t1 + (B - A).norm() / task.approach_speed_mps;
+      const double t3 = t2 + (B - C).norm() / task.descent_speed_mps;
+      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+      if (t_s < t1) return {A, zero, zero};
+      if (t_s < t2) {
+        const Eigen::Vector3d v = (B - A).normalized() * task.approach_speed_mps;
+        return {A + (t_s - t1) * v, v, zero};
+      }
+      if (t_s < t3) {
+        const Eigen::Vector3d v = (C - B).normalized() * task.descent_speed_mps;
+        return {B + (t_s - t2) * v, v, zero};
+      }
+      return {C, zero, zero};
+    }
+    case TaskType::navigation: return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   }
   return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 }

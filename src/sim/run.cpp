@@ -75,7 +75,16 @@ void push_quat(RecordedChannel& c, const Eigen::Quaterniond& q) {
 
 }  // namespace
 
-RunRecorder::RunRecorder(std::int64_t samples) : channels_(std::begin(kLayout), std::end(kLayout)) {
+RunRecorder::RunRecorder(std::int64_t samples, int horizon) : channels_(std::begin(kLayout), std::end(kLayout)) {
+  // The whole reference the controller received, its points' positions side by side.
+  std::string cols;
+  for (int k = 1; k <= horizon; ++k)
+    cols += (k > 1 ? "," : "") + ("x" + std::to_string(k)) + ",y" + std::to_string(k) + ",z" + std::to_string(k);
+  channels_.push_back({"/reference/trajectory_p_NB_N", 3 * horizon, "m", "N",
+                       "positions of the reference trajectory (planner's, or the task's with planner none) the controller "
+                       "received at the latest control tick, points 1..H at dt apart",
+                       cols,
+                       {}});
   for (auto& c : channels_) c.data.reserve(static_cast<std::size_t>(samples * c.width));
 }
 
@@ -127,6 +136,13 @@ void RunRecorder::sample(const Simulation& sim) {
   (c++)->data.push_back(rep.compute_time_s);
   (c++)->data.push_back(static_cast<double>(sim.plan_summary().status));
   (c++)->data.push_back(sim.plan_time_s());
+  RecordedChannel& traj = *c++;
+  const auto& pts = sim.reference().points;
+  for (int k = 0; k < traj.width / 3; ++k) {
+    const Eigen::Vector3d p = k < static_cast<int>(pts.size()) ? pts[static_cast<std::size_t>(k)].p_NB_N
+                                                               : Eigen::Vector3d::Constant(std::nan(""));
+    traj.data.insert(traj.data.end(), {p.x(), p.y(), p.z()});
+  }
   ++rows_;
 }
 
@@ -145,7 +161,7 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   const std::string start = utc_now_iso8601();
   const auto wall0 = std::chrono::steady_clock::now();
   Simulation sim(scenario);
-  RunRecorder recorder(sim.plan().total / sim.plan().record + 2);
+  RunRecorder recorder(sim.plan().total / sim.plan().record + 2, scenario.uav_controller.mpc.horizon);
   do {
     sim.run_events();
     if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);

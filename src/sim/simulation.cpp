@@ -82,6 +82,9 @@ Simulation::Simulation(const Scenario& scenario)
 }
 
 namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
 void median_p99(std::vector<double> v, double* median, double* p99) {
   if (v.empty()) return;
   std::sort(v.begin(), v.end());
@@ -187,6 +190,8 @@ void Simulation::end(TrialOutcome outcome, const std::string& message) {
 
 void Simulation::run_events() {
   if (events_done_ || ended_) return;
+  const Clock::time_point t_events = Clock::now();
+  double inner = 0.0;  // parts timed on their own
   events_done_ = true;
   const double t = time();
   if (tick_ % plan_.ugv_control == 0) {
@@ -198,7 +203,10 @@ void Simulation::run_events() {
       ugv_cmd_ = {row[0], row[1]};
     }
     const FrameKinematics k = ugv_kinematics();
+    const Clock::time_point tc = Clock::now();
     ugv_in_collision_ = clearance_->box_collides(scenario_.ugv.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(scenario_.ugv), k.q_WN);
+    const double dc = seconds_since(tc);
+    times_.clearance_s += dc, inner += dc;
   }
   if (tick_ % plan_.imu == 0) imu_.sample(t, true_noninertial());
   if (tick_ % plan_.control == 0) {
@@ -207,7 +215,10 @@ void Simulation::run_events() {
     obs_.n_hat = imu_.last();
     assembler_.push_estimate(t, obs_.x_hat);
     if (lidar_ && lidar_->frames_completed() != obs_.frame_seq) {
+      const Clock::time_point tp = Clock::now();
       assembler_.assemble(lidar_->last_frame(), &obs_.points_N);
+      const double dp = seconds_since(tp);
+      times_.perception_s += dp, inner += dp;
       obs_.points_time_s = lidar_->last_frame().t_end;
       obs_.frame_seq = lidar_->frames_completed();
       ++frames_seen_;
@@ -224,6 +235,7 @@ void Simulation::run_events() {
       const auto w0 = std::chrono::steady_clock::now();
       plan_summary_ = planner_->plan(in, &ref_);
       plan_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      times_.planner_s += plan_time_s_, inner += plan_time_s_;
       plan_ms_.push_back(plan_time_s_ * 1e3);
     } else {
       task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
@@ -232,6 +244,7 @@ void Simulation::run_events() {
     if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u) != ControlStatus::ok) ++controller_failures_;
     pending_.emplace_back(tick_ + plan_.latency, u);
     control_ms_.push_back(controller_->report().compute_time_s * 1e3);
+    times_.control_s += controller_->report().compute_time_s, inner += controller_->report().compute_time_s;
     track_se_ += (true_relative().p_NB_N - task_sample(scenario_.task, t).p_N).squaredNorm();
   }
   while (!pending_.empty() && pending_.front().first <= tick_) {  // commands whose latency has passed
@@ -241,10 +254,18 @@ void Simulation::run_events() {
   if (tick_ % plan_.rate_loop == 0)
     rotor_cmd_ = rate_loop_.update(uav_model_, u_cmd_.thrust_mps2, u_cmd_.omega_B, uav_.omega_B,
                                    static_cast<double>(plan_.rate_loop) * plan_.h);
+  times_.physics_s += seconds_since(t_events) - inner;
 }
 
 void Simulation::step_physics() {
   if (ended_) return;
+  // Whatever path leaves this function, its time minus the separately timed parts is physics.
+  struct PhysicsTimer {
+    ComponentTimes& times;
+    Clock::time_point t0 = Clock::now();
+    double inner = 0.0;
+    ~PhysicsTimer() { times.physics_s += seconds_since(t0) - inner; }
+  } timer{times_};
   const double t0 = time();
   const Pose s0 = sensor_pose_W();
   const UgvState ugv0 = ugv_;
@@ -257,12 +278,18 @@ void Simulation::step_physics() {
   ugv_path_ += std::hypot(ugv_.x_m - ugv0.x_m, ugv_.y_m - ugv0.y_m);
   if (lidar_) {
     const MovingBox box = ugv_box_between(ugv0, ugv_);
+    const Clock::time_point tl = Clock::now();
     lidar_->cast(t0, time(), s0, sensor_pose_W(), &box);
+    const double dl = seconds_since(tl);
+    times_.lidar_s += dl, timer.inner += dl;
   }
 
   const bool finite = uav_.pack().allFinite() && ugv_.pack().allFinite();
   if (!finite) return end(TrialOutcome::diverged, "non-finite state");
+  const Clock::time_point tc = Clock::now();
   update_clearance();
+  const double dc = seconds_since(tc);
+  times_.clearance_s += dc, timer.inner += dc;
   const double dist = true_relative().p_NB_N.norm();
   if (dist > scenario_.sim.max_relative_distance_m)
     return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
@@ -275,17 +302,42 @@ void Simulation::step_physics() {
     return end(TrialOutcome::collision, "UAV sphere " + format_number(clearance_now_.distance_m) + " m from obstacle " +
                                             std::to_string(clearance_now_.obstacle) + " at " + at(uav_.p_WB_W) + " (limit " +
                                             format_number(so.collision_clearance_m) + " m)");
-  if (so.end_on_contact && ugv_clearance_ < so.collision_clearance_m)
+  const TaskParams& task = scenario_.task;
+  const RelativeState rel = true_relative();
+  const double radius = scenario_.uav.collision_radius_m;
+  // Landing: above the deck's footprint the deck is the target, not an obstacle; the touchdown
+  // (the sphere reaching the deck plane) ends the trial either way.
+  const Eigen::Vector2d half_deck = 0.5 * scenario_.ugv.body_size_m.head<2>();
+  const bool over_deck = task.type == TaskType::directional_landing && std::abs(rel.p_NB_N.x()) <= half_deck.x() &&
+                         std::abs(rel.p_NB_N.y()) <= half_deck.y() && rel.p_NB_N.z() > -radius;
+  if (so.end_on_contact && !over_deck && ugv_clearance_ < so.collision_clearance_m)
     return end(TrialOutcome::ugv_collision, "UAV sphere " + format_number(ugv_clearance_) + " m from the UGV body at " +
                                                 at(uav_.p_WB_W) + " (limit " + format_number(so.collision_clearance_m) + " m)");
-  if (so.end_on_contact && uav_.p_WB_W.z() <= scenario_.uav.collision_radius_m)
+  if (so.end_on_contact && uav_.p_WB_W.z() <= radius)
     return end(TrialOutcome::ground_contact, "UAV sphere touched the ground at " + at(uav_.p_WB_W));
-  if (driver_ && driver_->status() == UgvDriverStatus::reached)
+  if (over_deck && rel.p_NB_N.z() - radius <= 0.0) {
+    const double off = rel.p_NB_N.head<2>().norm(), speed = rel.v_NB_N.norm();
+    const double tilt = rad2deg(std::acos(std::clamp((rel.q_NB * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)));
+    const std::string what = "touchdown " + format_number(off) + " m from the pad centre at " + format_number(speed) +
+                             " m/s, tilted " + format_number(tilt) + " deg";
+    if (off <= task.pad_tolerance_m && speed <= task.max_touchdown_speed_mps && tilt <= task.max_touchdown_tilt_deg)
+      return end(TrialOutcome::success, what);
+    return end(TrialOutcome::landing_failed, what + " (limits " + format_number(task.pad_tolerance_m) + " m, " +
+                                                 format_number(task.max_touchdown_speed_mps) + " m/s, " +
+                                                 format_number(task.max_touchdown_tilt_deg) + " deg)");
+  }
+  if (task.type == TaskType::navigation && (rel.p_NB_N - task.point_N).norm() < task.goal_tolerance_m)
+    return end(TrialOutcome::success, "reached the goal (" + format_number(task.point_N.x()) + ", " +
+                                          format_number(task.point_N.y()) + ", " + format_number(task.point_N.z()) + ") m in N");
+  const bool task_ends_trial = task.type == TaskType::directional_landing || task.type == TaskType::navigation;
+  if (driver_ && !task_ends_trial && driver_->status() == UgvDriverStatus::reached)
     return end(TrialOutcome::success, "the UGV reached its goal (" + format_number(driver_->goal_W().x()) + ", " +
                                           format_number(driver_->goal_W().y()) + ") m");
-  if (tick_ >= plan_.total)
-    end(driver_ ? TrialOutcome::timeout : TrialOutcome::completed,
-        driver_ ? "the UGV had not reached its goal after " + format_number(so.duration_s) + " s" : "ran the full duration");
+  if (tick_ >= plan_.total) {
+    const bool has_goal = driver_ || task_ends_trial;
+    end(has_goal ? TrialOutcome::timeout : TrialOutcome::completed,
+        has_goal ? "the task was not completed after " + format_number(so.duration_s) + " s" : "ran the full duration");
+  }
 }
 
 bool Simulation::advance() {

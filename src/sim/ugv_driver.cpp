@@ -92,6 +92,33 @@ std::vector<Eigen::Vector2d> OccupancyGrid2D::astar(const Eigen::Vector2d& from,
   return path;
 }
 
+bool OccupancyGrid2D::segment_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_))));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector2i c = cell(a + (b - a) * (static_cast<double>(i) / steps));
+    if (occupied(c.x(), c.y())) return false;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector2d> OccupancyGrid2D::smooth(const std::vector<Eigen::Vector2d>& path, double spacing_m) const {
+  if (path.size() < 3) return path;
+  std::vector<Eigen::Vector2d> taut{path.front()};
+  for (std::size_t i = 0; i + 1 < path.size();) {
+    std::size_t j = i + 1;
+    while (j + 1 < path.size() && segment_free(path[i], path[j + 1])) ++j;
+    taut.push_back(path[j]);
+    i = j;
+  }
+  std::vector<Eigen::Vector2d> out{taut.front()};
+  for (std::size_t i = 1; i < taut.size(); ++i) {
+    const Eigen::Vector2d a = taut[i - 1], d = taut[i] - a;
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / spacing_m)));
+    for (int k = 1; k <= n; ++k) out.push_back(a + d * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
 RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvParams& ugv, const World& world,
                                    const UgvState& start, Rng rng)
     : params_(params), ugv_(ugv) {
@@ -119,7 +146,7 @@ RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvPara
       continue;
     }
     goal_ = goal;
-    path_ = std::move(path);
+    path_ = grid.smooth(path, params.grid_resolution_m);
     status_ = UgvDriverStatus::driving;
     message_ = "goal (" + format_number(goal.x()) + ", " + format_number(goal.y()) + ") m, path " +
                format_number(path_length_m()) + " m, after " + std::to_string(draws + 1) + " draws";

@@ -324,3 +324,44 @@ TEST(SimulationOutcome, TheDefaultTrialSucceedsWhenTheUgvArrivesUntouched) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+Simulation run_scenario_file(const std::string& name, std::vector<std::string> overrides = {}) {
+  LoadOptions o;
+  o.overrides = std::move(overrides);
+  Simulation sim(load_scenario(std::string(CONISIM_SOURCE_DIR) + "/scenarios/" + name, o).scenario);
+  while (sim.advance()) {
+  }
+  return sim;
+}
+
+TEST(SimulationTask, DirectionalLandingTouchesDownOnThePadOfATurningUgv) {
+  // scenarios/directional_landing.yaml: the UGV turns at 0.5 rad/s, then drives a curve.
+  const Simulation sim = run_scenario_file("directional_landing.yaml");
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  EXPECT_NE(sim.outcome_message().find("touchdown"), std::string::npos);
+  EXPECT_LT(sim.true_relative().p_NB_N.head<2>().norm(), 0.1);
+}
+
+TEST(SimulationTask, ATouchdownOutsideItsLimitsIsAFailedLanding) {
+  const Simulation sim = run_scenario_file("directional_landing.yaml", {"task.pad_tolerance_m=0.001"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::landing_failed) << sim.outcome_message();
+}
+
+TEST(SimulationTask, NavigationWithAStandingUgvIsTheWorldFrameCase) {
+  // The UGV at rest: the measured N is the inertial [(0, 0, g); 0; 0] up to IMU noise, and the
+  // UAV reaches a goal 22 m away (no obstacles: this checks the task, not the avoidance).
+  LoadOptions o;
+  o.overrides = {"world.source=none"};
+  Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/navigation_medium.yaml", o).scenario);
+  double worst_n = 0.0;
+  while (sim.advance())
+    worst_n = std::max(worst_n, (sim.last_observation().n_hat - inertial_noninertial(9.81)).cwiseAbs().maxCoeff());
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  EXPECT_LT(worst_n, 0.2);  // IMU white noise: 0.02 m/s^2 and 0.002 rad/s per sample
+}
+
+}  // namespace
+}  // namespace conisim

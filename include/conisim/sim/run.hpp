@@ -40,7 +40,8 @@ struct RecordedChannel {
 class RunRecorder {
  public:
   /// Reserves room for `samples` rows so recording never reallocates inside the loop.
-  explicit RunRecorder(std::int64_t samples);
+  /// `horizon`: points of the reference trajectory recorded per row.
+  RunRecorder(std::int64_t samples, int horizon);
   void sample(const Simulation& sim);
   /// Stores the frame the stack received if it is new and its index is a multiple of `every`.
   void sample_frame(const Simulation& sim, int every);

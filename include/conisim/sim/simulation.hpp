@@ -28,13 +28,17 @@ namespace conisim {
 /// was no goal to reach; timeout: the goal was not reached in time; collision / ugv_collision: the
 /// UAV sphere came within the clearance of an obstacle / the UGV body; ground_contact: the sphere
 /// touched z = 0; diverged: non-finite state or the UAV too far from the UGV; no_ugv_goal: the
-/// map had no free, reachable goal for the UGV.
-enum class TrialOutcome { completed, diverged, success, timeout, collision, ugv_collision, ground_contact, no_ugv_goal };
+/// map had no free, reachable goal for the UGV; landing_failed: touched the deck off the pad, too
+/// fast or tilted. The landing and navigation tasks succeed by completing (touchdown on the pad,
+/// the goal reached) rather than by the UGV's arrival.
+enum class TrialOutcome { completed, diverged, success, timeout, collision, ugv_collision, ground_contact, no_ugv_goal,
+                          landing_failed };
 inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {
     {TrialOutcome::completed, "completed"},        {TrialOutcome::diverged, "diverged"},
     {TrialOutcome::success, "success"},            {TrialOutcome::timeout, "timeout"},
     {TrialOutcome::collision, "collision"},        {TrialOutcome::ugv_collision, "ugv_collision"},
-    {TrialOutcome::ground_contact, "ground_contact"}, {TrialOutcome::no_ugv_goal, "no_ugv_goal"}};
+    {TrialOutcome::ground_contact, "ground_contact"}, {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
+    {TrialOutcome::landing_failed, "landing_failed"}};
 inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
 
 /// Per-trial metrics (what campaigns store per trial). Times are wall clock, everything else
@@ -55,6 +59,17 @@ struct TrialMetrics {
   std::int64_t lidar_frames = 0;
   double ugv_goal_distance_m = std::numeric_limits<double>::quiet_NaN();  // start to goal (random_goal)
   double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
+};
+
+/// Wall time spent per component of the loop (s), accumulated over the run (steady clock; a
+/// few reads per physics tick).
+struct ComponentTimes {
+  double physics_s = 0.0;     // both robots' RK4 steps, rate loop, IMU, estimate, end checks
+  double lidar_s = 0.0;       // ray casting
+  double clearance_s = 0.0;   // FCL clearance and the UGV body checks
+  double perception_s = 0.0;  // frame assembly into points in N
+  double planner_s = 0.0;
+  double control_s = 0.0;     // the controller (NMPC)
 };
 
 /// The metrics as (name with unit suffix, value) pairs, in a fixed order: what `conisim run
@@ -104,6 +119,7 @@ class Simulation {
   double min_clearance_time() const { return clearance_min_time_; }
   /// Metrics so far (medians and percentiles computed on the call).
   TrialMetrics metrics() const;
+  const ComponentTimes& component_times() const { return times_; }
   const LidarSensor* lidar() const { return lidar_.get(); }
   /// Pose of the LiDAR frame S in W now.
   Pose sensor_pose_W() const;
@@ -175,6 +191,7 @@ class Simulation {
   double track_se_ = 0.0, uav_path_ = 0.0, ugv_path_ = 0.0, points_sum_ = 0.0;
   std::int64_t frames_seen_ = 0;
   std::vector<double> plan_ms_, control_ms_;
+  ComponentTimes times_;
   ControlInput u_cmd_;
   std::int64_t controller_failures_ = 0;
   std::int64_t tick_ = 0;

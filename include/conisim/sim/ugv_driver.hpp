@@ -53,6 +53,11 @@ class OccupancyGrid2D {
   Eigen::Vector2d centre(int ix, int iy) const;
   /// 8-connected A* (octile heuristic, no corner cutting) from cell to cell; empty when unreachable.
   std::vector<Eigen::Vector2d> astar(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+  /// Whether every cell the straight segment a-b passes is free (sampled at half a cell).
+  bool segment_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// The grid path pulled taut (each point joined to the farthest later point in free line of
+  /// sight), then resampled every `spacing_m`: no stair steps for the tracker to weave over.
+  std::vector<Eigen::Vector2d> smooth(const std::vector<Eigen::Vector2d>& path, double spacing_m) const;
 
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
