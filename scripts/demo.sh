@@ -10,3 +10,9 @@ mkdir -p "$out_dir"
 echo
 echo "demo: time series of the default scenario written to $out_dir/default.h5"
 echo "demo: its layout is described in docs/output.md; read it with h5py as shown in the README."
+if /usr/bin/python3 -c "import h5py, matplotlib, numpy" 2>/dev/null; then
+  echo "demo: plots of the trial:"
+  /usr/bin/python3 "$CONISIM_ROOT/scripts/plot_trial.py" "$out_dir/default.h5" --out-prefix "$out_dir/default"
+else
+  echo "demo: Debian's python3-h5py / python3-matplotlib missing, no plots (scripts/install-deps.sh installs them)"
+fi

@@ -1,6 +1,8 @@
 // The command line as a user meets it: exit statuses, messages on stderr, JSON on stdout, and no
 // output file left behind by bad input.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -103,6 +105,17 @@ TEST_F(Cli, BenchMpcPrintsItsJsonRecord) {
   for (const char* key : {"\"benchmark\":\"mpc\"", "\"horizon\":20", "\"median_ms\":", "\"p95_ms\":", "\"p99_ms\":",
                           "\"median_iterations\":", "\"failures\":0"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+}
+
+TEST_F(Cli, PlotTrialDrawsItsThreeFigures) {
+  // scripts/plot_trial.py on a short default trial, with Debian's python3 (skipped without it).
+  if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib, numpy' >/dev/null 2>&1") != 0) GTEST_SKIP();
+  const fs::path h5 = dir_ / "trial.h5";
+  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --out " + h5.string()).status, 0);
+  const std::string cmd = "/usr/bin/python3 " CONISIM_SOURCE_DIR "/scripts/plot_trial.py " + h5.string() + " --out-prefix " +
+                          (dir_ / "trial").string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (const char* s : {"trial_top.png", "trial_flight.png", "trial_3d.png"}) EXPECT_GT(fs::file_size(dir_ / s), 10000u) << s;
 }
 
 TEST_F(Cli, BenchTrialPrintsItsJsonRecord) {

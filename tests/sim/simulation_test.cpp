@@ -365,3 +365,35 @@ TEST(SimulationTask, NavigationWithAStandingUgvIsTheWorldFrameCase) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(SimulationTask, SameSeedGivesAnIdenticalTrialRecord) {
+  // The whole closed loop (random goal, LiDAR noise, CoNi-OA, Ipopt) twice with one seed: every
+  // state and every deterministic metric bit for bit; wall times are the only difference allowed.
+  auto trial = [] {
+    LoadOptions o;
+    o.overrides = {"sim.duration_s=4.0"};
+    Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario);
+    std::vector<double> states;
+    while (sim.advance()) {
+      const auto x = sim.uav().pack();
+      states.insert(states.end(), x.data(), x.data() + x.size());
+    }
+    return std::pair{states, sim.metrics()};
+  };
+  const auto [a, ma] = trial();
+  const auto [b, mb] = trial();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b);
+  for (const auto& [name, va, vb] : {std::tuple{"min_clearance_m", ma.min_clearance_m, mb.min_clearance_m},
+                                     {"tracking_rmse_m", ma.tracking_rmse_m, mb.tracking_rmse_m},
+                                     {"uav_path_m", ma.uav_path_m, mb.uav_path_m},
+                                     {"ugv_path_m", ma.ugv_path_m, mb.ugv_path_m},
+                                     {"lidar_points_per_frame", ma.lidar_points_per_frame, mb.lidar_points_per_frame}})
+    EXPECT_EQ(va, vb) << name;
+}
+
+}  // namespace
+}  // namespace conisim
