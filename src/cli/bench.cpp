@@ -290,6 +290,7 @@ int bench_trial(int repeats, const std::vector<std::string>& overrides, bool jso
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     Simulation sim(loaded.scenario);
+    sim.time_components(true);
     RunRecorder recorder(sim.plan().total / sim.plan().record + 2, loaded.scenario.uav_controller.mpc.horizon);
     double rec = 0.0;
     do {  // as run_scenario does, recording included

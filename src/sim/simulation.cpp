@@ -190,8 +190,6 @@ void Simulation::end(TrialOutcome outcome, const std::string& message) {
 
 void Simulation::run_events() {
   if (events_done_ || ended_) return;
-  const Clock::time_point t_events = Clock::now();
-  double inner = 0.0;  // parts timed on their own
   events_done_ = true;
   const double t = time();
   if (tick_ % plan_.ugv_control == 0) {
@@ -203,10 +201,9 @@ void Simulation::run_events() {
       ugv_cmd_ = {row[0], row[1]};
     }
     const FrameKinematics k = ugv_kinematics();
-    const Clock::time_point tc = Clock::now();
+    const Clock::time_point tc = time_components_ ? Clock::now() : Clock::time_point{};
     ugv_in_collision_ = clearance_->box_collides(scenario_.ugv.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(scenario_.ugv), k.q_WN);
-    const double dc = seconds_since(tc);
-    times_.clearance_s += dc, inner += dc;
+    if (time_components_) times_.clearance_s += seconds_since(tc);
   }
   if (tick_ % plan_.imu == 0) imu_.sample(t, true_noninertial());
   if (tick_ % plan_.control == 0) {
@@ -217,8 +214,7 @@ void Simulation::run_events() {
     if (lidar_ && lidar_->frames_completed() != obs_.frame_seq) {
       const Clock::time_point tp = Clock::now();
       assembler_.assemble(lidar_->last_frame(), &obs_.points_N);
-      const double dp = seconds_since(tp);
-      times_.perception_s += dp, inner += dp;
+      times_.perception_s += seconds_since(tp);
       obs_.points_time_s = lidar_->last_frame().t_end;
       obs_.frame_seq = lidar_->frames_completed();
       ++frames_seen_;
@@ -235,16 +231,16 @@ void Simulation::run_events() {
       const auto w0 = std::chrono::steady_clock::now();
       plan_summary_ = planner_->plan(in, &ref_);
       plan_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      times_.planner_s += plan_time_s_, inner += plan_time_s_;
+      times_.planner_s += plan_time_s_;
       plan_ms_.push_back(plan_time_s_ * 1e3);
-    } else {
+    } else if (scenario_.uav_controller.type != ControllerType::open_loop) {  // open loop ignores references
       task_reference(scenario_.task, t, obs_.n_hat, scenario_.planner.coni_oa.theta_low_deg, mpc.horizon, mpc.dt_s, &ref_);
     }
     ControlInput u;
     if (controller_->compute(obs_, ref_, scenario_.uav_controller.budget_s, &u) != ControlStatus::ok) ++controller_failures_;
     pending_.emplace_back(tick_ + plan_.latency, u);
     control_ms_.push_back(controller_->report().compute_time_s * 1e3);
-    times_.control_s += controller_->report().compute_time_s, inner += controller_->report().compute_time_s;
+    times_.control_s += controller_->report().compute_time_s;
     track_se_ += (true_relative().p_NB_N - task_sample(scenario_.task, t).p_N).squaredNorm();
   }
   while (!pending_.empty() && pending_.front().first <= tick_) {  // commands whose latency has passed
@@ -254,18 +250,14 @@ void Simulation::run_events() {
   if (tick_ % plan_.rate_loop == 0)
     rotor_cmd_ = rate_loop_.update(uav_model_, u_cmd_.thrust_mps2, u_cmd_.omega_B, uav_.omega_B,
                                    static_cast<double>(plan_.rate_loop) * plan_.h);
-  times_.physics_s += seconds_since(t_events) - inner;
 }
 
 void Simulation::step_physics() {
   if (ended_) return;
-  // Whatever path leaves this function, its time minus the separately timed parts is physics.
-  struct PhysicsTimer {
-    ComponentTimes& times;
-    Clock::time_point t0 = Clock::now();
-    double inner = 0.0;
-    ~PhysicsTimer() { times.physics_s += seconds_since(t0) - inner; }
-  } timer{times_};
+  // With component timing on, three clock reads per tick split RK4 steps, LiDAR and clearance;
+  // off (the default) the 1 kHz loop reads no clock (kvm-clock's vDSO read costs ~80 ns here).
+  const bool timed = time_components_;
+  const Clock::time_point c0 = timed ? Clock::now() : Clock::time_point{};
   const double t0 = time();
   const Pose s0 = sensor_pose_W();
   const UgvState ugv0 = ugv_;
@@ -275,22 +267,23 @@ void Simulation::step_physics() {
   ++tick_;
   events_done_ = false;
   uav_path_ += (uav_.p_WB_W - uav0).norm();
-  ugv_path_ += std::hypot(ugv_.x_m - ugv0.x_m, ugv_.y_m - ugv0.y_m);
+  const double ugv_dx = ugv_.x_m - ugv0.x_m, ugv_dy = ugv_.y_m - ugv0.y_m;
+  ugv_path_ += std::sqrt(ugv_dx * ugv_dx + ugv_dy * ugv_dy);
+  const Clock::time_point c1 = timed ? Clock::now() : c0;
+  times_.physics_s += std::chrono::duration<double>(c1 - c0).count();
   if (lidar_) {
     const MovingBox box = ugv_box_between(ugv0, ugv_);
-    const Clock::time_point tl = Clock::now();
     lidar_->cast(t0, time(), s0, sensor_pose_W(), &box);
-    const double dl = seconds_since(tl);
-    times_.lidar_s += dl, timer.inner += dl;
   }
+  const Clock::time_point c2 = timed ? Clock::now() : c1;
+  times_.lidar_s += std::chrono::duration<double>(c2 - c1).count();
 
   const bool finite = uav_.pack().allFinite() && ugv_.pack().allFinite();
   if (!finite) return end(TrialOutcome::diverged, "non-finite state");
-  const Clock::time_point tc = Clock::now();
   update_clearance();
-  const double dc = seconds_since(tc);
-  times_.clearance_s += dc, timer.inner += dc;
-  const double dist = true_relative().p_NB_N.norm();
+  if (timed) times_.clearance_s += seconds_since(c2);
+  const RelativeState rel = true_relative();
+  const double dist = rel.p_NB_N.norm();
   if (dist > scenario_.sim.max_relative_distance_m)
     return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
                                            format_number(scenario_.sim.max_relative_distance_m) + " m)");
@@ -303,7 +296,6 @@ void Simulation::step_physics() {
                                             std::to_string(clearance_now_.obstacle) + " at " + at(uav_.p_WB_W) + " (limit " +
                                             format_number(so.collision_clearance_m) + " m)");
   const TaskParams& task = scenario_.task;
-  const RelativeState rel = true_relative();
   const double radius = scenario_.uav.collision_radius_m;
   // Landing: above the deck's footprint the deck is the target, not an obstacle; the touchdown
   // (the sphere reaching the deck plane) ends the trial either way.

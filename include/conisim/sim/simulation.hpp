@@ -61,10 +61,11 @@ struct TrialMetrics {
   double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
 };
 
-/// Wall time spent per component of the loop (s), accumulated over the run (steady clock; a
-/// few reads per physics tick).
+/// Wall time spent per component of the loop (s), accumulated over the run (steady clock: three
+/// reads per physics tick when Simulation::time_components is on, two per timed event). The rate
+/// loop, IMU, estimate and end checks (a few hundred ns per tick) are in none of them.
 struct ComponentTimes {
-  double physics_s = 0.0;     // both robots' RK4 steps, rate loop, IMU, estimate, end checks
+  double physics_s = 0.0;     // both robots' RK4 steps
   double lidar_s = 0.0;       // ray casting
   double clearance_s = 0.0;   // FCL clearance and the UGV body checks
   double perception_s = 0.0;  // frame assembly into points in N
@@ -119,7 +120,10 @@ class Simulation {
   double min_clearance_time() const { return clearance_min_time_; }
   /// Metrics so far (medians and percentiles computed on the call).
   TrialMetrics metrics() const;
+  /// Wall time per component; physics, LiDAR and clearance are only timed after
+  /// time_components(true) (benchmarks), so a plain run reads no clock at 1 kHz.
   const ComponentTimes& component_times() const { return times_; }
+  void time_components(bool on) { time_components_ = on; }
   const LidarSensor* lidar() const { return lidar_.get(); }
   /// Pose of the LiDAR frame S in W now.
   Pose sensor_pose_W() const;
@@ -192,6 +196,7 @@ class Simulation {
   std::int64_t frames_seen_ = 0;
   std::vector<double> plan_ms_, control_ms_;
   ComponentTimes times_;
+  bool time_components_ = false;
   ControlInput u_cmd_;
   std::int64_t controller_failures_ = 0;
   std::int64_t tick_ = 0;
