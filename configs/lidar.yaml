@@ -22,8 +22,11 @@ lidar:
   range_noise_sigma_m: 0.02           # (m)
   angular_noise_sigma_deg: 0.15       # per axis (deg)
   dropout_probability: 0.0            # (-)
-  mount_xyz_B_m: [0.0, 0.0, 0.08]     # sensor origin in B (m): on top of the frame
-  mount_rpy_B_deg: [0.0, 0.0, 0.0]    # upright; [180, 0, 0] mounts it inverted (deg)
+  # Inverted under the frame (FOV -52..+7 deg), as on many Mid-360 quadrotors; the paper does not
+  # say. Upright (+0.08 m, [0, 0, 0]) most returns lie above the UAV, r (Eq. 5) points down and
+  # CoNi-OA's trajectories sink: 8/10 ground contacts in leader_following_dense (docs/trial.md).
+  mount_xyz_B_m: [0.0, 0.0, -0.08]    # sensor origin in B (m)
+  mount_rpy_B_deg: [180.0, 0.0, 0.0]  # Z-Y-X (deg); [0, 0, 0] is upright
   backend: auto                       # auto | analytic | octomap
   grid_cell_m: 1.0                    # analytic tracer's x-y grid cell (m)
   record_truth: false                 # keep true hit points and obstacle ids per return (tests, exports)

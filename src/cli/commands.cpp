@@ -402,9 +402,9 @@ int cmd_calibrate(const std::string& scenario_path, const std::string& out, doub
     assembler.push_estimate(0.0, x);
     std::vector<Eigen::Vector3f> pts;
     assembler.assemble(lidar.last_frame(), &pts);
-    double S = 0.0;
-    for (const auto& q : pts) S += 1.0 / std::pow(std::max((x.p_NB_N - q.cast<double>()).norm() - p.robot_radius_m, p.min_distance_m), 2.0);
-    const Eigen::Vector3d r = reference_direction(p, x.p_NB_N, pts);
+    double raw = 0.0;  // sum of (D_scal / D_o)^2: S = raw / D_scal^2 (s = 2), planar or not as configured
+    const Eigen::Vector3d r = reference_direction(p, x.p_NB_N, pts, &raw);
+    const double S = raw / (p.d_scal_m * p.d_scal_m);
     const Eigen::Vector3d v(1.0, 0.0, 0.0);
     rows.push_back({d, static_cast<double>(pts.size()), S, r.norm(), lambda_r(r.norm(), r.dot(v) > 0.0 && r.norm() > 1.0),
                     lambda_t(r.norm())});

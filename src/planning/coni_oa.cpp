@@ -1,5 +1,6 @@
 #include "conisim/planning/coni_oa.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
@@ -8,17 +9,24 @@
 namespace conisim {
 
 Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
-                                    std::span<const Eigen::Vector3f> points) {
+                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum) {
+  if (raw_weight_sum) *raw_weight_sum = 0.0;
   if (points.empty()) return Eigen::Vector3d::Zero();
   // D_o = |xi - xi_o| - R; when any D_o falls below the floor, all are shifted so the least equals
   // it (FOA's public code): points inside the robot sphere still push, with the largest weight.
   double d_min = std::numeric_limits<double>::infinity();
-  for (const auto& q : points) d_min = std::min(d_min, (xi - q.cast<double>()).norm() - p.robot_radius_m);
+  const double kz = p.planar ? 0.0 : 1.0;
+  auto offset = [&](const Eigen::Vector3f& q) {
+    Eigen::Vector3d d = xi - q.cast<double>();
+    d.z() *= kz;
+    return d;
+  };
+  for (const auto& q : points) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
   const double shift = d_min < p.min_distance_m ? p.min_distance_m - d_min : 0.0;
   Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero();
   double w_sum = 0.0;
   for (const auto& q : points) {
-    const Eigen::Vector3d diff = xi - q.cast<double>();
+    const Eigen::Vector3d diff = offset(q);
     const double dist = diff.norm();
     const double D = dist - p.robot_radius_m + shift;
     const double w = std::pow(p.d_scal_m / D, p.power_s);  // Eq. 7
@@ -26,6 +34,7 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
     if (dist > 0.0) sum_dir += w * diff / dist;
   }
   // Eq. 6: normalise by min(sum, w_max) when that exceeds 1.
+  if (raw_weight_sum) *raw_weight_sum = w_sum;
   const double w_hat_sum = std::min(w_sum, p.w_max);
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
 }
@@ -52,7 +61,7 @@ struct Sums {
 /// One vectorised pass over the far points: sums of w = (D_scal / (D + shift))^2 and of the
 /// weighted unit directions, the least D and the count of near points (left out). Float lanes
 /// over blocks of 512 points, block sums added in double.
-Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal) {
+Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz) {
   Sums s;
   const int n = static_cast<int>(pts.size());
   for (int b0 = 0; b0 < n; b0 += 512) {
@@ -64,7 +73,7 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
     int near = 0;
 #pragma omp simd reduction(+ : sw, sx, sy, sz, near) reduction(min : dmin)
     for (int i = 0; i < m; ++i) {
-      const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = xi.z() - pz[i];
+      const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = kz * (xi.z() - pz[i]);
       const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
       const float d_raw = dist - R;
       const bool is_near = d_raw < kNearD;
@@ -86,34 +95,53 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
 }
 }  // namespace
 
-Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points) {
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points,
+                                         double* raw_weight_sum) {
+  if (raw_weight_sum) *raw_weight_sum = 0.0;
   if (points.size() == 0) return Eigen::Vector3d::Zero();
   const float R = static_cast<float>(p.robot_radius_m), d_scal = static_cast<float>(p.d_scal_m);
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
-  Sums s = far_sums(points, xl, R, 0.0f, d_scal);
+  const float kz = p.planar ? 0.0f : 1.0f;
+  auto offset = [&](const Eigen::Vector3f& q) {
+    Eigen::Vector3d d = xi - q.cast<double>();
+    d.z() *= kz;
+    return d;
+  };
+  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz);
   double shift = 0.0;
   if (s.near > 0) {
     // Exact floor and exact near terms, in double, from the original points.
     double d_min = std::numeric_limits<double>::infinity();
-    for (const auto& q : points.source) d_min = std::min(d_min, (xi - q.cast<double>()).norm() - p.robot_radius_m);
+    for (const auto& q : points.source) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
     if (d_min < p.min_distance_m) {
       shift = p.min_distance_m - d_min;
-      s = far_sums(points, xl, R, static_cast<float>(shift), d_scal);
+      s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz);
     }
     for (std::size_t i = 0; i < points.size(); ++i) {
       // The same near/far split as the float pass (decided on the float geometry); summed exactly.
-      const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = xl.z() - points.z[i];
+      const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
       if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= kNearD) continue;
-      const Eigen::Vector3d diff = xi - points.source[i].cast<double>();
+      const Eigen::Vector3d diff = offset(points.source[i]);
       const double dist = diff.norm();
       const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
       s.w += w;
       if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
     }
   }  // without near points every D_o exceeds 5 cm, so the 1 mm floor cannot apply
+  if (raw_weight_sum) *raw_weight_sum = s.w;
   const double w_hat_sum = std::min(s.w, p.w_max);
   const Eigen::Vector3d sum_dir(s.x, s.y, s.z);
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
+}
+
+Eigen::Vector3d escape_velocity(const ConiOaParams& p, const Eigen::Vector3d& r, double raw_weight_sum) {
+  const double rn = r.norm();
+  if (p.escape_speed_mps <= 0.0 || rn <= 0.0) return Eigen::Vector3d::Zero();
+  const double fade = p.w_max > p.escape_onset
+                          ? std::clamp((raw_weight_sum - p.escape_onset) / (p.w_max - p.escape_onset), 0.0, 1.0)
+                          : (raw_weight_sum >= p.w_max ? 1.0 : 0.0);
+  // |r| < 1 means the points' directions partly cancel (a corridor): the escape shrinks with it.
+  return p.escape_speed_mps * fade / std::max(1.0, rn) * r;
 }
 
 Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r) {
@@ -186,24 +214,35 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   // The vectorised kernel needs s = 2 (the paper's value); other powers take the double path.
   const bool simd = p.power_s == 2.0;
   if (simd) soa_.assign(pts, obs.x_hat.p_NB_N);
-  auto direction = [&](const Eigen::Vector3d& xi) {
-    return simd ? reference_direction_simd(p, xi, soa_) : reference_direction(p, xi, pts);
+  auto direction = [&](const Eigen::Vector3d& xi, double* w_raw) {
+    return simd ? reference_direction_simd(p, xi, soa_, w_raw) : reference_direction(p, xi, pts, w_raw);
   };
   out->dt_s = p.dt_s;
   out->points.resize(static_cast<std::size_t>(p.horizon));
-  if (!obs.x_hat.p_NB_N.allFinite() || !in.goal_N.allFinite())
+  if (!obs.x_hat.p_NB_N.allFinite() || !in.goal_N.allFinite() || !in.goal_v_N.allFinite())
     return {PlanStatus::invalid_input, "non-finite position or goal"};
+  // Eq. 13, with conisim's two optional terms: the task's velocity and the escape along r.
+  const double ff = p.task_feedforward ? 1.0 : 0.0;
+  auto initial_velocity = [&](const Eigen::Vector3d& xi, const Eigen::Vector3d& r, double w_raw,
+                              const Eigen::Vector3d& goal, const Eigen::Vector3d& goal_v) {
+    return bound_unit(ff * goal_v - p.k_p * (xi - goal) + escape_velocity(p, r, w_raw));
+  };
 
-  // Algorithm 2.
+  // Algorithm 2; the goal of step i is the task trajectory's point at that step's time.
+  double w_raw = 0.0;
   Eigen::Vector3d p_last = obs.x_hat.p_NB_N;
-  Eigen::Vector3d v_init = bound_unit(-p.k_p * (p_last - in.goal_N));
-  Eigen::Vector3d v_last = modulation_matrix(p, direction(p_last), v_init) * v_init;
+  Eigen::Vector3d r = direction(p_last, &w_raw);
+  Eigen::Vector3d v_init = initial_velocity(p_last, r, w_raw, in.goal_N, in.goal_v_N);
+  Eigen::Vector3d v_last = modulation_matrix(p, r, v_init) * v_init;
   Eigen::Quaterniond q_prev = obs.x_hat.q_NB;
   bool modulated = false;
   for (int i = 0; i < p.horizon; ++i) {
     const Eigen::Vector3d p_ref = p_last + v_last * p.dt_s;
-    v_init = bound_unit(-p.k_p * (p_ref - in.goal_N));
-    const Eigen::Vector3d r = direction(p_ref);
+    const bool on_task = static_cast<std::size_t>(i) < in.task_N.size();
+    const Eigen::Vector3d goal = on_task ? in.task_N[static_cast<std::size_t>(i)].p_NB_N : in.goal_N;
+    const Eigen::Vector3d goal_v = on_task ? in.task_N[static_cast<std::size_t>(i)].v_NB_N : in.goal_v_N;
+    r = direction(p_ref, &w_raw);
+    v_init = initial_velocity(p_ref, r, w_raw, goal, goal_v);
     modulated = modulated || r.norm() > 0.0;
     const Eigen::Vector3d v_ref = modulation_matrix(p, r, v_init) * v_init;
     const Eigen::Vector3d a_ref = (v_ref - v_last) / p.dt_s;  // Eq. 14

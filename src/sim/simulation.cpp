@@ -225,7 +225,12 @@ void Simulation::run_events() {
       // LiDAR points, estimate and N in, a reference in N out; the goal is the task's, now.
       PlannerInput in;
       in.observation = &obs_;
-      in.goal_N = task_sample(scenario_.task, t).p_N;
+      const TaskSample goal = task_sample(scenario_.task, t);
+      in.goal_N = goal.p_N;
+      in.goal_v_N = goal.v_N;
+      const ConiOaParams& cp = scenario_.planner.coni_oa;
+      task_reference(scenario_.task, t, obs_.n_hat, cp.theta_low_deg, cp.horizon, cp.dt_s, &task_ref_);
+      in.task_N = task_ref_.points;
       in.gravity_mps2 = scenario_.sim.gravity_mps2;
       in.budget_s = scenario_.uav_controller.budget_s;
       const auto w0 = std::chrono::steady_clock::now();

@@ -251,7 +251,7 @@ TEST_F(Cli, PlanReadsAFrameStoredInARunFile) {
 TEST_F(Cli, CalibrateSuggestsWeights) {
   const Result r = run("calibrate --json --out " + (dir_ / "profile.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("\"suggested_d_scal_m\":0.13"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"suggested_d_scal_m\":0.112"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir_ / "profile.csv"));
   EXPECT_EQ(run("calibrate --onset-m 0.2 --reverse-m 0.5").status, 2);
 }

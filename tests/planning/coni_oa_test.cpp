@@ -272,3 +272,101 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
 
 }  // namespace
 }  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(ConiOaExtensions, EscapeFadesInAlongRAndIsOffByDefault) {
+  ConiOaParams p;
+  const Eigen::Vector3d r(0.0, 0.6, 0.0);  // |r| < 1: a partly cancelling set of points
+  EXPECT_EQ(escape_velocity(p, r, 100.0), Eigen::Vector3d::Zero());  // escape_speed_mps = 0: Eq. 13 as printed
+  p.escape_speed_mps = 2.0;
+  EXPECT_EQ(escape_velocity(p, r, p.escape_onset), Eigen::Vector3d::Zero());
+  const double mid = 0.5 * (p.escape_onset + p.w_max);
+  EXPECT_TRUE(escape_velocity(p, r, mid).isApprox(Eigen::Vector3d(0.0, 0.5 * 2.0 * 0.6, 0.0), 1e-12));
+  EXPECT_TRUE(escape_velocity(p, r, 2.0 * p.w_max).isApprox(Eigen::Vector3d(0.0, 2.0 * 0.6, 0.0), 1e-12));
+  const Eigen::Vector3d r_close(0.0, 0.0, 1.6);  // |r| > 1: a unit direction, full speed
+  EXPECT_TRUE(escape_velocity(p, r_close, p.w_max).isApprox(Eigen::Vector3d(0.0, 0.0, 2.0), 1e-12));
+}
+
+TEST(ConiOaExtensions, AtAGoalAtRestOnlyTheEscapeMovesTheUavAwayFromPoints) {
+  // The UAV on its goal, a wall of points 0.45 m ahead (x): the published field stays put
+  // (v_init = 0, M v_init = 0); with the escape it backs away, and its normal velocity survives
+  // the modulation (Eq. 9's sign flip keeps velocities along r).
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = -10; i <= 10; ++i)
+    for (int k = -10; k <= 10; ++k) wall.emplace_back(1.45f, 0.05f * i, 1.0f + 0.05f * k);
+  const Eigen::Vector3d start(1.0, 0.0, 1.0);
+  ConiOaParams p;
+  ReferenceTrajectory published, escaping;
+  ASSERT_EQ(plan_from(p, start, start, wall, &published).status, PlanStatus::ok);
+  for (const auto& rp : published.points) EXPECT_LT((rp.p_NB_N - start).norm(), 1e-9);
+  p.escape_speed_mps = 2.0;
+  ASSERT_EQ(plan_from(p, start, start, wall, &escaping).status, PlanStatus::ok);
+  EXPECT_LT(escaping.points.front().v_NB_N.x(), -0.1);
+  EXPECT_LT(escaping.points.back().p_NB_N.x(), start.x() - 0.1);
+  EXPECT_LT(std::abs(escaping.points.back().p_NB_N.y()), 1e-6);  // straight back: the wall is symmetric
+}
+
+TEST(ConiOaExtensions, TaskTrajectoryGoalsWithFeedForwardTrackAMovingGoalWithoutLag) {
+  // No points: the goal of step i is the task trajectory's point at t + (i + 1) dt, here a line
+  // at 0.5 m/s through the UAV's position. Fed forward, the reference lies on it; without, it lags
+  // by v / k_p at most (the proportional field's steady lag).
+  const Eigen::Vector3d start(0.0, 0.0, 1.0), v(0.5, 0.0, 0.0);
+  ConiOaParams p;
+  std::vector<ReferencePoint> task(static_cast<std::size_t>(p.horizon));
+  for (int i = 0; i < p.horizon; ++i) {
+    task[static_cast<std::size_t>(i)].p_NB_N = start + (i + 1) * p.dt_s * v;
+    task[static_cast<std::size_t>(i)].v_NB_N = v;
+  }
+  const Observation obs = observation_at(start, {});
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = start;
+  in.goal_v_N = v;
+  in.task_N = task;
+  for (bool ff : {true, false}) {
+    p.task_feedforward = ff;
+    ConiOaPlanner planner(p);
+    ReferenceTrajectory traj;
+    EXPECT_EQ(planner.plan(in, &traj).status, PlanStatus::unmodulated);
+    const double lag = (task.back().p_NB_N - traj.points.back().p_NB_N).norm();
+    if (ff) {
+      EXPECT_LT(lag, 1e-9);
+      EXPECT_TRUE(traj.points.back().v_NB_N.isApprox(v, 1e-9));
+    } else {
+      EXPECT_GT(lag, 0.5 * v.norm() / p.k_p);
+      EXPECT_LT(lag, v.norm() / p.k_p + 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace conisim
+
+namespace conisim {
+namespace {
+
+TEST(ConiOaExtensions, PlanarReferenceDirectionIgnoresWhereAPillarIsSeenVertically) {
+  // A pillar 1 m ahead seen only below the UAV (the inverted Mid-360's view from 0.8 m): the 3D r
+  // leans upwards; the planar r is horizontal and points straight back from the pillar.
+  std::vector<Eigen::Vector3f> seen;
+  for (int k = 0; k < 16; ++k)
+    for (int a = -4; a <= 4; ++a) seen.emplace_back(1.0f + 0.3f * (1.0f - std::cos(0.2f * a)), 0.3f * std::sin(0.2f * a), 0.05f * k);
+  const Eigen::Vector3d xi(-0.3, 0.0, 0.8);
+  ConiOaParams p;
+  p.planar = false;
+  const Eigen::Vector3d r3 = reference_direction(p, xi, seen);
+  p.planar = true;
+  const Eigen::Vector3d r2 = reference_direction(p, xi, seen);
+  EXPECT_GT(r3.z() / r3.norm(), 0.2);
+  EXPECT_EQ(r2.z(), 0.0);
+  EXPECT_LT(r2.x(), 0.0);
+  EXPECT_NEAR(r2.y() / r2.norm(), 0.0, 1e-6);
+  PointsSoA soa;  // the vectorised path agrees
+  soa.assign(seen, xi);
+  EXPECT_TRUE(reference_direction_simd(p, xi, soa).isApprox(r2, 1e-5));
+}
+
+}  // namespace
+}  // namespace conisim

@@ -154,6 +154,7 @@ TEST(Simulation, UavStackReceivesLidarFramesInN) {
                  "lidar.range_noise_sigma_m=0", "lidar.angular_noise_sigma_deg=0", "perception.voxel_size_m=0",
                  "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=0.25"};
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
+  ASSERT_TRUE(sc.perception.filter_ugv_body);  // the default: the UGV's own box is not among the points
   Simulation sim(sc);
   while (sim.advance()) {
   }
@@ -306,8 +307,8 @@ TEST(SimulationOutcome, ControlLatencyDelaysEveryCommandByItsTicks) {
 }
 
 TEST(SimulationOutcome, TheDefaultTrialSucceedsWhenTheUgvArrivesUntouched) {
-  // scenarios/default.yaml, seed 1: the UGV reaches its goal (measured: 26.7 s), CoNi-OA and
-  // CoNi-MPC keep the UAV more than 0.1 m from every pillar (measured minimum 0.43 m).
+  // scenarios/default.yaml, seed 1: the UGV reaches its goal (measured: 25.7 s), CoNi-OA and
+  // CoNi-MPC keep the UAV more than 0.1 m from every pillar (measured minimum 0.36 m).
   LoadOptions o;
   const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o);
   Simulation sim(l.scenario);
@@ -368,6 +369,53 @@ TEST(SimulationTask, NavigationWithAStandingUgvIsTheWorldFrameCase) {
 
 namespace conisim {
 namespace {
+
+TEST(SimulationTask, LeaderFollowingHoldsItsPointBehindTheFastUgvWithoutObstacles) {
+  // The fast class (1.5 m/s, 1.5 rad/s) through an empty map, CoNi-OA + CoNi-MPC with the UGV's
+  // angular acceleration differenced from its gyro and kept in the model (measured RMSE 0.080 m,
+  // seeds 1-3: 0.079-0.080 m; with the paper's beta = 0 it is 0.14-0.15 m: docs/trial.md).
+  const Simulation sim = run_scenario_file(
+      "leader_following_sparse.yaml", {"world.source=none", "ugv.v_max_mps=1.5", "ugv.omega_max_radps=1.5",
+                                       "ugv.imu.beta_mode=finite_difference", "uav_controller.mpc.use_beta=true"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  EXPECT_GT(sim.metrics().ugv_path_m, 8.0);
+  EXPECT_LT(sim.metrics().tracking_rmse_m, 0.1);
+}
+
+TEST(SimulationTask, OrbitTracksItsCircleAroundADrivingUgv) {
+  // Starting on the circle (phase 0); CoNi-OA's goals are the circle's points over the horizon with
+  // their velocity fed forward (measured RMSE 0.037 m; 0.177 m without the feed-forward).
+  const Simulation sim = run_scenario_file("orbit_sparse.yaml", {"world.source=none", "initial.uav_p_NB_N=[2.0, 0.0, 0.5]"});
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  EXPECT_LT(sim.metrics().tracking_rmse_m, 0.1);
+  EXPECT_GT(sim.metrics().uav_path_m, sim.metrics().ugv_path_m);  // it circles while it follows
+}
+
+TEST(SimulationTask, APillarOnTheTaskPathIsAvoidedOnlyWithAPlanner) {
+  // scenarios/pillar_on_path.yaml: the leader-following point sweeps through a pillar. `none`
+  // collides; so does CoNi-OA as published (at a goal at rest v_init = 0 and M v_init = 0: the
+  // field has nothing to turn); with conisim's escape term it keeps clear (measured min 0.30 m).
+  // The pillar is 0.1 m off the point's line: exactly on it, the escape points straight back along
+  // the approach (a saddle of the field) and the UAV collides too (docs/trial.md).
+  const Simulation none = run_scenario_file("pillar_on_path.yaml", {"planner.type=none"});
+  EXPECT_EQ(none.outcome(), TrialOutcome::collision) << none.outcome_message();
+  const Simulation published = run_scenario_file("pillar_on_path.yaml", {"planner.coni_oa.escape_speed_mps=0"});
+  EXPECT_EQ(published.outcome(), TrialOutcome::collision) << published.outcome_message();
+  const Simulation escape = run_scenario_file("pillar_on_path.yaml");
+  EXPECT_EQ(escape.outcome(), TrialOutcome::completed) << escape.outcome_message();
+  EXPECT_GE(escape.metrics().min_clearance_m, 0.1);
+  EXPECT_LT((escape.true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);  // back on its point
+}
+
+TEST(SimulationTask, WorldFrameNavigationCrossesASparseForest) {
+  // scenarios/navigation_sparse.yaml: the UGV at rest, 100 pillars between the UAV and its goal
+  // 22 m away; seed 1 (measured: arrives after 22.3 s, minimum clearance 0.19 m). Not every map
+  // is crossed: seeds 1-10 give 6 arrivals and 4 stalls (timeouts), no collision (docs/trial.md).
+  const Simulation sim = run_scenario_file("navigation_sparse.yaml");
+  EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
+  EXPECT_GE(sim.metrics().min_clearance_m, 0.1);
+  EXPECT_GT(sim.metrics().uav_path_m, 22.0);
+}
 
 TEST(SimulationTask, SameSeedGivesAnIdenticalTrialRecord) {
   // The whole closed loop (random goal, LiDAR noise, CoNi-OA, Ipopt) twice with one seed: every

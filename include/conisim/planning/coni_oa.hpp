@@ -12,16 +12,21 @@
 namespace conisim {
 
 struct ConiOaParams {
-  double d_scal_m = 0.13;         // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
+  double d_scal_m = 0.1122;       // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
   double power_s = 2.0;           // s of Eq. 7 (-)
   double robot_radius_m = 0.2;    // R of Eq. 7: the UAV's collision sphere (m)
-  double w_max = 5.2;             // w_max of Eq. 6 (-); calibrated, docs/coni_oa.md
+  double w_max = 6.39;            // w_max of Eq. 6 (-); calibrated, docs/coni_oa.md
   double min_distance_m = 1e-3;   // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
-  double k_p = 1.0;               // proportional gain of Eq. 13 (1/s)
+  double k_p = 3.0;               // proportional gain of Eq. 13 (1/s)
   double tail_power_c = 2.0;      // c of Eq. 12 (the paper: 2)
   double theta_low_deg = 30.0;    // lowest elevation of the thrust axis above N's x-y plane (deg)
   int horizon = 20;               // h of Algorithm 2 (matches the NMPC horizon)
   double dt_s = 0.1;              // dt of Algorithm 2 (s)
+  // conisim's additions (docs/coni_oa.md, "Beyond the paper"); 0 / false gives Eq. 13 as printed.
+  bool task_feedforward = true;   // v_init adds the task trajectory's velocity (no lag on moving goals)
+  double escape_speed_mps = 0.0;  // v_init adds an escape along r: M v = 0 when v_init = 0 (m/s)
+  double escape_onset = 1.0;      // raw weight sum (Eq. 7) where the escape starts; full at w_max (-)
+  bool planar = true;             // r from horizontal offsets only (FOA's 2D field); false: the paper's 3D
 
   template <class A> void visit(A& a) {
     a("d_scal_m", d_scal_m, "m", Check::positive());
@@ -34,11 +39,17 @@ struct ConiOaParams {
     a("theta_low_deg", theta_low_deg, "deg", Check{0.0, 90.0, true, true});
     a("horizon", horizon, "", Check{1.0, 1000.0, false, false});
     a("dt_s", dt_s, "s", Check::positive());
+    a("task_feedforward", task_feedforward, "", Check::any());
+    a("escape_speed_mps", escape_speed_mps, "m/s", Check::non_negative());
+    a("escape_onset", escape_onset, "-", Check::non_negative());
+    a("planar", planar, "", Check::any());
   }
 };
 
-/// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N).
-Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points);
+/// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N). `raw_weight_sum`,
+/// when given, receives the sum of the w_hat_o of Eq. 7 before Eq. 6's normalisation.
+Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points,
+                                    double* raw_weight_sum = nullptr);
 /// Points as structure-of-arrays floats, the layout the vectorised kernel reads. Reused storage.
 struct PointsSoA {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
@@ -52,7 +63,11 @@ struct PointsSoA {
 /// where float rounding of D_o would show in w = (D_scal / D_o)^2, are summed in double; the
 /// floor shift reruns the pass. Needs power_s == 2 (the paper's setting); within 1e-5 relative of
 /// the double path (test ConiOa.SimdPathMatchesTheDoubleReference).
-Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points);
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points,
+                                         double* raw_weight_sum = nullptr);
+/// conisim's escape velocity (not in the paper): escape_speed along r / max(1, |r|), faded in as
+/// the raw weight sum rises from escape_onset to w_max (where Eq. 6 saturates).
+Eigen::Vector3d escape_velocity(const ConiOaParams& p, const Eigen::Vector3d& r, double raw_weight_sum);
 
 /// Basis E(xi) of Algorithm 1: symmetric, orthonormal, E e1 parallel to r with r^T E e1 >= 0.
 Eigen::Matrix3d basis_matrix(const Eigen::Vector3d& r);

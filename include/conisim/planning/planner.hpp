@@ -39,7 +39,11 @@ struct PlanSummary {
 
 struct PlannerInput {
   const Observation* observation = nullptr;
-  Eigen::Vector3d goal_N = Eigen::Vector3d::Zero();  // task goal in N (m)
+  Eigen::Vector3d goal_N = Eigen::Vector3d::Zero();    // task goal in N, now (m)
+  Eigen::Vector3d goal_v_N = Eigen::Vector3d::Zero();  // its velocity in N, now (m/s)
+  // The task's own trajectory (the paper's "pre-computed task trajectory", Fig. 1) at the plan's
+  // times t + (i + 1) dt; empty: the goal holds still.
+  std::span<const ReferencePoint> task_N;
   double gravity_mps2 = 9.81;                        // for the hover reference input
   double budget_s = 0.01;                            // compute budget (s)
 };

@@ -25,8 +25,8 @@ struct LidarParams {
   double range_noise_sigma_m = 0.02;           // (m), Mid-360: <= 2 cm 1 sigma
   double angular_noise_sigma_deg = 0.15;       // per axis (deg), Mid-360: < 0.15 deg
   double dropout_probability = 0.0;            // chance that a ray returns nothing (-)
-  Eigen::Vector3d mount_xyz_B_m{0.0, 0.0, 0.08};   // sensor origin in B (m)
-  Eigen::Vector3d mount_rpy_B_deg{0.0, 0.0, 0.0};  // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
+  Eigen::Vector3d mount_xyz_B_m{0.0, 0.0, -0.08};  // sensor origin in B (m): under the frame
+  Eigen::Vector3d mount_rpy_B_deg{180.0, 0.0, 0.0};  // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
   RaycastBackend backend = RaycastBackend::automatic;  // auto: analytic for primitives, octomap for OctoMap worlds
   double grid_cell_m = 1.0;                    // analytic tracer's x-y grid cell (m)
   bool record_truth = false;                   // also keep each return's true hit point and obstacle

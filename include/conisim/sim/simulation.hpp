@@ -187,6 +187,7 @@ class Simulation {
   std::deque<std::pair<std::int64_t, ControlInput>> pending_;  // commands waiting out the latency (apply tick, command)
   std::unique_ptr<LocalPlanner> planner_;  // null: the task's reference goes to the controller as is
   ReferenceTrajectory ref_;
+  ReferenceTrajectory task_ref_;  // the task's own trajectory over the planner's horizon
   PlanSummary plan_summary_;
   double plan_time_s_ = 0.0;
   // Metric accumulators.
