@@ -8,6 +8,15 @@
 
 namespace conisim {
 
+namespace {
+/// xi - xi_o, horizontal only for the planar field: the offset both Eq. 5 paths measure.
+Eigen::Vector3d point_offset(const ConiOaParams& p, const Eigen::Vector3d& xi, const Eigen::Vector3f& q) {
+  Eigen::Vector3d d = xi - q.cast<double>();
+  if (p.planar) d.z() = 0.0;
+  return d;
+}
+}  // namespace
+
 Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
                                     std::span<const Eigen::Vector3f> points, double* raw_weight_sum) {
   if (raw_weight_sum) *raw_weight_sum = 0.0;
@@ -15,12 +24,7 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
   // D_o = |xi - xi_o| - R; when any D_o falls below the floor, all are shifted so the least equals
   // it (FOA's public code): points inside the robot sphere still push, with the largest weight.
   double d_min = std::numeric_limits<double>::infinity();
-  const double kz = p.planar ? 0.0 : 1.0;
-  auto offset = [&](const Eigen::Vector3f& q) {
-    Eigen::Vector3d d = xi - q.cast<double>();
-    d.z() *= kz;
-    return d;
-  };
+  auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
   for (const auto& q : points) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
   const double shift = d_min < p.min_distance_m ? p.min_distance_m - d_min : 0.0;
   Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero();
@@ -102,11 +106,7 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
   const float R = static_cast<float>(p.robot_radius_m), d_scal = static_cast<float>(p.d_scal_m);
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
   const float kz = p.planar ? 0.0f : 1.0f;
-  auto offset = [&](const Eigen::Vector3f& q) {
-    Eigen::Vector3d d = xi - q.cast<double>();
-    d.z() *= kz;
-    return d;
-  };
+  auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
   Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz);
   double shift = 0.0;
   if (s.near > 0) {
