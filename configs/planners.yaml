@@ -1,11 +1,12 @@
 # Local planners (PlannerConfig). coni_oa: the paper's planner; foa_pointmass: the same field with
-# a level attitude (ablation of Eq. 15); none: the goal itself, no avoidance.
+# a level attitude (ablation of Eq. 15); none: the goal itself, no avoidance; ego_planner, vo, avo:
+# the paper's baselines (below).
 # Where the paper is silent (docs/coni_oa.md): points inside the robot sphere (D_o <= 0) are
 # handled by FOA's floor below; an empty cloud, or r = 0, gives no modulation (M = I, status
 # `unmodulated`); every point of the frame enters the sum (no far-point cutoff); the hover input
 # uses sim.gravity_mps2; a thrust axis below theta_low is lifted to it, keeping its azimuth.
 planner:
-  type: coni_oa                       # coni_oa | foa_pointmass | none
+  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo
   coni_oa:
     d_scal_m: 0.1122                  # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
@@ -24,3 +25,74 @@ planner:
     planar: true                      # r (Eq. 5) from horizontal offsets: one-sided vertical views of pillars
                                       # bias a 3D r up or down; false: the paper's 3D field (recalibrate:
                                       # d_scal_m 0.1285, w_max 4.88)
+  # ---- The paper's baselines (docs/baselines.md). They see the same observation as CoNi-OA and
+  # plan in N as if it were inertial, as the paper's comparison did.
+  reference:                          # the baselines' output: points for the NMPC via Eq. 15's attitude
+    horizon: 20                       # points per plan: the NMPC's horizon
+    dt_s: 0.1                         # their spacing (s): must equal uav_controller.mpc.dt_s
+    theta_low_deg: 30.0               # thrust-axis elevation floor, as CoNi-OA's (deg)
+  grid_map:                           # the local grid map of each LiDAR frame (dense voxels; docs/baselines.md)
+    resolution_m: 0.1                 # the issue's and Ego-Planner's public grid_map/resolution (m)
+    inflation_m: 0.3                  # UAV sphere 0.2 m + the 0.1 m success clearance: a free cell is a
+                                      # safe centre (Ego-Planner's public 0.099 inflates a point robot) (m)
+    half_extent_xy_m: 8.0             # the map spans x, y +- this about the UAV: past the 7.5 m horizon (m)
+    z_min_m: -0.1                     # N's usable z range (m): the ground is at -0.3 (deck 0.3 m up);
+    z_max_m: 2.5                      # outside it counts as occupied (Ego-Planner's map bounds)
+    planar: true                      # a voxel blocks its column: one frame of the inverted Mid-360 shows
+                                      # pillars only below ~+7 deg, free space above is not free (as coni_oa.planar)
+  ego_planner:                        # Zhou et al., RA-L 2021; defaults from its public advanced_param.xml
+    max_vel_mps: 2.0                  # manager/max_vel (m/s)
+    max_acc_mps2: 3.0                 # manager/max_acc (m/s^2)
+    planning_horizon_m: 7.5           # fsm/planning_horizon (m)
+    ctrl_pt_dist_m: 0.4               # manager/control_points_distance (m)
+    clearance_m: 0.5                  # optimization/dist0: s_f of the collision penalty (m)
+    lambda_smooth: 1.0                # optimization/lambda_smooth
+    lambda_collision: 0.5             # optimization/lambda_collision
+    lambda_feasibility: 0.1           # optimization/lambda_feasibility
+    feasibility_tolerance: 0.05       # manager/feasibility_tolerance (-)
+    replan_period_s: 1.0              # fsm/thresh_replan_time (s)
+    no_replan_distance_m: 1.0         # fsm/thresh_no_replan_meter (m)
+    emergency_time_s: 1.0             # fsm/emergency_time (s)
+    goal_replan_distance_m: 0.3       # conisim: replan when the task goal moved this far from the plan's end (m)
+    deviation_replan_m: 0.5           # conisim: replan from the measured state this far off the plan (m)
+    max_rebounds: 20                  # conisim: rebound rounds per plan
+    max_iterations: 200               # conisim: L-BFGS iterations per round
+    astar_max_expansions: 100000      # conisim: A* expansions per search
+  vo:                                 # van den Berg, Lin, Manocha, ICRA 2008 (sampling form), passive obstacles
+    neighbor_dist_m: 3.0              # obstacles within this of the rollout's reach, 3 + max_speed x 2 s (m)
+    max_neighbors: 100                # the nearest this many points (planar: one per 0.1 m x-y column)
+    time_horizon_s: 1.0               # collisions later than this are ignored (s): 1 against 2 on seeds
+                                      # 101-105 (docs/baselines.md, "Tuning"); 2 s in N, with every
+                                      # point moving and noisy, kept the UAV from its goal
+    robot_radius_m: 0.3               # UAV sphere 0.2 m + the 0.1 m success clearance (m)
+    obstacle_radius_m: 0.05           # a downsampled point stands for a 0.1 m voxel (m)
+    max_speed_mps: 2.0                # Ego-Planner's max_vel: one speed limit for every baseline (m/s)
+    max_accel_mps2: 3.0               # Ego-Planner's max_acc (m/s^2)
+    k_p: 3.0                          # preferred velocity v_task + k_p (goal - p): CoNi-OA's k_p (1/s)
+    association_radius_m: 0.5         # nearest neighbour in the previous frame within this (m): 1.5 m/s
+                                      # UGV plus its yaw at 1.5 rad/s moves points ~0.3 m per 0.1 s frame
+    velocity_filter: 0.2              # weight of the newest difference in a track's v and a: a non-repeating
+                                      # scan matches other surface points each frame (noise ~0.5-2 m/s);
+                                      # 0.2 against 0.5: leader-following sparse seeds 1-3 RMSE vo 0.05-0.27
+                                      # against 0.12-0.16 m, avo 0.24-0.89 against 3.4-5.9 m (docs/baselines.md)
+    max_obstacle_speed_mps: 3.0       # |v| clamp (m/s): fast UGV 1.5 m/s plus its yaw seen 1 m away
+    max_obstacle_accel_mps2: 3.0      # |a| clamp (m/s^2)
+    planar: true                      # points as vertical columns, as coni_oa.planar and grid_map.planar
+    samples: 250                      # candidate velocities (the 2008 paper's 250)
+    safety_factor: 1.0                # w of the penalty w / t_c + |v_pref - v| (m)
+  avo:                                # van den Berg, Snape, Guy, Manocha, ICRA 2011, extended to 3D
+    neighbor_dist_m: 3.0
+    max_neighbors: 100
+    time_horizon_s: 1.0
+    robot_radius_m: 0.3
+    obstacle_radius_m: 0.05
+    max_speed_mps: 2.0
+    max_accel_mps2: 3.0
+    k_p: 3.0
+    association_radius_m: 0.5
+    velocity_filter: 0.2
+    max_obstacle_speed_mps: 3.0
+    max_obstacle_accel_mps2: 3.0
+    planar: true
+    delta_s: 0.2                      # control time constant delta (s): the reach delta a_max is 0.6 m/s
+    time_samples: 16                  # spheres per AVO over (0, time_horizon]

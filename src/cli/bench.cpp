@@ -144,17 +144,90 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
 #include "conisim/dynamics/noninertial_model.hpp"
 #include "conisim/math/rotation.hpp"
 #include "conisim/planning/factory.hpp"
+#include <octomap/OcTree.h>
 
 namespace conisim {
 
+namespace {
+/// Two consecutive LiDAR frames (0.1 s apart) of scenarios/leader_following_dense.yaml, seed 1, as
+/// the UAV stack sees them 2 s into the trial (200 pillars, the UGV driving): what the baselines
+/// and CoNi-OA plan on in the dense cells of Table I.
+std::pair<Observation, Observation> dense_forest_frames() {
+  LoadOptions opts;
+  opts.overrides = {"planner.type=none", "sim.duration_s=3.0"};
+  const LoadedScenario loaded = load_embedded("scenarios/leader_following_dense.yaml", opts);
+  Simulation sim(loaded.scenario);
+  std::vector<Observation> frames;
+  std::int64_t seq = 0;
+  while (sim.advance() && frames.size() < 2)
+    if (sim.time() >= 2.0 && sim.last_observation().frame_seq != seq) {
+      seq = sim.last_observation().frame_seq;
+      frames.push_back(sim.last_observation());
+    }
+  if (frames.size() < 2) throw InputError("bench planner: the dense-forest trial ended before two frames");
+  return {frames[0], frames[1]};
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+struct Percentiles {
+  double median, p95, p99;
+};
+Percentiles percentiles_of(const std::vector<double>& us) { return {percentile(us, 0.5), percentile(us, 0.95), percentile(us, 0.99)}; }
+}  // namespace
+
 int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log) {
-  // Points scattered on pillar-like surfaces ahead of the UAV (a LiDAR-frame-like cloud in N);
-  // sizes 1000..16000 show the O(n h) scaling.
   PlannerConfig cfg;
   bool found = false;
   for (const auto& e : enum_labels(PlannerType{}))
     if (method == e.label) cfg.type = e.value, found = true;
   if (!found) throw InputError("bench planner --method: unknown planner '" + method + "'");
+  // 1) Every method on a real dense-forest frame. Each call gets a new frame (the two alternate,
+  // with rising sequence numbers), so the baselines rebuild their map, re-associate points and,
+  // for ego_planner (replan_period_s = 0, no_replan_distance_m = 0), replan from scratch: the per-frame worst case, not
+  // the cheap calls between frames.
+  cfg.ego_planner.replan_period_s = 0.0;
+  cfg.ego_planner.no_replan_distance_m = 0.0;
+  const auto [f0, f1] = dense_forest_frames();
+  {
+    const auto planner = make_planner(cfg);
+    PlannerInput in;
+    // The goal 6 m ahead, across the forest: the planners must route through it (Ego-Planner's
+    // A* and rebounds work; at the leader-following point itself it would replan a hover).
+    in.goal_N = f0.x_hat.p_NB_N + Eigen::Vector3d(6.0, 0.0, 0.0);
+    ReferenceTrajectory traj;
+    std::vector<double> us;
+    const int calls = std::max(repeats, 5) * 40;
+    Observation obs = f0;
+    for (int r = 0; r < calls + 10; ++r) {
+      const Observation& src = r % 2 ? f1 : f0;
+      obs.points_N = src.points_N;
+      obs.x_hat = src.x_hat;
+      obs.n_hat = src.n_hat;
+      obs.t_s = 2.0 + 0.1 * r;
+      obs.points_time_s = obs.t_s;
+      obs.frame_seq = r + 1;
+      in.observation = &obs;
+      const auto t0 = std::chrono::steady_clock::now();
+      planner->plan(in, &traj);
+      const double dt = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      if (r >= 10) us.push_back(dt);  // the first calls fill the trackers and workspaces
+    }
+    const Percentiles p = percentiles_of(us);
+    if (json) {
+      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"frame\":\"forest_dense\",\"points\":"
+          << f0.points_N.size() << ",\"steps\":" << traj.points.size() << ",\"calls\":" << us.size()
+          << ",\"median_us\":" << p.median << ",\"p95_us\":" << p.p95 << ",\"p99_us\":" << p.p99 << "}\n";
+    } else {
+      out << planner->name() << " on a dense-forest frame (" << f0.points_N.size() << " points, a new frame every call): median "
+          << p.median << " us, p95 " << p.p95 << " us, p99 " << p.p99 << " us over " << us.size() << " calls\n";
+    }
+    log << "bench planner: dense-forest frame done\n";
+  }
+  if (cfg.baseline()) return 0;
+  // 2) CoNi-OA's kernel on synthetic clouds: sizes 1000..16000 show the O(n h) scaling.
   // (points, steps): n scaling at the NMPC's 20 steps, then h scaling at 4000 points.
   for (auto [n, h] : {std::pair{1000, 20}, std::pair{4000, 20}, std::pair{16000, 20}, std::pair{4000, 10}, std::pair{4000, 40}}) {
     cfg.coni_oa.horizon = h;
@@ -179,17 +252,86 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
       planner->plan(in, &traj);
       us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     }
-    std::sort(us.begin(), us.end());
-    const double med = us[us.size() / 2], p95 = us[static_cast<std::size_t>(0.95 * (us.size() - 1))];
+    const Percentiles p = percentiles_of(us);
+    const char* path = cfg.coni_oa.power_s == 2.0 ? "simd_float" : "reference_double";
     if (json) {
-      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"path\":\"" << (cfg.coni_oa.power_s == 2.0 ? "simd_float" : "reference_double") << "\",\"points\":" << n
-          << ",\"steps\":" << traj.points.size() << ",\"median_us\":" << med << ",\"p95_us\":" << p95 << "}\n";
+      out << "{\"benchmark\":\"planner\",\"method\":\"" << planner->name() << "\",\"path\":\"" << path << "\",\"points\":" << n
+          << ",\"steps\":" << traj.points.size() << ",\"median_us\":" << p.median << ",\"p95_us\":" << p.p95
+          << ",\"p99_us\":" << p.p99 << "}\n";
     } else {
-      out << planner->name() << (cfg.coni_oa.power_s == 2.0 ? " (float SIMD path): " : " (double reference path): ") << n << " points x " << traj.points.size() << " steps: median "
-          << med << " us, p95 " << p95 << " us\n";
+      out << planner->name() << " (" << path << " path): " << n << " points x " << traj.points.size() << " steps: median "
+          << p.median << " us, p95 " << p.p95 << " us, p99 " << p.p99 << " us\n";
     }
     log << "bench planner: " << n << " points x " << h << " steps done\n";
   }
+  return 0;
+}
+
+int bench_gridmap(int repeats, bool json, std::ostream& out, std::ostream& log) {
+  // The baselines' local map from one dense-forest frame: conisim's dense grid (build with
+  // inflation, then occupancy queries) against OctoMap's OcTree at the same resolution (insert the
+  // frame's points as occupied leaves, then searches), 3D and planar.
+  PlannerConfig cfg;
+  const auto [f0, f1] = dense_forest_frames();
+  (void)f1;
+  const Eigen::Vector3d centre = f0.x_hat.p_NB_N;
+  Rng rng(13, "bench_gridmap");
+  std::vector<Eigen::Vector3d> queries;
+  for (int i = 0; i < 20000; ++i)
+    queries.emplace_back(centre + Eigen::Vector3d(rng.uniform(-7.5, 7.5), rng.uniform(-7.5, 7.5), rng.uniform(-0.5, 1.5)));
+  struct Result {
+    const char* name;
+    double build_us, query_ns;
+  };
+  std::vector<Result> results;
+  for (bool planar : {false, true}) {
+    GridMapParams gp;
+    gp.planar = planar;
+    LocalGridMap map(gp);
+    std::vector<double> build, query;
+    volatile int sink = 0;
+    for (int r = 0; r < std::max(repeats, 5) * 4; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      map.build(f0.points_N, centre);
+      const auto t1 = std::chrono::steady_clock::now();
+      int hits = 0;
+      for (const auto& q : queries) hits += map.occupied(q);
+      const auto t2 = std::chrono::steady_clock::now();
+      sink = sink + hits;
+      build.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      query.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / static_cast<double>(queries.size()));
+    }
+    results.push_back({planar ? "dense_grid_planar" : "dense_grid_3d", percentiles_of(build).median, percentiles_of(query).median});
+  }
+  {
+    std::vector<double> build, query;
+    volatile int sink = 0;
+    for (int r = 0; r < std::max(repeats, 5) * 4; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      octomap::OcTree tree(GridMapParams{}.resolution_m);
+      for (const auto& q : f0.points_N) tree.updateNode(octomap::point3d(q.x(), q.y(), q.z()), true, true);
+      tree.updateInnerOccupancy();
+      const auto t1 = std::chrono::steady_clock::now();
+      int hits = 0;
+      for (const auto& q : queries) {
+        const octomap::OcTreeNode* n = tree.search(q.x(), q.y(), q.z());
+        hits += n && tree.isNodeOccupied(n);
+      }
+      const auto t2 = std::chrono::steady_clock::now();
+      sink = sink + hits;
+      build.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      query.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / static_cast<double>(queries.size()));
+    }
+    results.push_back({"octomap_no_inflation", percentiles_of(build).median, percentiles_of(query).median});
+  }
+  for (const Result& r : results) {
+    if (json)
+      out << "{\"benchmark\":\"gridmap\",\"map\":\"" << r.name << "\",\"points\":" << f0.points_N.size()
+          << ",\"median_build_us\":" << r.build_us << ",\"median_query_ns\":" << r.query_ns << "}\n";
+    else
+      out << r.name << ": build " << r.build_us << " us per " << f0.points_N.size() << "-point frame, query " << r.query_ns << " ns\n";
+  }
+  log << "bench gridmap: done\n";
   return 0;
 }
 
@@ -197,12 +339,6 @@ int bench_planner(const std::string& method, int repeats, bool json, std::ostrea
 
 namespace conisim {
 
-namespace {
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-}  // namespace
 
 int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log) {
   // Closed loop with the simulator (body-rate loop and motor lag between the NMPC and the rigid

@@ -312,7 +312,7 @@ int cmd_plan(const PlanArgs& a, const CommonOptions& o) {
     bool found = false;
     for (const auto& e : enum_labels(PlannerType{}))
       if (a.method == e.label) cfg.type = e.value, found = true;
-    if (!found) throw InputError("--method: unknown planner '" + a.method + "' (expected coni_oa, foa_pointmass or none)");
+    if (!found) throw InputError("--method: unknown planner '" + a.method + "' (expected coni_oa, foa_pointmass, none, ego_planner, vo or avo)");
   }
   const fs::path pts(a.points);
   const bool from_run = pts.extension() == ".h5";
@@ -532,13 +532,13 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, mpc, trial");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, gridmap, mpc, trial");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
   bench->add_flag("--json", bench_json, "Machine-readable output");
   std::string bench_method = "coni_oa";
-  bench->add_option("--method", bench_method, "Planner for `bench planner` (coni_oa, foa_pointmass, none)");
+  bench->add_option("--method", bench_method, "Planner for `bench planner` (coni_oa, foa_pointmass, none, ego_planner, vo, avo)");
   std::vector<std::string> bench_set;
   bench->add_option("--set", bench_set, "Override for `bench mpc` and `bench trial`, key.path=value (repeatable), e.g. "
                                         "uav_controller.mpc.hessian=exact")->type_name("KEY=VALUE");
@@ -565,9 +565,10 @@ int cli_main(int argc, char** argv) {
       if (bench_target == "physics") return bench_physics(bench_repeats, bench_seconds, bench_json, std::cout, std::cerr);
       if (bench_target == "lidar") return bench_lidar(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "planner") return bench_planner(bench_method, bench_repeats, bench_json, std::cout, std::cerr);
+      if (bench_target == "gridmap") return bench_gridmap(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "mpc") return bench_mpc(bench_set, bench_json, std::cout, std::cerr);
       if (bench_target == "trial") return bench_trial(bench_repeats, bench_set, bench_json, std::cout, std::cerr);
-      std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, mpc, trial)\n";
+      std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, gridmap, mpc, trial)\n";
       return kExitBadInput;
     }
   } catch (const ConfigError& e) {

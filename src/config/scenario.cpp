@@ -34,14 +34,15 @@ void Scenario::validate() const {
   within("uav", [&] { uav.validate(sim.gravity_mps2); });
   within("world", [&] { world.validate(); });
   within("lidar", [&] { lidar.validate(); });
+  within("planner", [&] { planner.validate(); });
   if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
   if (uav_controller.type == ControllerType::mpc) {
     within("uav_controller.mpc", [&] { uav_controller.mpc.validate(); });
     // The planner's trajectory is the NMPC's reference, point for point.
-    if (planner.type != PlannerType::none && std::abs(planner.coni_oa.dt_s - uav_controller.mpc.dt_s) > 1e-12)
-      throw ValidationError("planner.coni_oa.dt_s", "must equal uav_controller.mpc.dt_s (" +
+    if (planner.type != PlannerType::none && std::abs(planner.output().dt_s - uav_controller.mpc.dt_s) > 1e-12)
+      throw ValidationError(planner.baseline() ? "planner.reference.dt_s" : "planner.coni_oa.dt_s", "must equal uav_controller.mpc.dt_s (" +
                                                         format_number(uav_controller.mpc.dt_s) + " s): the planner's points are the NMPC's reference");
   }
   if (ugv_driver.type == UgvDriverType::open_loop)

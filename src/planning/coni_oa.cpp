@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
-#include "conisim/planning/factory.hpp"
 
 namespace conisim {
 
@@ -276,18 +275,6 @@ PlanSummary GoalPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) 
     rp.u = Eigen::Vector4d(in.gravity_mps2, 0.0, 0.0, 0.0);
   }
   return {PlanStatus::unmodulated, "none: the goal itself, no avoidance"};
-}
-
-std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config) {
-  switch (config.type) {
-    case PlannerType::coni_oa:
-      return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
-    case PlannerType::foa_pointmass:
-      return std::make_unique<ConiOaPlanner>(config.coni_oa, false);
-    case PlannerType::none:
-      return std::make_unique<GoalPlanner>(config.coni_oa);
-  }
-  return nullptr;
 }
 
 }  // namespace conisim

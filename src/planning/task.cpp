@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
-#include "conisim/planning/coni_oa.hpp"
+#include "conisim/planning/reference.hpp"
 
 namespace conisim {
 
@@ -43,22 +43,13 @@ void task_reference(const TaskParams& task, double t_s, const Eigen::Matrix<doub
                     int horizon, double dt_s, ReferenceTrajectory* out) {
   out->dt_s = dt_s;
   out->points.resize(static_cast<std::size_t>(horizon));
-  ConiOaParams attitude;
-  attitude.theta_low_deg = theta_low_deg;
-  const Eigen::Vector3d a_imu = n_hat.segment<3>(0), omega = n_hat.segment<3>(3), beta = n_hat.segment<3>(6);
   Eigen::Quaterniond q_prev = Eigen::Quaterniond::Identity();
   for (int i = 0; i < horizon; ++i) {
     const double t = (i + 1) * dt_s;
     const TaskSample s = task_sample(task, t_s + t);
     ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
-    rp.t_s = t;
-    rp.p_NB_N = s.p_N;
-    rp.v_NB_N = s.v_N;
-    rp.q_NB = reference_attitude(attitude, s.a_N, s.p_N, s.v_N, n_hat);
-    if (rp.q_NB.dot(q_prev) < 0.0) rp.q_NB.coeffs() = -rp.q_NB.coeffs();
+    rp = flat_reference_point(theta_low_deg, t, s.p_N, s.v_N, s.a_N, n_hat, q_prev);
     q_prev = rp.q_NB;
-    const Eigen::Vector3d thrust = s.a_N + beta.cross(s.p_N) + 2.0 * omega.cross(s.v_N) + omega.cross(omega.cross(s.p_N)) + a_imu;
-    rp.u = Eigen::Vector4d(thrust.norm(), 0.0, 0.0, 0.0);
   }
 }
 

@@ -228,8 +228,8 @@ void Simulation::run_events() {
       const TaskSample goal = task_sample(scenario_.task, t);
       in.goal_N = goal.p_N;
       in.goal_v_N = goal.v_N;
-      const ConiOaParams& cp = scenario_.planner.coni_oa;
-      task_reference(scenario_.task, t, obs_.n_hat, cp.theta_low_deg, cp.horizon, cp.dt_s, &task_ref_);
+      const ReferenceParams grid = scenario_.planner.output();
+      task_reference(scenario_.task, t, obs_.n_hat, grid.theta_low_deg, grid.horizon, grid.dt_s, &task_ref_);
       in.task_N = task_ref_.points;
       in.gravity_mps2 = scenario_.sim.gravity_mps2;
       in.budget_s = scenario_.uav_controller.budget_s;

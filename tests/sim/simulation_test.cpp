@@ -417,6 +417,30 @@ TEST(SimulationTask, WorldFrameNavigationCrossesASparseForest) {
   EXPECT_GT(sim.metrics().uav_path_m, 22.0);
 }
 
+TEST(SimulationBaselines, EachFliesPastAPillarOnItsStraightPathInTheWorldFrame) {
+  // scenarios/navigation_pillar.yaml: UGV at rest, a 0.25 m pillar centred on the straight line
+  // from the UAV to its goal 7 m away (measured, seed 1: ego_planner arrives after 5.9 s with
+  // 0.65 m minimum clearance, vo 4.4 s / 0.20 m, avo 5.1 s / 0.19 m).
+  for (const char* method : {"ego_planner", "vo", "avo"}) {
+    const Simulation sim = run_scenario_file("navigation_pillar.yaml", {std::string("planner.type=") + method});
+    EXPECT_EQ(sim.outcome(), TrialOutcome::success) << method << ": " << sim.outcome_message();
+    EXPECT_GE(sim.metrics().min_clearance_m, 0.1) << method;
+  }
+}
+
+TEST(SimulationBaselines, EachRunsTheSparseLeaderFollowingLoopWithoutCrashingOrStalling) {
+  // scenarios/leader_following_sparse.yaml, seed 1, the whole trial (the UGV reaches its goal
+  // after 24.7 s): no collision, and the UAV keeps its point (a stalled planner leaves it behind;
+  // measured RMSE: ego_planner 0.024 m, vo 0.026 m, avo 0.032 m).
+  for (const char* method : {"ego_planner", "vo", "avo"}) {
+    const Simulation sim = run_scenario_file("leader_following_sparse.yaml", {std::string("planner.type=") + method});
+    EXPECT_EQ(sim.outcome(), TrialOutcome::success) << method << ": " << sim.outcome_message();
+    EXPECT_GE(sim.metrics().min_clearance_m, 0.1) << method;
+    EXPECT_LT(sim.metrics().tracking_rmse_m, 0.5) << method;
+    EXPECT_NE(sim.plan_summary().status, PlanStatus::invalid_input) << method;
+  }
+}
+
 TEST(SimulationTask, SameSeedGivesAnIdenticalTrialRecord) {
   // The whole closed loop (random goal, LiDAR noise, CoNi-OA, Ipopt) twice with one seed: every
   // state and every deterministic metric bit for bit; wall times are the only difference allowed.

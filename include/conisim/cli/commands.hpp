@@ -16,6 +16,8 @@ int bench_physics(int repeats, double seconds, bool json, std::ostream& out, std
 int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench planner [--method NAME]`: one trajectory (20 steps) on 1000 / 4000 / 16000 points.
 int bench_planner(const std::string& method, int repeats, bool json, std::ostream& out, std::ostream& log);
+/// The baselines' local grid map against OctoMap on a dense-forest frame.
+int bench_gridmap(int repeats, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench mpc [--set k=v]`: closed-loop CoNi-MPC solve times (orbit + far start).
 int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench trial [--repeats N] [--set k=v]`: whole default trials, wall time and real-time factor.

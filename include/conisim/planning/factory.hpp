@@ -5,25 +5,48 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/planning/coni_oa.hpp"
+#include "conisim/planning/ego_planner.hpp"
+#include "conisim/planning/grid_map.hpp"
 #include "conisim/planning/planner.hpp"
+#include "conisim/planning/reference.hpp"
+#include "conisim/planning/velocity_obstacles.hpp"
 
 namespace conisim {
 
 /// coni_oa: the paper's planner. foa_pointmass: the same modulated field integrated as a point
 /// mass (Eq. 4) with a level attitude, i.e. without the dynamics-aware orientation of Eq. 15 (an
-/// ablation). none: the reference is the task goal itself, no avoidance.
-enum class PlannerType { coni_oa, foa_pointmass, none };
+/// ablation). none: the reference is the task goal itself, no avoidance. ego_planner, vo, avo:
+/// the paper's baselines (docs/baselines.md), planning in N as if it were inertial.
+enum class PlannerType { coni_oa, foa_pointmass, none, ego_planner, vo, avo };
 inline constexpr EnumLabel<PlannerType> kPlannerTypeLabels[] = {
-    {PlannerType::coni_oa, "coni_oa"}, {PlannerType::foa_pointmass, "foa_pointmass"}, {PlannerType::none, "none"}};
+    {PlannerType::coni_oa, "coni_oa"}, {PlannerType::foa_pointmass, "foa_pointmass"}, {PlannerType::none, "none"},
+    {PlannerType::ego_planner, "ego_planner"}, {PlannerType::vo, "vo"}, {PlannerType::avo, "avo"}};
 inline std::span<const EnumLabel<PlannerType>> enum_labels(PlannerType) { return kPlannerTypeLabels; }
 
 struct PlannerConfig {
   PlannerType type = PlannerType::coni_oa;
-  ConiOaParams coni_oa;  // also used by foa_pointmass; horizon and dt also by none
+  ConiOaParams coni_oa;        // also used by foa_pointmass; horizon and dt also by none
+  ReferenceParams reference;   // the baselines' output grid and flatness step
+  GridMapParams grid_map;      // the baselines' local grid map
+  EgoPlannerParams ego_planner;
+  VoParams vo;
+  AvoParams avo;
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());
     a("coni_oa", coni_oa);
+    a("reference", reference);
+    a("grid_map", grid_map);
+    a("ego_planner", ego_planner);
+    a("vo", vo);
+    a("avo", avo);
+  }
+  void validate() const;
+  /// Whether the planner type is one of the baselines (which use `reference`).
+  bool baseline() const { return type == PlannerType::ego_planner || type == PlannerType::vo || type == PlannerType::avo; }
+  /// The points the planner returns: (horizon, dt, theta_low) of coni_oa or of reference.
+  ReferenceParams output() const {
+    return baseline() ? reference : ReferenceParams{coni_oa.horizon, coni_oa.dt_s, coni_oa.theta_low_deg};
   }
 };
 

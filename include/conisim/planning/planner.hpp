@@ -27,9 +27,14 @@ struct ReferenceTrajectory {
   std::vector<ReferencePoint> points;
 };
 
-enum class PlanStatus { ok, unmodulated, invalid_input };
-inline constexpr EnumLabel<PlanStatus> kPlanStatusLabels[] = {
-    {PlanStatus::ok, "ok"}, {PlanStatus::unmodulated, "unmodulated"}, {PlanStatus::invalid_input, "invalid_input"}};
+/// ok: a plan; unmodulated: nothing to avoid, the goal-directed motion; invalid_input: non-finite
+/// state or goal; emergency_stop: no collision-free plan and a collision ahead, so the reference
+/// holds the UAV where it is (Ego-Planner's emergency stop).
+enum class PlanStatus { ok, unmodulated, invalid_input, emergency_stop };
+inline constexpr EnumLabel<PlanStatus> kPlanStatusLabels[] = {{PlanStatus::ok, "ok"},
+                                                              {PlanStatus::unmodulated, "unmodulated"},
+                                                              {PlanStatus::invalid_input, "invalid_input"},
+                                                              {PlanStatus::emergency_stop, "emergency_stop"}};
 inline std::span<const EnumLabel<PlanStatus>> enum_labels(PlanStatus) { return kPlanStatusLabels; }
 
 struct PlanSummary {

@@ -1,0 +1,199 @@
+#include "conisim/planning/velocity_obstacles.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "conisim/dynamics/noninertial_model.hpp"
+#include "conisim/math/rng.hpp"
+
+namespace conisim {
+namespace {
+
+TEST(VelocityObstacles, UnitBallSamplesFillTheBallUniformly) {
+  const auto s = unit_ball_samples(2000);
+  ASSERT_EQ(s.size(), 2000u);
+  EXPECT_EQ(s[0], Eigen::Vector3d::Zero());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  int inner = 0;
+  for (const auto& x : s) {
+    EXPECT_LE(x.norm(), 1.0 + 1e-12);
+    mean += x / 2000.0;
+    inner += x.norm() < 0.5;
+  }
+  EXPECT_LT(mean.norm(), 0.02);
+  EXPECT_NEAR(inner / 2000.0, 0.125, 0.01);  // volume fraction of the half-radius ball
+}
+
+TEST(VelocityObstacles, TrackerEstimatesVelocityAndAccelerationOfAMovingCloud) {
+  // A 3 x 3 cloud accelerating along y: x(t) = x0 + (1 t + 0.5 2 t^2) e_y, frames 0.1 s apart.
+  PointTracker tr;
+  auto frame = [](double t) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        pts.emplace_back(2.0f + 0.5f * i, static_cast<float>(0.5 * j + t + t * t), 0.5f);
+    return pts;
+  };
+  PointTracker::Options o;
+  o.range_m = 10.0, o.radius_m = 0.3;  // raw differences: filter 1, no clamps
+  for (int k = 0; k < 3; ++k) tr.update(frame(0.1 * k), 0.1 * k, Eigen::Vector3d::Zero(), o);
+  ASSERT_EQ(tr.tracks().size(), 9u);
+  for (const PointTrack& t : tr.tracks()) {
+    EXPECT_EQ(t.age, 2);
+    // Backward differences at t = 0.2: v = (y(0.2) - y(0.1)) / 0.1 = 1.3 (true 1.4), a = 2.
+    EXPECT_NEAR(t.v.y(), 1.3, 1e-4);
+    EXPECT_NEAR(t.a.y(), 2.0, 1e-3);
+    EXPECT_NEAR(t.v.x(), 0.0, 1e-6);
+  }
+}
+
+TEST(VelocityObstacles, LpOptimumIsFeasibleAndNoFeasibleSampleIsCloserToTheTarget) {
+  Rng rng(3, "lp");
+  const auto samples = unit_ball_samples(4000);
+  int feasible_cases = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<VelocityHalfSpace> planes;
+    const int m = 1 + trial % 6;
+    for (int k = 0; k < m; ++k) {
+      const Eigen::Vector3d n = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+      planes.push_back({n, n * rng.uniform(-0.8, 0.4)});
+    }
+    const Eigen::Vector3d centre(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0), target(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    for (auto& h : planes) h.q += centre;
+    Eigen::Vector3d v;
+    const bool ok = solve_velocity_lp(planes, centre, 1.0, target, &v);
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& s : samples) {
+      const Eigen::Vector3d x = centre + s;
+      bool inside = true;
+      for (const auto& h : planes) inside = inside && h.n.dot(x - h.q) >= 0.0;
+      if (inside) best = std::min(best, (x - target).norm());
+    }
+    if (!ok) {
+      EXPECT_FALSE(std::isfinite(best)) << "trial " << trial << ": the sampler found a feasible point";
+      continue;
+    }
+    ++feasible_cases;
+    EXPECT_LE((v - centre).norm(), 1.0 + 1e-9);
+    for (const auto& h : planes) EXPECT_GE(h.n.dot(v - h.q), -1e-9) << "trial " << trial;
+    EXPECT_LE((v - target).norm(), best + 1e-9) << "trial " << trial;
+  }
+  EXPECT_GT(feasible_cases, 100);
+}
+
+/// A kinematic loop: the UAV moves exactly along each plan's first step (0.1 s), a point obstacle
+/// (a small cluster, as a voxelised LiDAR return) approaches at constant velocity.
+struct Encounter {
+  double min_distance = std::numeric_limits<double>::infinity();
+  double max_accel = 0.0;        // along the executed motion (m/s^2)
+  double max_plan_accel = 0.0;   // inside every plan (m/s^2)
+  Eigen::Vector3d final_p = Eigen::Vector3d::Zero();
+};
+
+Encounter encounter(LocalPlanner& planner, const Eigen::Vector3d& obstacle0, const Eigen::Vector3d& obstacle_v) {
+  Observation obs;
+  obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
+  obs.n_hat = inertial_noninertial(9.81);
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = obs.x_hat.p_NB_N;  // hold still: the obstacle must be avoided
+  ReferenceTrajectory ref;
+  Encounter e;
+  for (int k = 0; k <= 60; ++k) {
+    const double t = 0.1 * k;
+    const Eigen::Vector3d o = obstacle0 + obstacle_v * t;
+    obs.t_s = t;
+    obs.points_time_s = t;
+    obs.frame_seq = k + 1;
+    obs.points_N.clear();
+    for (int dx = -1; dx <= 1; dx += 2)
+      for (int dy = -1; dy <= 1; dy += 2) obs.points_N.emplace_back((o + Eigen::Vector3d(0.03 * dx, 0.03 * dy, 0.0)).cast<float>());
+    e.min_distance = std::min(e.min_distance, (obs.x_hat.p_NB_N - o).head<2>().norm());
+    planner.plan(in, &ref);
+    Eigen::Vector3d v_prev = obs.x_hat.v_NB_N;
+    for (const ReferencePoint& rp : ref.points) {
+      e.max_plan_accel = std::max(e.max_plan_accel, (rp.v_NB_N - v_prev).norm() / ref.dt_s);
+      v_prev = rp.v_NB_N;
+    }
+    e.max_accel = std::max(e.max_accel, (ref.points[0].v_NB_N - obs.x_hat.v_NB_N).norm() / ref.dt_s);
+    obs.x_hat.p_NB_N = ref.points[0].p_NB_N;
+    obs.x_hat.v_NB_N = ref.points[0].v_NB_N;
+  }
+  e.final_p = obs.x_hat.p_NB_N;
+  return e;
+}
+
+TEST(VelocityObstacles, VoAndAvoStepAsideFromAPointApproachingAtConstantVelocity) {
+  // Along x at 1 m/s from 3 m and along y at 1.5 m/s from 4.5 m, each aimed 0.05 m off the UAV
+  // (exactly head-on, AVO's tangent plane can favour running ahead of the obstacle over stepping
+  // aside, docs/baselines.md). Success: the UAV's centre stays 0.3 m (sphere 0.2 + 0.1 m
+  // clearance) from the point, and it is back near its goal once the point has passed.
+  for (const char* name : {"vo", "avo"}) {
+    for (const auto& [o0, ov] : {std::pair{Eigen::Vector3d(3.0, 0.05, 0.5), Eigen::Vector3d(-1.0, 0.0, 0.0)},
+                                 std::pair{Eigen::Vector3d(0.05, -4.5, 0.5), Eigen::Vector3d(0.0, 1.5, 0.0)}}) {
+      ReferenceParams ref;
+      std::unique_ptr<LocalPlanner> planner;
+      if (std::string(name) == "vo") planner = std::make_unique<VoPlanner>(VoParams{}, ref);
+      else planner = std::make_unique<AvoPlanner>(AvoParams{}, ref);
+      const Encounter e = encounter(*planner, o0, ov);
+      EXPECT_GT(e.min_distance, 0.3) << name << " obstacle from " << o0.transpose();
+      EXPECT_LT(e.final_p.head<2>().norm(), 0.5) << name << ": returns towards the goal after the pass";
+    }
+  }
+}
+
+TEST(VelocityObstacles, AvoNeverExceedsItsAccelerationLimit) {
+  AvoParams p;
+  AvoPlanner planner(p, ReferenceParams{});
+  const Encounter e = encounter(planner, Eigen::Vector3d(3.0, 0.05, 0.5), Eigen::Vector3d(-1.5, 0.0, 0.0));
+  // Each step reaches v_new inside the ball |v_new - v| <= delta a_max and relaxes towards it, so
+  // the mean acceleration over a step stays below a_max.
+  EXPECT_LE(e.max_plan_accel, p.max_accel_mps2 + 1e-9);
+  EXPECT_LE(e.max_accel, p.max_accel_mps2 + 1e-9);
+  EXPECT_GT(e.max_accel, 0.5);  // it did manoeuvre
+}
+
+TEST(VelocityObstacles, EmptyCloudGivesAGoalDirectedReference) {
+  for (int which = 0; which < 2; ++which) {
+    std::unique_ptr<LocalPlanner> planner;
+    if (which == 0) planner = std::make_unique<VoPlanner>(VoParams{}, ReferenceParams{});
+    else planner = std::make_unique<AvoPlanner>(AvoParams{}, ReferenceParams{});
+    Observation obs;
+    obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
+    obs.n_hat = inertial_noninertial(9.81);
+    obs.frame_seq = 1;
+    PlannerInput in;
+    in.observation = &obs;
+    in.goal_N = Eigen::Vector3d(5.0, 2.0, 1.0);
+    ReferenceTrajectory ref;
+    const PlanSummary s = planner->plan(in, &ref);
+    EXPECT_EQ(s.status, PlanStatus::unmodulated) << planner->name();
+    ASSERT_EQ(ref.points.size(), 20u);
+    // Planar: the climb takes its share of the reach first, so the path is straight in x-y and
+    // every step nearer the goal.
+    const Eigen::Vector2d dir = (in.goal_N - obs.x_hat.p_NB_N).head<2>().normalized();
+    double prev = (in.goal_N - obs.x_hat.p_NB_N).norm();
+    for (const ReferencePoint& rp : ref.points) {
+      const Eigen::Vector2d d = (rp.p_NB_N - obs.x_hat.p_NB_N).head<2>();
+      EXPECT_LT((rp.p_NB_N - in.goal_N).norm(), prev) << planner->name() << " at t " << rp.t_s;
+      EXPECT_LT((d - d.dot(dir) * dir).norm(), 1e-9) << planner->name();
+      prev = (rp.p_NB_N - in.goal_N).norm();
+    }
+  }
+}
+
+TEST(VelocityObstacles, NonFiniteStateIsAnInvalidInputStatus) {
+  VoPlanner planner(VoParams{}, ReferenceParams{});
+  Observation obs;
+  obs.x_hat.p_NB_N = Eigen::Vector3d(NAN, 0.0, 0.0);
+  PlannerInput in;
+  in.observation = &obs;
+  ReferenceTrajectory ref;
+  EXPECT_EQ(planner.plan(in, &ref).status, PlanStatus::invalid_input);
+}
+
+}  // namespace
+}  // namespace conisim
