@@ -15,7 +15,7 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
   DEPENDS ${CONISIM_EMBEDDED} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake VERBATIM
   COMMENT "embedding configs/ and scenarios/")
 
-conisim_component(math SOURCES math/rng.cpp DEPENDS Eigen3::Eigen)
+conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
 conisim_component(control SOURCES control/command_schedule.cpp control/controller.cpp

@@ -17,6 +17,7 @@ endfunction()
 
 conisim_test(math/rotation_test.cpp LIBS conisim::math)
 conisim_test(math/rng_test.cpp LIBS conisim::math)
+conisim_test(math/stats_test.cpp LIBS conisim::math)
 conisim_test(dynamics/noninertial_model_test.cpp LIBS conisim::dynamics)
 conisim_test(dynamics/quadrotor_test.cpp LIBS conisim::dynamics)
 conisim_test(dynamics/ugv_test.cpp LIBS conisim::dynamics)

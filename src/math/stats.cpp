@@ -1,0 +1,33 @@
+#include "conisim/math/stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace conisim {
+
+Interval wilson_interval(std::int64_t successes, std::int64_t trials, double z) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double n = static_cast<double>(trials), p = static_cast<double>(successes) / n, z2 = z * z;
+  const double denom = 1.0 + z2 / n;
+  const double centre = (p + z2 / (2.0 * n)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denom;
+  // At p = 0 (1) the bound is exactly 0 (1); clamp the rounding of centre - half.
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == trials ? 1.0 : std::min(1.0, centre + half)};
+}
+
+double mcnemar_exact_p(std::int64_t b, std::int64_t c) {
+  const std::int64_t n = b + c, k = std::min(b, c);
+  if (n == 0) return 1.0;
+  // P[X <= k] for X ~ Bin(n, 1/2): terms C(n, i) / 2^n by the ratio (n - i) / (i + 1), summed in
+  // logs (log-sum-exp) so that n in the thousands neither overflows nor underflows.
+  double log_term = -static_cast<double>(n) * std::log(2.0), log_sum = log_term;
+  for (std::int64_t i = 0; i < k; ++i) {
+    log_term += std::log(static_cast<double>(n - i)) - std::log(static_cast<double>(i + 1));
+    const double hi = std::max(log_sum, log_term), lo = std::min(log_sum, log_term);
+    log_sum = hi + std::log1p(std::exp(lo - hi));
+  }
+  const double tail = std::exp(log_sum);
+  return std::min(1.0, 2.0 * tail);
+}
+
+}  // namespace conisim

@@ -1,0 +1,48 @@
+#include "conisim/math/stats.hpp"
+
+#include <gtest/gtest.h>
+
+namespace conisim {
+namespace {
+
+TEST(Stats, WilsonIntervalMatchesNewcombesPublishedExamples) {
+  // Newcombe (1998), Table I, method 3 (score interval without continuity correction), to the
+  // four decimals printed there.
+  struct Case {
+    std::int64_t x, n;
+    double low, high;
+  };
+  for (const Case& c : {Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605}, Case{0, 20, 0.0, 0.1611},
+                        Case{1, 29, 0.0061, 0.1718}}) {
+    const Interval w = wilson_interval(c.x, c.n);
+    EXPECT_NEAR(w.low, c.low, 5e-5) << c.x << "/" << c.n;
+    EXPECT_NEAR(w.high, c.high, 5e-5) << c.x << "/" << c.n;
+  }
+}
+
+TEST(Stats, WilsonIntervalIsSymmetricAndExactAtTheEnds) {
+  const Interval a = wilson_interval(30, 100), b = wilson_interval(70, 100);
+  EXPECT_NEAR(a.low, 1.0 - b.high, 1e-12);
+  EXPECT_NEAR(a.high, 1.0 - b.low, 1e-12);
+  EXPECT_EQ(wilson_interval(0, 10).low, 0.0);
+  EXPECT_EQ(wilson_interval(10, 10).high, 1.0);
+  const Interval none = wilson_interval(0, 0);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_EQ(none.high, 1.0);
+}
+
+TEST(Stats, ExactMcNemarIsTheTwoSidedBinomialTestOnDiscordantPairs) {
+  // Sums in logs: within 1e-12 of the exact fractions.
+  EXPECT_NEAR(mcnemar_exact_p(1, 6), 2.0 * (1.0 + 7.0) / 128.0, 1e-12);  // 0.125
+  EXPECT_NEAR(mcnemar_exact_p(0, 5), 2.0 / 32.0, 1e-12);                 // 0.0625
+  EXPECT_EQ(mcnemar_exact_p(6, 1), mcnemar_exact_p(1, 6));               // symmetric
+  EXPECT_EQ(mcnemar_exact_p(4, 4), 1.0);                                 // capped at 1
+  EXPECT_EQ(mcnemar_exact_p(0, 0), 1.0);                                 // no discordant pairs
+  // References from exact integer arithmetic, 2 sum_k C(n, k) / 2^n: 0.00222143377 for b = 10,
+  // c = 30, and 2.72846416e-10 for b = 400, c = 600 (large n stays finite and accurate).
+  EXPECT_NEAR(mcnemar_exact_p(10, 30), 0.00222143377, 1e-10);
+  EXPECT_NEAR(mcnemar_exact_p(400, 600) / 2.72846416e-10, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace conisim
