@@ -31,7 +31,7 @@ conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planni
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::planning conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
-conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
+conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/campaign.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc
                   PRIVATE_DEPENDS yaml-cpp)

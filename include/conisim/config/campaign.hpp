@@ -1,0 +1,57 @@
+#pragma once
+// Campaign files: a base scenario, overrides for every trial, a matrix of axes (each level a set
+// of overrides; any scenario key may be an axis) and trials per cell, under one seed. Expanding
+// one gives every trial's key, overrides and seed. Seeds follow common random numbers: an axis
+// marked `paired` (the planner, in Table I) is left out of the seed, so trial k of a cell sees
+// the same map, UGV start and goals, and noise streams under every paired level.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace conisim {
+
+struct CampaignLevel {
+  std::string name;
+  std::vector<std::string> overrides;  // "key.path=value", as --set takes them
+};
+
+struct CampaignAxis {
+  std::string name;
+  bool paired = false;  // left out of the trial seed (common random numbers across its levels)
+  std::vector<CampaignLevel> levels;
+};
+
+struct CampaignSpec {
+  std::string name;
+  std::filesystem::path file;            // the campaign file itself
+  std::filesystem::path base;            // base scenario, resolved against the campaign file's directory
+  std::uint64_t seed = 1;
+  int trials = 1;                        // per cell
+  std::vector<std::string> overrides;    // for every trial, before the levels'
+  std::vector<CampaignAxis> axes;
+};
+
+/// One trial: its cell (row-major over the axes, the first axis slowest), the level index per
+/// axis, its index within the cell, its seed and its readable key.
+struct CampaignTrial {
+  std::int64_t index = 0;  // position in the expansion: cell * trials + trial
+  std::int64_t cell = 0;
+  std::vector<int> levels;
+  int trial = 0;
+  std::uint64_t seed = 0;
+  std::string key;         // "planner=coni_oa/density=sparse/trial=3"
+};
+
+/// Reads a campaign file (`campaign:` section; docs/campaign.md). Throws ConfigError with file,
+/// line, column and key for anything malformed.
+CampaignSpec load_campaign(const std::filesystem::path& file);
+
+/// Every trial of the campaign, in a fixed order (cells row-major, trials inner).
+std::vector<CampaignTrial> expand_campaign(const CampaignSpec& spec);
+
+/// The overrides that make a trial's scenario from the base: the campaign's, its levels' (axis
+/// order), then sim.seed.
+std::vector<std::string> trial_overrides(const CampaignSpec& spec, const CampaignTrial& trial);
+
+}  // namespace conisim

@@ -1,0 +1,111 @@
+#include "conisim/config/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "conisim/config/error.hpp"
+#include "conisim/config/loader.hpp"
+#include "conisim/planning/factory.hpp"
+
+namespace conisim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_campaign(const std::string& name, const std::string& body) {
+  const fs::path p = fs::temp_directory_path() / ("conisim_campaign_test_" + name + ".yaml");
+  std::ofstream(p) << body;
+  return p;
+}
+
+const std::string kBase = std::string("  base: ") + CONISIM_SOURCE_DIR + "/scenarios/leader_following_sparse.yaml\n";
+
+TEST(Campaign, Table1ExpandsToTheFortyEightHundredTrialsOfThePaper) {
+  const CampaignSpec spec = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1.yaml");
+  EXPECT_EQ(spec.name, "table1");
+  ASSERT_EQ(spec.axes.size(), 4u);
+  const auto trials = expand_campaign(spec);
+  EXPECT_EQ(trials.size(), 4u * 2u * 3u * 2u * 100u);
+  // Row-major, the first axis slowest, trials inner.
+  EXPECT_EQ(trials[0].key, "planner=coni_oa/task=leader_following/obstacles=100/speed=slow/trial=0");
+  EXPECT_EQ(trials[100].key, "planner=coni_oa/task=leader_following/obstacles=100/speed=fast/trial=0");
+  EXPECT_EQ(trials.back().key, "planner=avo/task=orbit/obstacles=200/speed=fast/trial=99");
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    EXPECT_EQ(trials[i].index, static_cast<std::int64_t>(i));
+    keys.insert(trials[i].key);
+  }
+  EXPECT_EQ(keys.size(), trials.size());
+}
+
+TEST(Campaign, PairedAxisSharesSeedsWhileEveryOtherCellAndTrialGetsItsOwn) {
+  const CampaignSpec spec = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1.yaml");
+  const auto trials = expand_campaign(spec);
+  // Group by everything but the planner: every planner of a group has the same seed.
+  std::map<std::string, std::set<std::uint64_t>> by_group;
+  std::set<std::uint64_t> all;
+  for (const auto& t : trials) {
+    const std::string group = t.key.substr(t.key.find('/') + 1);
+    by_group[group].insert(t.seed);
+    all.insert(t.seed);
+  }
+  EXPECT_EQ(by_group.size(), 2u * 3u * 2u * 100u);
+  for (const auto& [g, seeds] : by_group) EXPECT_EQ(seeds.size(), 1u) << g;
+  EXPECT_EQ(all.size(), by_group.size());  // no two groups share a seed
+  // A different campaign seed changes every trial seed.
+  CampaignSpec other = spec;
+  other.seed = spec.seed + 1;
+  EXPECT_NE(expand_campaign(other)[0].seed, trials[0].seed);
+}
+
+TEST(Campaign, TrialOverridesBuildTheCellsScenario) {
+  const CampaignSpec spec = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1.yaml");
+  const auto trials = expand_campaign(spec);
+  const CampaignTrial& t = trials.back();  // avo, orbit, 200 pillars, fast, trial 99
+  LoadOptions o;
+  o.overrides = trial_overrides(spec, t);
+  const LoadedScenario s = load_scenario(spec.base, o);
+  EXPECT_EQ(s.scenario.planner.type, PlannerType::avo);
+  EXPECT_EQ(s.scenario.task.type, TaskType::orbit);
+  EXPECT_EQ(s.scenario.world.random_forest.pillars, 200);
+  EXPECT_EQ(s.scenario.ugv.v_max_mps, 1.5);
+  EXPECT_EQ(s.scenario.sim.seed, t.seed);
+}
+
+TEST(Campaign, BadCampaignFilesFailWithFileLineAndKey) {
+  struct Case {
+    const char* name;
+    std::string body;
+    const char* key;
+    int line;
+  };
+  const Case cases[] = {
+      {"unknown_key", "campaign:\n  name: x\n" + kBase + "  trails: 3\n", "campaign.trails", 4},
+      {"zero_trials", "campaign:\n  name: x\n" + kBase + "  trials: 0\n", "campaign.trials", 4},
+      {"values_without_key", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - axis: p\n      values: [a]\n",
+       "campaign.matrix[0]", 5},
+      {"bad_override", "campaign:\n  name: x\n" + kBase + "  set: [sim.duration_s]\n", "campaign.set", 4},
+      {"missing_base", "campaign:\n  name: x\n  base: no_such.yaml\n", "campaign.base", 3},
+      {"duplicate_axis",
+       "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: p, key: a.b, values: [1]}\n    - {axis: p, key: a.c, values: [2]}\n",
+       "campaign.matrix[1].axis", 6},
+  };
+  for (const Case& c : cases) {
+    const fs::path p = write_campaign(c.name, c.body);
+    try {
+      load_campaign(p);
+      ADD_FAILURE() << c.name << ": loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key_path(), c.key) << c.name << ": " << e.what();
+      EXPECT_EQ(e.mark().line, c.line) << c.name << ": " << e.what();
+      EXPECT_EQ(e.mark().file, p.string()) << c.name;
+    }
+    fs::remove(p);
+  }
+}
+
+}  // namespace
+}  // namespace conisim
