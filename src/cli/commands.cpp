@@ -12,6 +12,7 @@
 #include "conisim/io/h5.hpp"
 #include "conisim/io/pointcloud.hpp"
 #include "conisim/sim/run.hpp"
+#include "conisim/sim/campaign.hpp"
 #include "conisim/world/world.hpp"
 
 #include <octomap/OcTree.h>
@@ -95,6 +96,26 @@ int not_yet(const std::string& what, const std::string& issue_topic) {
   std::cerr << "conisim " << what << ": not available in this version; it arrives with " << issue_topic
             << ". Nothing was run.\n";
   return kExitBadInput;
+}
+
+int cmd_campaign(const std::string& file, const std::string& out, int jobs, const std::string& shard) {
+  const CampaignSpec spec = load_campaign(file);
+  CampaignRunOptions o;
+  o.out_dir = out;
+  o.jobs = jobs;
+  const auto slash = shard.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(shard);
+    o.shard = std::stoi(shard.substr(0, slash));
+    o.shards = std::stoi(shard.substr(slash + 1));
+  } catch (const std::exception&) {
+    throw InputError("--shard: expected K/N, got '" + shard + "'");
+  }
+  const CampaignRunSummary s = run_campaign(spec, o, std::cerr);
+  std::cout << "{\"campaign\":\"" << spec.name << "\",\"selected\":" << s.selected << ",\"already_done\":" << s.already_done
+            << ",\"finished\":" << s.finished << ",\"interrupted\":" << (s.interrupted ? "true" : "false") << ",\"output\":\""
+            << s.h5.string() << "\"}\n";
+  return s.interrupted ? 130 : 0;
 }
 
 int cmd_version(bool json) {
@@ -504,9 +525,13 @@ int cli_main(int argc, char** argv) {
   calibrate->add_option("--reverse-m", cal_reverse, "Distance where the normal velocity should stop and reverse (m)");
   add_common(calibrate, cal_common);
 
-  auto* campaign = app.add_subcommand("campaign", "Monte-Carlo campaign from a YAML file [not available yet: "
-                                                  "arrives with the Monte-Carlo campaign issue; exits 2]");
-  campaign->allow_extras();
+  auto* campaign = app.add_subcommand("campaign", "Run (or resume) every trial of a campaign file (docs/campaign.md)");
+  std::string campaign_file, campaign_out, campaign_shard = "1/1";
+  int campaign_jobs = 1;
+  campaign->add_option("file", campaign_file, "Campaign YAML (a `campaign:` section)")->required();
+  campaign->add_option("--out", campaign_out, "Output directory: journal.tsv (resumable) and campaign.h5")->required();
+  campaign->add_option("-j,--jobs", campaign_jobs, "Worker processes")->check(CLI::PositiveNumber);
+  campaign->add_option("--shard", campaign_shard, "K/N: run the trials whose index % N == K - 1");
   auto* table = app.add_subcommand("table", "Success-rate table of a campaign file [not available yet: arrives with "
                                             "the Monte-Carlo campaign issue; exits 2]");
   table->allow_extras();
@@ -557,7 +582,7 @@ int cli_main(int argc, char** argv) {
     if (*lidar_cmd)
       return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,
                        lidar_pattern_seconds, lidar_common);
-    if (*campaign) return not_yet("campaign", "the Monte-Carlo campaign issue");
+    if (*campaign) return cmd_campaign(campaign_file, campaign_out, campaign_jobs, campaign_shard);
     if (*table) return not_yet("table", "the Monte-Carlo campaign issue");
     if (*plan) return cmd_plan(plan_args, plan_common);
     if (*calibrate) return cmd_calibrate(cal_scenario, cal_out, cal_onset, cal_reverse, cal_common);

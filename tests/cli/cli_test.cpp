@@ -83,11 +83,19 @@ TEST_F(Cli, EverySubcommandHasHelp) {
 }
 
 TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"campaign x.yaml", "table x.h5"}) {
+  for (const char* args : {"table x.h5"}) {
     const Result r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
   }
+}
+
+TEST_F(Cli, CampaignWithAMissingFileExits2AndWritesNothing) {
+  const fs::path out = dir_ / "campaign_out";
+  const Result r = run("campaign " + (dir_ / "no_such.yaml").string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot read the campaign file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(Cli, RunsTheMpcScenarioWithTheRealController) {

@@ -1,0 +1,59 @@
+#pragma once
+// `conisim campaign`: every trial of a campaign file, in worker processes (MUMPS is not
+// thread-safe, docs/mpc.md), each finished trial appended durably to a journal so that a killed
+// run resumes without losing or repeating one; at the end the records go to campaign.h5.
+#include <cstdint>
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "conisim/config/campaign.hpp"
+#include "conisim/sim/simulation.hpp"
+
+namespace conisim {
+
+/// One finished trial, as the journal and campaign.h5 keep it.
+struct TrialRecord {
+  std::int64_t index = 0;
+  std::string key;
+  std::uint64_t seed = 0;
+  bool ran = true;                // false: the trial could not be set up or threw (message says why)
+  TrialOutcome outcome = TrialOutcome::completed;
+  double outcome_time_s = 0.0, min_clearance_m = 0.0, tracking_rmse_m = 0.0, uav_path_m = 0.0, ugv_path_m = 0.0;
+  double planner_median_ms = 0.0, planner_p99_ms = 0.0, control_median_ms = 0.0, control_p99_ms = 0.0;
+  std::int64_t controller_failures = 0;
+  double wall_time_s = 0.0;       // with the *_ms compute times, the only fields that differ between runs
+  std::string message;
+};
+
+struct CampaignRunOptions {
+  std::filesystem::path out_dir;  // journal.tsv and campaign.h5 go here
+  int jobs = 1;                   // worker processes
+  int shard = 1, shards = 1;      // run trials whose index % shards == shard - 1
+  double progress_period_s = 5.0; // a progress line on the log this often
+};
+
+struct CampaignRunSummary {
+  std::int64_t selected = 0;      // trials of this shard
+  std::int64_t already_done = 0;  // found in the journal at the start
+  std::int64_t finished = 0;      // in the journal at the end
+  bool interrupted = false;       // SIGINT or SIGTERM: the file holds the trials finished so far
+  std::filesystem::path h5;
+};
+
+/// The journal's identity line for a campaign: refuses to resume another campaign's journal.
+std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOptions& options);
+
+/// Runs (or resumes) the campaign. Throws InputError for an unusable output directory or a
+/// journal of a different campaign.
+CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& options, std::ostream& log);
+
+/// One trial in this process (what each worker does).
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial);
+
+/// Journal lines: one per finished trial; a torn last line (a kill mid-write) is ignored.
+std::string journal_line(const TrialRecord& r);
+std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, const std::string& fingerprint);
+
+}  // namespace conisim

@@ -1,0 +1,303 @@
+#include "conisim/sim/campaign.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/config/loader.hpp"
+#include "conisim/io/build_info.hpp"
+#include "conisim/io/h5.hpp"
+#include "conisim/math/rng.hpp"
+
+namespace conisim {
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;  // set by SIGINT/SIGTERM in the parent
+void on_stop(int) { g_stop = 1; }
+
+std::string clean(std::string s) {
+  for (char& ch : s)
+    if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
+  return s;
+}
+
+std::string num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+constexpr const char* kJournalMagic = "conisim-campaign-journal/1";
+}  // namespace
+
+std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOptions& options) {
+  // The expansion (keys and seeds) and every override decide the records; hash them.
+  std::string all = spec.name + "|" + std::to_string(spec.seed) + "|" + std::to_string(spec.trials) + "|" +
+                    spec.base.filename().string();
+  for (const auto& o : spec.overrides) all += "|" + o;
+  for (const auto& a : spec.axes) {
+    all += "|axis:" + a.name + (a.paired ? ":paired" : "");
+    for (const auto& l : a.levels) {
+      all += "|" + l.name;
+      for (const auto& o : l.overrides) all += "," + o;
+    }
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(derive_seed(0, all)));
+  return std::string(kJournalMagic) + "\t" + clean(spec.name) + "\t" + buf + "\tshard " + std::to_string(options.shard) +
+         "/" + std::to_string(options.shards);
+}
+
+std::string journal_line(const TrialRecord& r) {
+  std::ostringstream o;
+  o << "R\t" << r.index << '\t' << clean(r.key) << '\t' << r.seed << '\t' << (r.ran ? 1 : 0) << '\t' << to_string(r.outcome)
+    << '\t' << num(r.outcome_time_s) << '\t' << num(r.min_clearance_m) << '\t' << num(r.tracking_rmse_m) << '\t'
+    << num(r.uav_path_m) << '\t' << num(r.ugv_path_m) << '\t' << num(r.planner_median_ms) << '\t' << num(r.planner_p99_ms)
+    << '\t' << num(r.control_median_ms) << '\t' << num(r.control_p99_ms) << '\t' << r.controller_failures << '\t'
+    << num(r.wall_time_s) << '\t' << clean(r.message) << "\tEND\n";
+  return o.str();
+}
+
+std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, const std::string& fingerprint) {
+  std::vector<TrialRecord> out;
+  std::ifstream in(journal);
+  if (!in) return out;
+  std::string line;
+  if (!std::getline(in, line)) return out;
+  if (line != fingerprint)
+    throw InputError(journal.string() + ": journal of another campaign or shard (\"" + line + "\"); expected \"" + fingerprint +
+                     "\". Use a new --out directory.");
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: torn by a kill mid-write, the trial did not finish
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string item;
+    while (std::getline(ss, item, '\t')) f.push_back(item);
+    if (f.size() != 19 || f[0] != "R" || f[18] != "END") continue;  // torn or foreign line
+    TrialRecord r;
+    r.index = std::stoll(f[1]);
+    r.key = f[2];
+    r.seed = std::stoull(f[3]);
+    r.ran = f[4] == "1";
+    for (const auto& e : enum_labels(TrialOutcome{}))
+      if (f[5] == e.label) r.outcome = e.value;
+    double* d[] = {&r.outcome_time_s, &r.min_clearance_m, &r.tracking_rmse_m, &r.uav_path_m, &r.ugv_path_m,
+                   &r.planner_median_ms, &r.planner_p99_ms, &r.control_median_ms, &r.control_p99_ms};
+    for (int k = 0; k < 9; ++k) *d[k] = std::stod(f[static_cast<std::size_t>(6 + k)]);
+    r.controller_failures = std::stoll(f[15]);
+    r.wall_time_s = std::stod(f[16]);
+    r.message = f[17];
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial) {
+  TrialRecord r;
+  r.index = trial.index;
+  r.key = trial.key;
+  r.seed = trial.seed;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    LoadOptions o;
+    o.overrides = trial_overrides(spec, trial);
+    const LoadedScenario loaded = load_scenario(spec.base, o);
+    Simulation sim(loaded.scenario);
+    while (sim.advance()) {
+    }
+    const TrialMetrics m = sim.metrics();
+    r.outcome = sim.outcome();
+    r.message = sim.outcome_message();
+    r.outcome_time_s = sim.outcome_time();
+    r.min_clearance_m = m.min_clearance_m;
+    r.tracking_rmse_m = m.tracking_rmse_m;
+    r.uav_path_m = m.uav_path_m;
+    r.ugv_path_m = m.ugv_path_m;
+    r.planner_median_ms = m.planner_median_ms;
+    r.planner_p99_ms = m.planner_p99_ms;
+    r.control_median_ms = m.control_median_ms;
+    r.control_p99_ms = m.control_p99_ms;
+    r.controller_failures = m.controller_failures;
+  } catch (const std::exception& e) {
+    // Trouble inside one trial is that trial's record, never the campaign's end.
+    r.ran = false;
+    r.message = e.what();
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& spec, const std::vector<CampaignTrial>& trials,
+                       std::vector<TrialRecord> records, const std::string& fingerprint, bool complete) {
+  std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+  io::H5Writer w(path);
+  const BuildInfo& b = build_info();
+  w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
+  w.text("/header/campaign_file", spec.file.string());
+  w.text("/header/base_scenario", spec.base.string());
+  w.attribute("/", "conisim_version", b.version);
+  w.attribute("/", "git_commit", b.git_commit);
+  w.attribute("/", "campaign_seed", std::to_string(spec.seed));
+  w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
+  std::vector<std::string> axes;
+  for (const auto& a : spec.axes) {
+    std::vector<std::string> levels;
+    for (const auto& l : a.levels) levels.push_back(l.name);
+    w.strings("/header/axes/" + a.name, levels, a.paired ? "levels (paired axis: shares seeds)" : "levels");
+    axes.push_back(a.name);
+  }
+  w.strings("/header/axis_order", axes, "axes, the first slowest");
+  std::vector<std::string> labels;
+  for (const auto& e : enum_labels(TrialOutcome{})) labels.push_back(e.label);
+  w.strings("/enums/trial_outcome", labels, "TrialOutcome labels; /trials/outcome holds the index");
+  const std::size_t n = records.size();
+  std::vector<std::string> keys(n), seeds(n), messages(n);
+  std::vector<double> col(n);
+  auto column = [&](const char* name, auto get, const char* units, const char* what) {
+    for (std::size_t i = 0; i < n; ++i) col[i] = static_cast<double>(get(records[i]));
+    w.matrix(std::string("/trials/") + name, col.data(), n, 1, {units, "", what, ""});
+  };
+  column("index", [](const TrialRecord& r) { return r.index; }, "-", "position in the expansion");
+  column("cell", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].cell; }, "-", "cell, row-major over /header/axis_order");
+  column("trial", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].trial; }, "-", "trial within its cell");
+  for (std::size_t a = 0; a < spec.axes.size(); ++a)
+    column(("level_" + spec.axes[a].name).c_str(), [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].levels[a]; },
+           "-", "level index on this axis (/header/axes/NAME)");
+  column("ran", [](const TrialRecord& r) { return r.ran ? 1 : 0; }, "-", "0: the trial could not run (see message)");
+  column("outcome", [](const TrialRecord& r) { return static_cast<int>(r.outcome); }, "-", "TrialOutcome (/enums/trial_outcome)");
+  column("outcome_time_s", [](const TrialRecord& r) { return r.outcome_time_s; }, "s", "when the trial ended (simulated)");
+  column("min_clearance_m", [](const TrialRecord& r) { return r.min_clearance_m; }, "m", "minimum clearance of the UAV sphere");
+  column("tracking_rmse_m", [](const TrialRecord& r) { return r.tracking_rmse_m; }, "m", "RMSE to the task goal");
+  column("uav_path_m", [](const TrialRecord& r) { return r.uav_path_m; }, "m", "UAV path length in W");
+  column("ugv_path_m", [](const TrialRecord& r) { return r.ugv_path_m; }, "m", "UGV path length in W");
+  column("planner_median_ms", [](const TrialRecord& r) { return r.planner_median_ms; }, "ms", "planner wall time per tick, median");
+  column("planner_p99_ms", [](const TrialRecord& r) { return r.planner_p99_ms; }, "ms", "planner wall time per tick, p99");
+  column("control_median_ms", [](const TrialRecord& r) { return r.control_median_ms; }, "ms", "NMPC wall time per tick, median");
+  column("control_p99_ms", [](const TrialRecord& r) { return r.control_p99_ms; }, "ms", "NMPC wall time per tick, p99");
+  column("controller_failures", [](const TrialRecord& r) { return r.controller_failures; }, "-", "ticks answered by a fallback");
+  column("wall_time_s", [](const TrialRecord& r) { return r.wall_time_s; }, "s", "wall time of the trial");
+  for (std::size_t i = 0; i < n; ++i) keys[i] = records[i].key, seeds[i] = std::to_string(records[i].seed), messages[i] = records[i].message;
+  w.strings("/trials/key", keys, "trial key: axis=level/.../trial=k");
+  w.strings("/trials/seed", seeds, "sim.seed of the trial (decimal uint64): conisim run BASE --set sim.seed=... replays it");
+  w.strings("/trials/message", messages, "outcome message");
+  w.commit();
+}
+}  // namespace
+
+CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
+  if (opt.jobs < 1) throw InputError("-j must be at least 1");
+  if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw InputError("--shard K/N needs 1 <= K <= N");
+  std::filesystem::create_directories(opt.out_dir);
+  const std::filesystem::path journal = opt.out_dir / "journal.tsv";
+  const std::string fp = campaign_fingerprint(spec, opt);
+  const auto trials = expand_campaign(spec);
+  std::vector<TrialRecord> done = read_journal(journal, fp);  // throws for another campaign's journal
+  std::vector<bool> have(trials.size(), false);
+  for (const auto& r : done)
+    if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size()) have[static_cast<std::size_t>(r.index)] = true;
+  std::vector<std::int64_t> todo;
+  CampaignRunSummary s;
+  for (const auto& t : trials) {
+    if (t.index % opt.shards != opt.shard - 1) continue;
+    ++s.selected;
+    if (have[static_cast<std::size_t>(t.index)]) ++s.already_done;
+    else todo.push_back(t.index);
+  }
+  if (!std::filesystem::exists(journal) || std::filesystem::file_size(journal) == 0) {
+    std::ofstream(journal) << fp << "\n";
+  } else {
+    // A torn last line (no newline) would glue onto the next record: end it first.
+    std::ifstream in(journal, std::ios::binary);
+    in.seekg(-1, std::ios::end);
+    char last = 0;
+    in.get(last);
+    if (last != '\n') std::ofstream(journal, std::ios::app) << "\n";
+  }
+  log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done << " already done, "
+      << todo.size() << " to run with " << opt.jobs << " worker process(es)\n";
+  g_stop = 0;
+  auto old_int = std::signal(SIGINT, on_stop);
+  auto old_term = std::signal(SIGTERM, on_stop);
+  std::vector<pid_t> workers;
+  const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, static_cast<std::int64_t>(todo.size()))));
+  log.flush();
+  for (int w = 0; w < jobs && !todo.empty(); ++w) {
+    const pid_t pid = fork();
+    if (pid < 0) throw InputError(std::string("fork failed: ") + std::strerror(errno));
+    if (pid == 0) {
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      const int fd = ::open(journal.c_str(), O_WRONLY | O_APPEND);
+      if (fd < 0) _exit(3);
+      // Worker w takes every jobs-th pending trial; each finished trial is one write + fsync.
+      for (std::size_t i = static_cast<std::size_t>(w); i < todo.size(); i += static_cast<std::size_t>(jobs)) {
+        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(todo[i])]);
+        const std::string line = journal_line(r);
+        if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(4);
+        ::fsync(fd);
+      }
+      ::close(fd);
+      _exit(0);
+    }
+    workers.push_back(pid);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_report = t0;
+  std::size_t running = workers.size();
+  bool stopping = false;
+  while (running > 0) {
+    int status = 0;
+    const pid_t p = ::waitpid(-1, &status, WNOHANG);
+    if (p > 0) {
+      --running;
+      continue;
+    }
+    if (g_stop && !stopping) {
+      stopping = true;
+      for (pid_t w : workers) ::kill(w, SIGTERM);
+      log << "campaign: stopping; the trials finished so far are kept\n";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() >= opt.progress_period_s) {
+      last_report = now;
+      const auto have_now = read_journal(journal, fp).size();
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double new_done = static_cast<double>(have_now) - static_cast<double>(done.size());
+      const double rate = new_done / std::max(el, 1e-9);
+      log << "campaign: " << have_now << " trials in the journal, " << rate << " trials/s";
+      if (rate > 0.0) log << ", ETA " << (static_cast<double>(todo.size()) - new_done) / rate << " s";
+      log << "\n";
+      log.flush();
+    }
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  std::vector<TrialRecord> records = read_journal(journal, fp);
+  // Keep one record per trial (a resumed trial cannot repeat, but be strict) and only this shard's.
+  std::map<std::int64_t, TrialRecord> unique;
+  for (auto& r : records)
+    if (r.index % opt.shards == opt.shard - 1) unique.emplace(r.index, std::move(r));
+  records.clear();
+  for (auto& [i, r] : unique) records.push_back(std::move(r));
+  s.finished = static_cast<std::int64_t>(records.size());
+  s.interrupted = stopping;
+  s.h5 = opt.out_dir / "campaign.h5";
+  write_campaign_h5(s.h5, spec, trials, records, fp, s.finished == s.selected);
+  log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in " << s.h5.string() << "\n";
+  return s;
+}
+
+}  // namespace conisim

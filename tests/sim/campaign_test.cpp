@@ -1,0 +1,186 @@
+#include "conisim/sim/campaign.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/io/h5.hpp"
+
+namespace conisim {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Two planners x `trials` short leader-following trials (2.5 s each, about 0.3 s of wall time).
+fs::path write_tiny(const fs::path& dir, int trials) {
+  fs::create_directories(dir);
+  const fs::path p = dir / "tiny.yaml";
+  std::ofstream(p) << "campaign:\n  name: tiny\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+                   << "  seed: 7\n  trials: " << trials << "\n  set: [sim.duration_s=2.5]\n  matrix:\n"
+                   << "    - {axis: planner, paired: true, key: planner.type, values: [coni_oa, vo]}\n";
+  return p;
+}
+
+class CampaignRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("conisim_campaign_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<TrialRecord> run(const fs::path& spec_file, const fs::path& out, int jobs, CampaignRunSummary* summary = nullptr) {
+    const CampaignSpec spec = load_campaign(spec_file);
+    CampaignRunOptions o;
+    o.out_dir = out;
+    o.jobs = jobs;
+    std::ostringstream log;
+    const CampaignRunSummary s = run_campaign(spec, o, log);
+    if (summary) *summary = s;
+    return sorted(read_journal(out / "journal.tsv", campaign_fingerprint(spec, o)));
+  }
+  static std::vector<TrialRecord> sorted(std::vector<TrialRecord> r) {
+    std::sort(r.begin(), r.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+    return r;
+  }
+  /// Every field but the measured compute times (wall clock), in the journal's exact text form.
+  static std::string without_timings(TrialRecord r) {
+    r.wall_time_s = r.planner_median_ms = r.planner_p99_ms = r.control_median_ms = r.control_p99_ms = 0.0;
+    return journal_line(r);
+  }
+  static void expect_same_records(const std::vector<TrialRecord>& a, const std::vector<TrialRecord>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(without_timings(a[i]), without_timings(b[i])) << i;
+  }
+  /// The CLI in its own process group, so a kill reaches its workers too.
+  static pid_t spawn_cli(const std::vector<std::string>& args) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      ::setpgid(0, 0);
+      std::vector<char*> argv;
+      std::string bin = CONISIM_BINARY;
+      argv.push_back(bin.data());
+      std::vector<std::string> copy = args;
+      for (auto& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1), ::dup2(devnull, 2);
+      ::execv(bin.c_str(), argv.data());
+      _exit(127);
+    }
+    ::setpgid(pid, pid);
+    return pid;
+  }
+  static int records_in(const fs::path& journal) {
+    std::ifstream in(journal);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line))
+      if (line.rfind("R\t", 0) == 0 && line.size() > 4 && line.substr(line.size() - 3) == "END") ++n;
+    return n;
+  }
+  static void wait_for_records(const fs::path& journal, int n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (records_in(journal) < n && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  fs::path dir_;
+};
+
+TEST_F(CampaignRun, TwoWorkerProcessesGiveTheRecordsOfOne) {
+  const fs::path spec = write_tiny(dir_, 3);
+  CampaignRunSummary s1, s2;
+  const auto one = run(spec, dir_ / "j1", 1, &s1);
+  const auto two = run(spec, dir_ / "j2", 2, &s2);
+  EXPECT_EQ(s1.selected, 6);
+  EXPECT_EQ(s1.finished, 6);
+  EXPECT_EQ(s2.finished, 6);
+  expect_same_records(one, two);
+  // Paired planners share their trial's seed; the campaign file holds every record.
+  EXPECT_EQ(one[0].seed, one[3].seed);
+  EXPECT_NE(one[0].seed, one[1].seed);
+  io::H5Reader h5(dir_ / "j2" / "campaign.h5");
+  std::size_t rows = 0, cols = 0;
+  const auto clr = h5.matrix("/trials/min_clearance_m", &rows, &cols);
+  ASSERT_EQ(rows, 6u);
+  for (std::size_t i = 0; i < rows; ++i) EXPECT_EQ(clr[i], one[i].min_clearance_m);
+  EXPECT_EQ(h5.number_attribute("/", "complete"), 1.0);
+}
+
+TEST_F(CampaignRun, ASigkilledCampaignResumesLosingAndRepeatingNoTrial) {
+  const fs::path spec = write_tiny(dir_, 4);
+  const auto reference = run(spec, dir_ / "reference", 1);
+  const fs::path out = dir_ / "killed";
+  const pid_t pid = spawn_cli({"campaign", spec.string(), "--out", out.string(), "-j", "2"});
+  wait_for_records(out / "journal.tsv", 2);
+  ::kill(-pid, SIGKILL);  // the parent and its workers, mid-campaign
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int before = records_in(out / "journal.tsv");
+  EXPECT_GE(before, 2);
+  EXPECT_LT(before, 8) << "the kill came too late to test anything";
+  CampaignRunSummary s;
+  const auto resumed = run(spec, out, 2, &s);
+  EXPECT_EQ(s.already_done, before);
+  EXPECT_EQ(s.finished, 8);
+  EXPECT_EQ(records_in(out / "journal.tsv"), 8);  // nothing repeated
+  expect_same_records(reference, resumed);
+}
+
+TEST_F(CampaignRun, SigintFinishesCleanlyWithAValidPartialFile) {
+  const fs::path spec = write_tiny(dir_, 4);
+  const fs::path out = dir_ / "interrupted";
+  const pid_t pid = spawn_cli({"campaign", spec.string(), "--out", out.string(), "-j", "1"});
+  wait_for_records(out / "journal.tsv", 1);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  io::H5Reader h5(out / "campaign.h5");
+  std::size_t rows = 0, cols = 0;
+  h5.matrix("/trials/index", &rows, &cols);
+  EXPECT_GE(rows, 1u);
+  EXPECT_LT(rows, 8u);
+  EXPECT_EQ(h5.number_attribute("/", "complete"), 0.0);
+}
+
+TEST_F(CampaignRun, ATornJournalLineIsRerunAndAForeignJournalRefused) {
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  const fs::path out = dir_ / "torn";
+  const auto reference = run(spec_file, dir_ / "reference", 1);
+  // The journal as a kill mid-write leaves it: one whole record, then half of the next.
+  fs::create_directories(out);
+  {
+    std::ofstream j(out / "journal.tsv");
+    const std::string second = journal_line(reference[1]);
+    j << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n" << journal_line(reference[0]) << second.substr(0, second.size() / 2);
+  }
+  CampaignRunSummary s;
+  const auto resumed = run(spec_file, out, 1, &s);
+  EXPECT_EQ(s.already_done, 1);
+  EXPECT_EQ(s.finished, 2);
+  expect_same_records(reference, resumed);
+  // Another campaign's journal is refused, not overwritten.
+  CampaignSpec other = spec;
+  other.seed = 8;
+  CampaignRunOptions o;
+  o.out_dir = out;
+  std::ostringstream log;
+  EXPECT_THROW(run_campaign(other, o, log), InputError);
+}
+
+}  // namespace
+}  // namespace conisim
