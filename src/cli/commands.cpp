@@ -13,6 +13,7 @@
 #include "conisim/io/pointcloud.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/campaign.hpp"
+#include "conisim/sim/campaign_table.hpp"
 #include "conisim/world/world.hpp"
 
 #include <octomap/OcTree.h>
@@ -90,12 +91,6 @@ LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
     return load_scenario_text(text, path + "#/config/resolved_yaml", opts);
   }
   return load_scenario(path, opts);
-}
-
-int not_yet(const std::string& what, const std::string& issue_topic) {
-  std::cerr << "conisim " << what << ": not available in this version; it arrives with " << issue_topic
-            << ". Nothing was run.\n";
-  return kExitBadInput;
 }
 
 int cmd_campaign(const std::string& file, const std::string& out, int jobs, const std::string& shard) {
@@ -532,9 +527,10 @@ int cli_main(int argc, char** argv) {
   campaign->add_option("--out", campaign_out, "Output directory: journal.tsv (resumable) and campaign.h5")->required();
   campaign->add_option("-j,--jobs", campaign_jobs, "Worker processes")->check(CLI::PositiveNumber);
   campaign->add_option("--shard", campaign_shard, "K/N: run the trials whose index % N == K - 1");
-  auto* table = app.add_subcommand("table", "Success-rate table of a campaign file [not available yet: arrives with "
-                                            "the Monte-Carlo campaign issue; exits 2]");
-  table->allow_extras();
+  auto* table = app.add_subcommand("table", "Success-rate table of a campaign.h5 (Wilson intervals, McNemar tests, the paper's values)");
+  std::string table_file, table_format = "md";
+  table->add_option("file", table_file, "campaign.h5 written by `conisim campaign`")->required();
+  table->add_option("--format", table_format, "md | csv | json")->check(CLI::IsMember({"md", "csv", "json"}));
   PlanArgs plan_args;
   CommonOptions plan_common;
   auto* plan = app.add_subcommand("plan", "Plan one reference trajectory on recorded points (PCD or CSV x,y,z, in N) "
@@ -583,7 +579,13 @@ int cli_main(int argc, char** argv) {
       return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,
                        lidar_pattern_seconds, lidar_common);
     if (*campaign) return cmd_campaign(campaign_file, campaign_out, campaign_jobs, campaign_shard);
-    if (*table) return not_yet("table", "the Monte-Carlo campaign issue");
+    if (*table) {
+      const CampaignTable t = build_campaign_table(table_file);
+      if (table_format == "csv") print_table_csv(t, std::cout);
+      else if (table_format == "json") print_table_json(t, std::cout);
+      else print_table_markdown(t, std::cout);
+      return 0;
+    }
     if (*plan) return cmd_plan(plan_args, plan_common);
     if (*calibrate) return cmd_calibrate(cal_scenario, cal_out, cal_onset, cal_reverse, cal_common);
     if (*bench) {

@@ -220,6 +220,23 @@ std::string H5Reader::text(const std::string& path) const {
   }
 }
 
+std::vector<std::string> H5Reader::strings(const std::string& path) const {
+  try {
+    H5::DataSet ds = impl_->file.openDataSet(path);
+    hsize_t n = 0;
+    ds.getSpace().getSimpleExtentDims(&n);
+    std::vector<char*> ptrs(n, nullptr);
+    const H5::StrType t = ds.getStrType();
+    if (n > 0) ds.read(ptrs.data(), t);
+    std::vector<std::string> out;
+    for (char* p : ptrs) out.emplace_back(p ? p : "");
+    if (n > 0) H5Dvlen_reclaim(t.getId(), ds.getSpace().getId(), H5P_DEFAULT, ptrs.data());
+    return out;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": cannot read strings " + path + " (" + e.getDetailMsg() + ")");
+  }
+}
+
 std::string H5Reader::string_attribute(const std::string& object, const std::string& key) const {
   try {
     H5::Attribute a = impl_->open_attribute(object, key);

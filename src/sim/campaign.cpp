@@ -151,6 +151,7 @@ void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& sp
   w.attribute("/", "git_commit", b.git_commit);
   w.attribute("/", "campaign_seed", std::to_string(spec.seed));
   w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
+  w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(spec.trials));
   std::vector<std::string> axes;
   for (const auto& a : spec.axes) {
     std::vector<std::string> levels;

@@ -82,12 +82,16 @@ TEST_F(Cli, EverySubcommandHasHelp) {
   }
 }
 
-TEST_F(Cli, LaterCapabilitiesSaySoAndExit2) {
-  for (const char* args : {"table x.h5"}) {
-    const Result r = run(args);
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_NE(r.err.find("not available in this version"), std::string::npos) << args << ": " << r.err;
-  }
+TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
+  Result r = run("table " + (dir_ / "no_such.h5").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("no_such.h5"), std::string::npos) << r.err;
+  // A run file is an HDF5 file, but not a campaign's.
+  const fs::path run_file = dir_ / "run.h5";
+  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=0.2 --out " + run_file.string()).status, 0);
+  r = run("table " + run_file.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not a campaign file"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, CampaignWithAMissingFileExits2AndWritesNothing) {

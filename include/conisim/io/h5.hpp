@@ -51,6 +51,8 @@ class H5Reader {
   /// Dataset as row-major doubles; rows and cols out (cols = 1 for 1-D).
   std::vector<double> matrix(const std::string& path, std::size_t* rows, std::size_t* cols) const;
   std::string text(const std::string& path) const;
+  /// A 1-D dataset of variable-length strings (H5Writer::strings).
+  std::vector<std::string> strings(const std::string& path) const;
   std::string string_attribute(const std::string& object, const std::string& key) const;
   double number_attribute(const std::string& object, const std::string& key) const;
 

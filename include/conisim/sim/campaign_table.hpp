@@ -1,0 +1,57 @@
+#pragma once
+// `conisim table`: the success-rate table of a campaign.h5 in the paper's layout (rows: every axis
+// but planner and speed; columns: speed x planner), each cell with its Wilson 95 % interval and
+// n, the paper's Table I value beside it, the exact McNemar test of coni_oa against the cell's
+// planner (paired by trial), and the count of every outcome. Never a rate without its n and the
+// trials missing from it.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "conisim/math/stats.hpp"
+
+namespace conisim {
+
+struct TableCell {
+  std::vector<std::string> row;     // level names of the row axes
+  std::string speed;                // "" without a speed axis
+  std::string planner;
+  std::int64_t successes = 0, trials = 0, missing = 0;  // trials: records present; missing: expected - present
+  Interval ci;
+  double paper_percent = -1.0;      // Table I's value; < 0: none
+  double mcnemar_p = -1.0;          // coni_oa against this planner; < 0: not applicable
+  std::int64_t discordant_coni_only = 0, discordant_other_only = 0;
+  std::map<std::string, std::int64_t> outcomes;  // outcome label (or "not_run") -> count
+};
+
+struct CampaignTable {
+  std::string campaign;
+  std::vector<std::string> row_axes;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> speeds;  // {""} without a speed axis
+  std::vector<std::string> planners;
+  std::int64_t trials_per_cell = 0;
+  std::vector<TableCell> cells;     // rows x speeds x planners, in that order
+  const TableCell& at(std::size_t row, std::size_t speed, std::size_t planner) const {
+    return cells[(row * speeds.size() + speed) * planners.size() + planner];
+  }
+};
+
+/// The paper's Table I success rate (%) for a cell; < 0 when the paper has none.
+double paper_success_percent(const std::string& task, const std::string& obstacles, const std::string& speed,
+                             const std::string& planner);
+
+/// Reads campaign.h5 and builds the table. Throws InputError when the file is not a campaign file
+/// or has no `planner` axis.
+CampaignTable build_campaign_table(const std::filesystem::path& h5);
+
+void print_table_markdown(const CampaignTable& t, std::ostream& out);
+/// Long form: task,obstacles,speed,planner,successes,trials,success_rate,ci_low,ci_high,paper_success_rate
+/// (rates in percent; the row axes' names head their columns).
+void print_table_csv(const CampaignTable& t, std::ostream& out);
+void print_table_json(const CampaignTable& t, std::ostream& out);
+
+}  // namespace conisim

@@ -1,0 +1,230 @@
+#include "conisim/sim/campaign_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/io/h5.hpp"
+#include "conisim/sim/simulation.hpp"
+
+namespace conisim {
+
+double paper_success_percent(const std::string& task, const std::string& obstacles, const std::string& speed,
+                             const std::string& planner) {
+  // Table I of the paper: [task][density][speed][planner], planners coni_oa, ego_planner, vo, avo.
+  static const double lf[3][2][4] = {{{94, 66, 62, 61}, {78, 48, 51, 38}},
+                                     {{82, 58, 19, 32}, {57, 28, 38, 23}},
+                                     {{58, 39, 9, 28}, {24, 14, 20, 12}}};
+  static const double of[3][2][4] = {{{72, 31, 56, 49}, {53, 25, 45, 47}},
+                                     {{58, 13, 25, 42}, {32, 11, 24, 14}},
+                                     {{36, 11, 6, 18}, {21, 8, 15, 9}}};
+  const int t = task == "leader_following" ? 0 : task == "orbit" ? 1 : -1;
+  const int d = obstacles == "100" ? 0 : obstacles == "150" ? 1 : obstacles == "200" ? 2 : -1;
+  const int s = speed == "slow" ? 0 : speed == "fast" ? 1 : -1;
+  const char* names[] = {"coni_oa", "ego_planner", "vo", "avo"};
+  int p = -1;
+  for (int i = 0; i < 4; ++i)
+    if (planner == names[i]) p = i;
+  if (t < 0 || d < 0 || s < 0 || p < 0) return -1.0;
+  return t == 0 ? lf[d][s][p] : of[d][s][p];
+}
+
+CampaignTable build_campaign_table(const std::filesystem::path& path) {
+  CampaignTable t;
+  std::unique_ptr<io::H5Reader> h5;
+  try {
+    h5 = std::make_unique<io::H5Reader>(path);
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+  if (!h5->exists("/header/axis_order") || !h5->exists("/trials/index"))
+    throw InputError(path.string() + ": not a campaign file (no /header/axis_order or /trials/index)");
+  const auto axes = h5->strings("/header/axis_order");
+  t.campaign = h5->text("/header/fingerprint");
+  t.trials_per_cell = static_cast<std::int64_t>(h5->number_attribute("/", "trials_per_cell"));
+  std::size_t rows = 0, cols = 0;
+  std::map<std::string, std::vector<double>> level;
+  std::map<std::string, std::vector<std::string>> names;
+  for (const auto& a : axes) {
+    level[a] = h5->matrix("/trials/level_" + a, &rows, &cols);
+    names[a] = h5->strings("/header/axes/" + a);
+  }
+  if (!level.count("planner")) throw InputError(path.string() + ": the table needs an axis named `planner`");
+  const auto outcome = h5->matrix("/trials/outcome", &rows, &cols);
+  const auto ran = h5->matrix("/trials/ran", &rows, &cols);
+  const auto trial = h5->matrix("/trials/trial", &rows, &cols);
+  const auto labels = h5->strings("/enums/trial_outcome");
+  const std::size_t n = rows;
+  const bool has_speed = level.count("speed") > 0;
+  for (const auto& a : axes)
+    if (a != "planner" && a != "speed") t.row_axes.push_back(a);
+  t.planners = names["planner"];
+  t.speeds = has_speed ? names["speed"] : std::vector<std::string>{""};
+  // Rows: the cartesian product of the row axes' levels (first slowest).
+  std::vector<std::size_t> counts;
+  std::size_t n_rows = 1;
+  for (const auto& a : t.row_axes) counts.push_back(names[a].size()), n_rows *= names[a].size();
+  for (std::size_t r = 0; r < n_rows; ++r) {
+    std::vector<std::string> row(t.row_axes.size());
+    std::size_t rest = r;
+    for (std::size_t i = t.row_axes.size(); i-- > 0;) row[i] = names[t.row_axes[i]][rest % counts[i]], rest /= counts[i];
+    t.rows.push_back(row);
+  }
+  auto row_of = [&](std::size_t k) {
+    std::size_t r = 0;
+    for (std::size_t i = 0; i < t.row_axes.size(); ++i) r = r * counts[i] + static_cast<std::size_t>(level[t.row_axes[i]][k]);
+    return r;
+  };
+  t.cells.resize(n_rows * t.speeds.size() * t.planners.size());
+  for (std::size_t r = 0; r < n_rows; ++r)
+    for (std::size_t s = 0; s < t.speeds.size(); ++s)
+      for (std::size_t p = 0; p < t.planners.size(); ++p) {
+        TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
+        c.row = t.rows[r], c.speed = t.speeds[s], c.planner = t.planners[p];
+        const auto task_it = std::find(t.row_axes.begin(), t.row_axes.end(), "task");
+        const auto obs_it = std::find(t.row_axes.begin(), t.row_axes.end(), "obstacles");
+        if (task_it != t.row_axes.end() && obs_it != t.row_axes.end())
+          c.paper_percent = paper_success_percent(c.row[static_cast<std::size_t>(task_it - t.row_axes.begin())],
+                                                  c.row[static_cast<std::size_t>(obs_it - t.row_axes.begin())], c.speed, c.planner);
+      }
+  // Successes per (row, speed, planner, trial) for the pairing.
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::int64_t>, bool> success_of;
+  const std::string success_label = to_string(TrialOutcome::success);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t r = row_of(k), s = has_speed ? static_cast<std::size_t>(level["speed"][k]) : 0,
+                      p = static_cast<std::size_t>(level["planner"][k]);
+    TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
+    const bool did_run = ran[k] != 0.0;
+    const std::string label = did_run ? labels[static_cast<std::size_t>(outcome[k])] : "not_run";
+    ++c.outcomes[label];
+    ++c.trials;
+    const bool ok = label == success_label;
+    c.successes += ok;
+    success_of[{r, s, p, static_cast<std::int64_t>(trial[k])}] = ok;
+  }
+  const auto coni = std::find(t.planners.begin(), t.planners.end(), "coni_oa");
+  for (TableCell& c : t.cells) {
+    c.ci = wilson_interval(c.successes, c.trials);
+    c.missing = std::max<std::int64_t>(0, t.trials_per_cell - c.trials);
+  }
+  if (coni != t.planners.end()) {
+    const std::size_t pc = static_cast<std::size_t>(coni - t.planners.begin());
+    for (std::size_t r = 0; r < n_rows; ++r)
+      for (std::size_t s = 0; s < t.speeds.size(); ++s)
+        for (std::size_t p = 0; p < t.planners.size(); ++p) {
+          if (p == pc) continue;
+          TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
+          std::int64_t b = 0, d = 0, pairs = 0;
+          for (std::int64_t k = 0; k < t.trials_per_cell; ++k) {
+            const auto a = success_of.find({r, s, pc, k}), o = success_of.find({r, s, p, k});
+            if (a == success_of.end() || o == success_of.end()) continue;  // only complete pairs
+            ++pairs;
+            b += a->second && !o->second;
+            d += !a->second && o->second;
+          }
+          c.discordant_coni_only = b, c.discordant_other_only = d;
+          if (pairs > 0) c.mcnemar_p = mcnemar_exact_p(b, d);
+        }
+  }
+  return t;
+}
+
+namespace {
+std::string pct(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", x);
+  return buf;
+}
+std::string pval(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 0.001 ? "%.1e" : "%.3f", p);
+  return buf;
+}
+std::string speed_label(const std::string& s) { return s.empty() ? "" : s + ": "; }
+}  // namespace
+
+void print_table_markdown(const CampaignTable& t, std::ostream& out) {
+  out << "Success rate (%) [Wilson 95 % interval], n trials; (paper: Table I; p: exact McNemar, coni_oa against the cell's planner, paired by trial)\n\n";
+  out << "|";
+  for (const auto& a : t.row_axes) out << " " << a << " |";
+  for (const auto& s : t.speeds)
+    for (const auto& p : t.planners) out << " " << speed_label(s) << p << " |";
+  out << "\n|";
+  for (std::size_t i = 0; i < t.row_axes.size() + t.speeds.size() * t.planners.size(); ++i) out << " --- |";
+  out << "\n";
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    out << "|";
+    for (const auto& v : t.rows[r]) out << " " << v << " |";
+    for (std::size_t s = 0; s < t.speeds.size(); ++s)
+      for (std::size_t p = 0; p < t.planners.size(); ++p) {
+        const TableCell& c = t.at(r, s, p);
+        out << " " << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "-") << " ["
+            << pct(100.0 * c.ci.low) << ", " << pct(100.0 * c.ci.high) << "] n=" << c.trials;
+        if (c.missing) out << " (" << c.missing << " missing)";
+        std::string extra;
+        if (c.paper_percent >= 0.0) extra += "paper " + pct(c.paper_percent);
+        if (c.mcnemar_p >= 0.0) extra += std::string(extra.empty() ? "" : "; ") + "p=" + pval(c.mcnemar_p);
+        if (!extra.empty()) out << " (" << extra << ")";
+        out << " |";
+      }
+    out << "\n";
+  }
+  // Failure breakdown, one line per cell.
+  std::vector<std::string> labels;
+  for (const auto& c : t.cells)
+    for (const auto& [k, v] : c.outcomes)
+      if (std::find(labels.begin(), labels.end(), k) == labels.end()) labels.push_back(k);
+  std::sort(labels.begin(), labels.end());
+  out << "\nOutcomes per cell (counts)\n\n|";
+  for (const auto& a : t.row_axes) out << " " << a << " |";
+  if (!t.speeds[0].empty()) out << " speed |";
+  out << " planner |";
+  for (const auto& l : labels) out << " " << l << " |";
+  out << " missing |\n|";
+  for (std::size_t i = 0; i < t.row_axes.size() + (t.speeds[0].empty() ? 0 : 1) + 1 + labels.size() + 1; ++i) out << " --- |";
+  out << "\n";
+  for (const auto& c : t.cells) {
+    out << "|";
+    for (const auto& v : c.row) out << " " << v << " |";
+    if (!t.speeds[0].empty()) out << " " << c.speed << " |";
+    out << " " << c.planner << " |";
+    for (const auto& l : labels) {
+      const auto it = c.outcomes.find(l);
+      out << " " << (it == c.outcomes.end() ? 0 : it->second) << " |";
+    }
+    out << " " << c.missing << " |\n";
+  }
+}
+
+void print_table_csv(const CampaignTable& t, std::ostream& out) {
+  for (const auto& a : t.row_axes) out << a << ",";
+  out << "speed,planner,successes,trials,success_rate,ci_low,ci_high,paper_success_rate\n";
+  for (const auto& c : t.cells) {
+    for (const auto& v : c.row) out << v << ",";
+    out << c.speed << "," << c.planner << "," << c.successes << "," << c.trials << ","
+        << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "") << "," << pct(100.0 * c.ci.low)
+        << "," << pct(100.0 * c.ci.high) << "," << (c.paper_percent >= 0.0 ? pct(c.paper_percent) : "") << "\n";
+  }
+}
+
+void print_table_json(const CampaignTable& t, std::ostream& out) {
+  out << "{\"trials_per_cell\":" << t.trials_per_cell << ",\"cells\":[";
+  for (std::size_t i = 0; i < t.cells.size(); ++i) {
+    const TableCell& c = t.cells[i];
+    out << (i ? "," : "") << "{";
+    for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << "\"" << t.row_axes[a] << "\":\"" << c.row[a] << "\",";
+    out << "\"speed\":\"" << c.speed << "\",\"planner\":\"" << c.planner << "\",\"successes\":" << c.successes
+        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
+    if (c.paper_percent >= 0.0) out << ",\"paper_percent\":" << c.paper_percent;
+    if (c.mcnemar_p >= 0.0)
+      out << ",\"mcnemar_p\":" << c.mcnemar_p << ",\"coni_oa_only\":" << c.discordant_coni_only << ",\"other_only\":" << c.discordant_other_only;
+    out << ",\"outcomes\":{";
+    bool first = true;
+    for (const auto& [k, v] : c.outcomes) out << (first ? "" : ",") << "\"" << k << "\":" << v, first = false;
+    out << "}}";
+  }
+  out << "]}\n";
+}
+
+}  // namespace conisim

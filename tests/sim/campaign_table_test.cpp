@@ -1,0 +1,99 @@
+#include "conisim/sim/campaign_table.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <sstream>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/io/h5.hpp"
+#include "conisim/sim/simulation.hpp"
+
+namespace conisim {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A campaign.h5 as `conisim campaign` writes it: planner x task x obstacles x speed, 10 trials.
+/// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
+/// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
+fs::path write_fake_campaign(const fs::path& path, int drop_last = 0) {
+  io::H5Writer w(path);
+  w.text("/header/fingerprint", "test");
+  w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
+  w.strings("/header/axis_order", {"planner", "task", "obstacles", "speed"});
+  w.strings("/header/axes/planner", {"coni_oa", "vo"});
+  w.strings("/header/axes/task", {"leader_following"});
+  w.strings("/header/axes/obstacles", {"100"});
+  w.strings("/header/axes/speed", {"slow", "fast"});
+  std::vector<std::string> labels;
+  for (const auto& e : enum_labels(TrialOutcome{})) labels.push_back(e.label);
+  w.strings("/enums/trial_outcome", labels);
+  std::vector<double> planner, task, obstacles, speed, trial, ran, outcome, index;
+  for (int p = 0; p < 2; ++p)
+    for (int s = 0; s < 2; ++s)
+      for (int k = 0; k < 10; ++k) {
+        if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
+        const bool ok = p == 0 ? k < 8 : (s == 0 && k >= 2);
+        planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k), ran.push_back(1);
+        outcome.push_back(static_cast<double>(ok ? TrialOutcome::success : TrialOutcome::collision));
+        index.push_back(static_cast<double>(index.size()));
+      }
+  auto col = [&](const char* name, const std::vector<double>& v) { w.matrix(std::string("/trials/") + name, v.data(), v.size(), 1, {}); };
+  col("index", index), col("level_planner", planner), col("level_task", task), col("level_obstacles", obstacles);
+  col("level_speed", speed), col("trial", trial), col("ran", ran), col("outcome", outcome);
+  w.commit();
+  return path;
+}
+
+TEST(CampaignTable, CellsCarryWilsonIntervalsPaperValuesAndPairedMcNemarTests) {
+  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table_" + std::to_string(::getpid()) + ".h5"));
+  const CampaignTable t = build_campaign_table(p);
+  ASSERT_EQ(t.cells.size(), 4u);
+  EXPECT_EQ(t.row_axes, (std::vector<std::string>{"task", "obstacles"}));
+  const TableCell& coni_slow = t.at(0, 0, 0);
+  EXPECT_EQ(coni_slow.successes, 8);
+  EXPECT_EQ(coni_slow.trials, 10);
+  EXPECT_EQ(coni_slow.paper_percent, 94.0);  // Table I: LF sparse, slow
+  EXPECT_LT(coni_slow.mcnemar_p, 0.0);       // no test against itself
+  EXPECT_NEAR(coni_slow.ci.low, wilson_interval(8, 10).low, 1e-15);
+  const TableCell& vo_slow = t.at(0, 0, 1);
+  EXPECT_EQ(vo_slow.paper_percent, 62.0);
+  EXPECT_EQ(vo_slow.discordant_coni_only, 2);
+  EXPECT_EQ(vo_slow.discordant_other_only, 2);
+  EXPECT_EQ(vo_slow.mcnemar_p, 1.0);
+  const TableCell& vo_fast = t.at(0, 1, 1);
+  EXPECT_EQ(vo_fast.paper_percent, 51.0);
+  EXPECT_EQ(vo_fast.discordant_coni_only, 8);
+  EXPECT_NEAR(vo_fast.mcnemar_p, mcnemar_exact_p(8, 0), 1e-15);
+  EXPECT_EQ(vo_fast.outcomes.at("collision"), 10);
+  fs::remove(p);
+}
+
+TEST(CampaignTable, PrintersUseThePapersLayoutAndTheLongCsv) {
+  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table2_" + std::to_string(::getpid()) + ".h5"), 3);
+  const CampaignTable t = build_campaign_table(p);
+  std::ostringstream md, csv, json;
+  print_table_markdown(t, md);
+  print_table_csv(t, csv);
+  print_table_json(t, json);
+  // Rows task x obstacles; columns speed x planner.
+  EXPECT_NE(md.str().find("| task | obstacles | slow: coni_oa | slow: vo | fast: coni_oa | fast: vo |"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("| leader_following | 100 | 80.0 [49.0, 94.3] n=10 (paper 94.0) |"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("n=7 (3 missing)"), std::string::npos) << md.str();  // never a rate without its missing trials
+  EXPECT_NE(md.str().find("| planner | collision | success | missing |"), std::string::npos) << md.str();
+  std::istringstream lines(csv.str());
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "task,obstacles,speed,planner,successes,trials,success_rate,ci_low,ci_high,paper_success_rate");
+  std::getline(lines, line);
+  EXPECT_EQ(line, "leader_following,100,slow,coni_oa,8,10,80.0,49.0,94.3,94.0");
+  int rows = 1;
+  while (std::getline(lines, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+  EXPECT_NE(json.str().find("\"missing\":3"), std::string::npos) << json.str();
+  fs::remove(p);
+}
+
+}  // namespace
+}  // namespace conisim
