@@ -16,3 +16,11 @@ if /usr/bin/python3 -c "import h5py, matplotlib, numpy" 2>/dev/null; then
 else
   echo "demo: Debian's python3-h5py / python3-matplotlib missing, no plots (scripts/install-deps.sh installs them)"
 fi
+echo
+echo "demo: a small campaign (scenarios/quick.yaml: both tasks, all four planners, 3 paired trials each)"
+rm -rf "$out_dir/quick"
+"$CONISIM_BUILD/conisim" campaign "$CONISIM_ROOT/scenarios/quick.yaml" --out "$out_dir/quick" -j "$CONISIM_JOBS"
+echo
+"$CONISIM_BUILD/conisim" table "$out_dir/quick/campaign.h5"
+echo
+echo "demo: campaign records in $out_dir/quick/campaign.h5 (layout: docs/campaign.md)"

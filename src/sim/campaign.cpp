@@ -1,16 +1,19 @@
 #include "conisim/sim/campaign.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <new>
 #include <sstream>
 #include <thread>
 
@@ -232,6 +235,12 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   auto old_int = std::signal(SIGINT, on_stop);
   auto old_term = std::signal(SIGTERM, on_stop);
   std::vector<pid_t> workers;
+  // The next pending trial, shared by the workers (anonymous shared memory made before the forks):
+  // a free worker takes the next one, so long and short trials balance across workers.
+  void* shared = ::mmap(nullptr, sizeof(std::atomic<std::int64_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
+  auto* next = new (shared) std::atomic<std::int64_t>(0);
+  static_assert(std::atomic<std::int64_t>::is_always_lock_free, "a process-shared counter must be lock-free");
   const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, static_cast<std::int64_t>(todo.size()))));
   log.flush();
   for (int w = 0; w < jobs && !todo.empty(); ++w) {
@@ -242,9 +251,9 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       std::signal(SIGTERM, SIG_DFL);
       const int fd = ::open(journal.c_str(), O_WRONLY | O_APPEND);
       if (fd < 0) _exit(3);
-      // Worker w takes every jobs-th pending trial; each finished trial is one write + fsync.
-      for (std::size_t i = static_cast<std::size_t>(w); i < todo.size(); i += static_cast<std::size_t>(jobs)) {
-        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(todo[i])]);
+      // Each finished trial is one write + fsync.
+      for (std::int64_t i = next->fetch_add(1); i < static_cast<std::int64_t>(todo.size()); i = next->fetch_add(1)) {
+        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(todo[static_cast<std::size_t>(i)])]);
         const std::string line = journal_line(r);
         if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(4);
         ::fsync(fd);
@@ -284,6 +293,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       log.flush();
     }
   }
+  ::munmap(shared, sizeof(std::atomic<std::int64_t>));
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   std::vector<TrialRecord> records = read_journal(journal, fp);
