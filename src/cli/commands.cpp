@@ -527,6 +527,11 @@ int cli_main(int argc, char** argv) {
   campaign->add_option("--out", campaign_out, "Output directory: journal.tsv (resumable) and campaign.h5")->required();
   campaign->add_option("-j,--jobs", campaign_jobs, "Worker processes")->check(CLI::PositiveNumber);
   campaign->add_option("--shard", campaign_shard, "K/N: run the trials whose index % N == K - 1");
+  auto* merge = app.add_subcommand("merge", "Join the campaign.h5 files of `campaign --shard K/N` runs into one");
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  merge->add_option("shards", merge_inputs, "campaign.h5 files (or their directories)")->required();
+  merge->add_option("--out", merge_out, "Merged campaign.h5")->required();
   auto* table = app.add_subcommand("table", "Success-rate table of a campaign.h5 (Wilson intervals, McNemar tests, the paper's values)");
   std::string table_file, table_format = "md";
   table->add_option("file", table_file, "campaign.h5 written by `conisim campaign`")->required();
@@ -579,6 +584,13 @@ int cli_main(int argc, char** argv) {
       return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,
                        lidar_pattern_seconds, lidar_common);
     if (*campaign) return cmd_campaign(campaign_file, campaign_out, campaign_jobs, campaign_shard);
+    if (*merge) {
+      const std::vector<std::filesystem::path> in(merge_inputs.begin(), merge_inputs.end());
+      const MergeSummary m = merge_campaign_files(in, merge_out);
+      std::cout << "{\"merged_shards\":" << m.shards << ",\"of\":" << m.of << ",\"trials\":" << m.trials
+                << ",\"complete\":" << (m.complete ? "true" : "false") << ",\"output\":\"" << merge_out << "\"}\n";
+      return 0;
+    }
     if (*table) {
       const CampaignTable t = build_campaign_table(table_file);
       if (table_format == "csv") print_table_csv(t, std::cout);

@@ -311,4 +311,100 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   return s;
 }
 
+namespace {
+/// The per-trial columns of campaign.h5 other than the level_AXIS ones (write_campaign_h5).
+constexpr const char* kNumericColumns[] = {"index", "cell", "trial", "ran", "outcome", "outcome_time_s", "min_clearance_m",
+                                           "tracking_rmse_m", "uav_path_m", "ugv_path_m", "planner_median_ms", "planner_p99_ms",
+                                           "control_median_ms", "control_p99_ms", "controller_failures", "wall_time_s"};
+constexpr const char* kStringColumns[] = {"key", "seed", "message"};
+
+std::vector<std::string> split_tabs(const std::string& s) {
+  std::vector<std::string> f;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, '\t')) f.push_back(item);
+  return f;
+}
+}  // namespace
+
+MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
+  if (inputs.empty()) throw InputError("merge: give the shards' campaign.h5 files (or their directories)");
+  struct Shard {
+    std::filesystem::path path;
+    std::unique_ptr<io::H5Reader> h5;
+    int k = 0, n = 0;
+  };
+  std::vector<Shard> shards;
+  std::string identity;  // magic, name and hash: equal for every shard of one campaign
+  int n_shards = 0;
+  for (const auto& in : inputs) {
+    Shard sh;
+    sh.path = std::filesystem::is_directory(in) ? in / "campaign.h5" : in;
+    try {
+      sh.h5 = std::make_unique<io::H5Reader>(sh.path);
+    } catch (const std::exception& e) {
+      throw InputError(std::string("merge: ") + e.what());
+    }
+    if (!sh.h5->exists("/header/fingerprint")) throw InputError("merge: " + sh.path.string() + " is not a campaign file");
+    const auto f = split_tabs(sh.h5->text("/header/fingerprint"));
+    if (f.size() != 4 || f[0] != kJournalMagic || std::sscanf(f[3].c_str(), "shard %d/%d", &sh.k, &sh.n) != 2)
+      throw InputError("merge: " + sh.path.string() + ": unreadable campaign fingerprint");
+    const std::string id = f[0] + "\t" + f[1] + "\t" + f[2];
+    if (identity.empty()) identity = id, n_shards = sh.n;
+    if (id != identity) throw InputError("merge: " + sh.path.string() + " belongs to another campaign (" + f[1] + ", " + f[2] + ")");
+    if (sh.n != n_shards) throw InputError("merge: " + sh.path.string() + " was cut into " + std::to_string(sh.n) + " shards, not " + std::to_string(n_shards));
+    for (const auto& o : shards)
+      if (o.k == sh.k) throw InputError("merge: shard " + std::to_string(sh.k) + "/" + std::to_string(sh.n) + " given twice (" + o.path.string() + ", " + sh.path.string() + ")");
+    shards.push_back(std::move(sh));
+  }
+  // Columns, concatenated, then every column permuted by index.
+  const io::H5Reader& first = *shards.front().h5;
+  const auto axes = first.strings("/header/axis_order");
+  std::vector<std::string> numeric(std::begin(kNumericColumns), std::end(kNumericColumns));
+  for (const auto& a : axes) numeric.push_back("level_" + a);
+  std::map<std::string, std::vector<double>> num_cols;
+  std::map<std::string, std::vector<std::string>> str_cols;
+  bool complete = static_cast<int>(shards.size()) == n_shards;
+  for (const auto& sh : shards) {
+    std::size_t rows = 0, cols = 0;
+    for (const auto& c : numeric) {
+      const auto v = sh.h5->matrix("/trials/" + c, &rows, &cols);
+      num_cols[c].insert(num_cols[c].end(), v.begin(), v.end());
+    }
+    for (const char* c : kStringColumns) {
+      const auto v = sh.h5->strings(std::string("/trials/") + c);
+      str_cols[c].insert(str_cols[c].end(), v.begin(), v.end());
+    }
+    complete = complete && sh.h5->number_attribute("/", "complete") == 1.0;
+  }
+  const auto& index = num_cols["index"];
+  std::vector<std::size_t> order(index.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  for (std::size_t i = 1; i < order.size(); ++i)
+    if (index[order[i]] == index[order[i - 1]])
+      throw InputError("merge: trial " + std::to_string(static_cast<std::int64_t>(index[order[i]])) + " is in two shards (overlapping slices)");
+  io::H5Writer w(out);
+  w.text("/header/fingerprint", identity + "\tshard merged of " + std::to_string(n_shards), "campaign identity; the shards merged");
+  for (const char* t : {"/header/campaign_file", "/header/base_scenario"}) w.text(t, first.text(t));
+  w.strings("/header/axis_order", axes, "axes, the first slowest");
+  for (const auto& a : axes) w.strings("/header/axes/" + a, first.strings("/header/axes/" + a), "levels");
+  w.strings("/enums/trial_outcome", first.strings("/enums/trial_outcome"), "TrialOutcome labels; /trials/outcome holds the index");
+  for (const char* k : {"conisim_version", "git_commit", "campaign_seed"}) w.attribute("/", k, first.string_attribute("/", k));
+  w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(first.number_attribute("/", "trials_per_cell")));
+  w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
+  std::vector<double> col(order.size());
+  for (const auto& c : numeric) {
+    for (std::size_t i = 0; i < order.size(); ++i) col[i] = num_cols[c][order[i]];
+    w.matrix("/trials/" + c, col.data(), col.size(), 1, {});
+  }
+  std::vector<std::string> scol(order.size());
+  for (const char* c : kStringColumns) {
+    for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
+    w.strings(std::string("/trials/") + c, scol);
+  }
+  w.commit();
+  return {static_cast<int>(shards.size()), n_shards, static_cast<std::int64_t>(order.size()), complete};
+}
+
 }  // namespace conisim

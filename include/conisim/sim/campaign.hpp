@@ -49,6 +49,16 @@ std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOpti
 /// journal of a different campaign.
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& options, std::ostream& log);
 
+struct MergeSummary {
+  int shards = 0, of = 0;       // shards merged, of how many the campaign was cut into
+  std::int64_t trials = 0;
+  bool complete = false;        // every shard present and complete
+};
+/// Joins the campaign.h5 files of shards (files or their directories) into one, sorted by trial.
+/// Refuses shards of different campaigns, of different cuts, a shard given twice, and trials
+/// present in two shards (InputError).
+MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out);
+
 /// One trial in this process (what each worker does).
 TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial);
 
