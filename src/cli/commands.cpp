@@ -480,6 +480,9 @@ int cli_main(int argc, char** argv) {
                   "(default: the embedded scenarios/default.yaml)");
   run->add_option("--out,-o", run_out, "Output HDF5 file (default: <scenario name>.h5)")->type_name("FILE.h5");
   run->add_flag("--print-config", print_config, "Print the resolved configuration as YAML and exit");
+  std::string replay_file, replay_trial;
+  run->add_option("--replay", replay_file, "Re-run one trial of a campaign.h5 alone, with its full time series")->type_name("CAMPAIGN.h5");
+  run->add_option("--trial", replay_trial, "With --replay: the trial's index or key");
   add_common(run, common);
 
   std::string world_scenario, world_out, world_dump;
@@ -578,7 +581,20 @@ int cli_main(int argc, char** argv) {
 
   try {
     if (*version) return cmd_version(json_only);
-    if (*run) return cmd_run(run_scenario_path, run_out, print_config, common);
+    if (*run) {
+      if (replay_file.empty() != replay_trial.empty()) throw InputError("--replay and --trial go together");
+      if (!replay_file.empty()) {
+        // The trial's own scenario: the base and its overrides, then any --set given here.
+        const ReplaySpec r = replay_spec(replay_file, replay_trial);
+        std::cerr << "conisim run: replaying " << r.record.key << " (seed " << r.record.seed << "; recorded outcome "
+                  << to_string(r.record.outcome) << ", minimum clearance " << r.record.min_clearance_m << " m)\n";
+        CommonOptions replay = common;
+        replay.overrides = r.overrides;
+        replay.overrides.insert(replay.overrides.end(), common.overrides.begin(), common.overrides.end());
+        return cmd_run(r.base.string(), run_out, print_config, replay);
+      }
+      return cmd_run(run_scenario_path, run_out, print_config, common);
+    }
     if (*world_cmd) return cmd_world(world_scenario, world_out, world_dump, world_resolution, world_common);
     if (*lidar_cmd)
       return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,

@@ -148,7 +148,7 @@ void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& sp
   io::H5Writer w(path);
   const BuildInfo& b = build_info();
   w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
-  w.text("/header/campaign_file", spec.file.string());
+  w.text("/header/campaign_file", std::filesystem::absolute(spec.file).string(), "replays (conisim run --replay) load it");
   w.text("/header/base_scenario", spec.base.string());
   w.attribute("/", "conisim_version", b.version);
   w.attribute("/", "git_commit", b.git_commit);
@@ -405,6 +405,52 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   }
   w.commit();
   return {static_cast<int>(shards.size()), n_shards, static_cast<std::int64_t>(order.size()), complete};
+}
+
+ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::string& id) {
+  std::unique_ptr<io::H5Reader> h5;
+  try {
+    h5 = std::make_unique<io::H5Reader>(campaign_h5);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("--replay: ") + e.what());
+  }
+  if (!h5->exists("/header/fingerprint")) throw InputError("--replay: " + campaign_h5.string() + " is not a campaign file");
+  const std::filesystem::path file = h5->text("/header/campaign_file");
+  if (!std::filesystem::exists(file)) throw InputError("--replay: the campaign file " + file.string() + " named in " + campaign_h5.string() + " is gone");
+  const CampaignSpec spec = load_campaign(file);
+  const auto stored = split_tabs(h5->text("/header/fingerprint"));
+  const auto now = split_tabs(campaign_fingerprint(spec, CampaignRunOptions{}));
+  if (stored.size() < 3 || stored[0] != now[0] || stored[1] != now[1] || stored[2] != now[2])
+    throw InputError("--replay: " + file.string() + " no longer expands to the trials of " + campaign_h5.string() + " (fingerprint differs)");
+  const auto keys = h5->strings("/trials/key");
+  std::size_t rows = 0, cols = 0;
+  const auto index = h5->matrix("/trials/index", &rows, &cols);
+  std::size_t row = keys.size();
+  const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (numeric ? static_cast<std::int64_t>(index[i]) == std::stoll(id) : keys[i] == id) row = i;
+  if (row == keys.size()) throw InputError("--trial: no trial '" + id + "' in " + campaign_h5.string() + " (give its index or key)");
+  const auto trials = expand_campaign(spec);
+  const CampaignTrial& t = trials[static_cast<std::size_t>(index[row])];
+  ReplaySpec r;
+  r.base = spec.base;
+  r.overrides = trial_overrides(spec, t);
+  TrialRecord& rec = r.record;
+  rec.index = t.index;
+  rec.key = keys[row];
+  rec.seed = std::stoull(h5->strings("/trials/seed")[row]);
+  rec.message = h5->strings("/trials/message")[row];
+  auto at = [&](const char* c) { return h5->matrix(std::string("/trials/") + c, &rows, &cols)[row]; };
+  rec.ran = at("ran") != 0.0;
+  rec.outcome = static_cast<TrialOutcome>(static_cast<int>(at("outcome")));
+  rec.outcome_time_s = at("outcome_time_s"), rec.min_clearance_m = at("min_clearance_m"), rec.tracking_rmse_m = at("tracking_rmse_m");
+  rec.uav_path_m = at("uav_path_m"), rec.ugv_path_m = at("ugv_path_m");
+  rec.planner_median_ms = at("planner_median_ms"), rec.planner_p99_ms = at("planner_p99_ms");
+  rec.control_median_ms = at("control_median_ms"), rec.control_p99_ms = at("control_p99_ms");
+  rec.controller_failures = static_cast<std::int64_t>(at("controller_failures"));
+  rec.wall_time_s = at("wall_time_s");
+  if (rec.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
+  return r;
 }
 
 }  // namespace conisim
