@@ -231,14 +231,6 @@ float least_time_to_collision(const float* rx, const float* ry, const float* rz,
 }
 }  // namespace
 
-double VoPlanner::time_to_collision(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double t_s) {
-  load_neighbours(p, t_s);
-  const double r = combined_radius();
-  return least_time_to_collision(rx_.data(), ry_.data(), rz_.data(), vx_.data(), vy_.data(), vz_.data(),
-                                 static_cast<int>(rx_.size()), v.cast<float>(), static_cast<float>(r * r),
-                                 params_.planar ? 0.0f : 1.0f);
-}
-
 Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) {
   load_neighbours(p, t_s);
   const VoParams& c = params_;

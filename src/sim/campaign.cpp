@@ -142,6 +142,51 @@ TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& tr
 }
 
 namespace {
+/// The per-trial record columns of campaign.h5: written from a TrialRecord, merged by name, and
+/// read back into one for a replay, all from this list.
+struct RecordColumn {
+  const char* name;
+  const char* units;
+  const char* what;
+  double (*get)(const TrialRecord&);
+  void (*set)(TrialRecord&, double);
+};
+constexpr RecordColumn kRecordColumns[] = {
+    {"index", "-", "position in the expansion", [](const TrialRecord& r) { return static_cast<double>(r.index); },
+     [](TrialRecord& r, double v) { r.index = static_cast<std::int64_t>(v); }},
+    {"ran", "-", "0: the trial could not run (see message)", [](const TrialRecord& r) { return r.ran ? 1.0 : 0.0; },
+     [](TrialRecord& r, double v) { r.ran = v != 0.0; }},
+    {"outcome", "-", "TrialOutcome (/enums/trial_outcome)", [](const TrialRecord& r) { return static_cast<double>(static_cast<int>(r.outcome)); },
+     [](TrialRecord& r, double v) { r.outcome = static_cast<TrialOutcome>(static_cast<int>(v)); }},
+    {"outcome_time_s", "s", "when the trial ended (simulated)", [](const TrialRecord& r) { return r.outcome_time_s; },
+     [](TrialRecord& r, double v) { r.outcome_time_s = v; }},
+    {"min_clearance_m", "m", "minimum clearance of the UAV sphere", [](const TrialRecord& r) { return r.min_clearance_m; },
+     [](TrialRecord& r, double v) { r.min_clearance_m = v; }},
+    {"tracking_rmse_m", "m", "RMSE to the task goal", [](const TrialRecord& r) { return r.tracking_rmse_m; },
+     [](TrialRecord& r, double v) { r.tracking_rmse_m = v; }},
+    {"uav_path_m", "m", "UAV path length in W", [](const TrialRecord& r) { return r.uav_path_m; },
+     [](TrialRecord& r, double v) { r.uav_path_m = v; }},
+    {"ugv_path_m", "m", "UGV path length in W", [](const TrialRecord& r) { return r.ugv_path_m; },
+     [](TrialRecord& r, double v) { r.ugv_path_m = v; }},
+    {"planner_median_ms", "ms", "planner wall time per tick, median", [](const TrialRecord& r) { return r.planner_median_ms; },
+     [](TrialRecord& r, double v) { r.planner_median_ms = v; }},
+    {"planner_p99_ms", "ms", "planner wall time per tick, p99", [](const TrialRecord& r) { return r.planner_p99_ms; },
+     [](TrialRecord& r, double v) { r.planner_p99_ms = v; }},
+    {"control_median_ms", "ms", "NMPC wall time per tick, median", [](const TrialRecord& r) { return r.control_median_ms; },
+     [](TrialRecord& r, double v) { r.control_median_ms = v; }},
+    {"control_p99_ms", "ms", "NMPC wall time per tick, p99", [](const TrialRecord& r) { return r.control_p99_ms; },
+     [](TrialRecord& r, double v) { r.control_p99_ms = v; }},
+    {"controller_failures", "-", "ticks answered by a fallback", [](const TrialRecord& r) { return static_cast<double>(r.controller_failures); },
+     [](TrialRecord& r, double v) { r.controller_failures = static_cast<std::int64_t>(v); }},
+    {"wall_time_s", "s", "wall time of the trial", [](const TrialRecord& r) { return r.wall_time_s; },
+     [](TrialRecord& r, double v) { r.wall_time_s = v; }},
+};
+/// Columns taken from the expansion rather than the record (besides one level_AXIS per axis).
+constexpr const char* kExpansionColumns[] = {"cell", "trial"};
+constexpr const char* kStringColumns[] = {"key", "seed", "message"};
+}  // namespace
+
+namespace {
 void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& spec, const std::vector<CampaignTrial>& trials,
                        std::vector<TrialRecord> records, const std::string& fingerprint, bool complete) {
   std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
@@ -173,25 +218,12 @@ void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& sp
     for (std::size_t i = 0; i < n; ++i) col[i] = static_cast<double>(get(records[i]));
     w.matrix(std::string("/trials/") + name, col.data(), n, 1, {units, "", what, ""});
   };
-  column("index", [](const TrialRecord& r) { return r.index; }, "-", "position in the expansion");
+  for (const RecordColumn& c : kRecordColumns) column(c.name, c.get, c.units, c.what);
   column("cell", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].cell; }, "-", "cell, row-major over /header/axis_order");
   column("trial", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].trial; }, "-", "trial within its cell");
   for (std::size_t a = 0; a < spec.axes.size(); ++a)
     column(("level_" + spec.axes[a].name).c_str(), [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].levels[a]; },
            "-", "level index on this axis (/header/axes/NAME)");
-  column("ran", [](const TrialRecord& r) { return r.ran ? 1 : 0; }, "-", "0: the trial could not run (see message)");
-  column("outcome", [](const TrialRecord& r) { return static_cast<int>(r.outcome); }, "-", "TrialOutcome (/enums/trial_outcome)");
-  column("outcome_time_s", [](const TrialRecord& r) { return r.outcome_time_s; }, "s", "when the trial ended (simulated)");
-  column("min_clearance_m", [](const TrialRecord& r) { return r.min_clearance_m; }, "m", "minimum clearance of the UAV sphere");
-  column("tracking_rmse_m", [](const TrialRecord& r) { return r.tracking_rmse_m; }, "m", "RMSE to the task goal");
-  column("uav_path_m", [](const TrialRecord& r) { return r.uav_path_m; }, "m", "UAV path length in W");
-  column("ugv_path_m", [](const TrialRecord& r) { return r.ugv_path_m; }, "m", "UGV path length in W");
-  column("planner_median_ms", [](const TrialRecord& r) { return r.planner_median_ms; }, "ms", "planner wall time per tick, median");
-  column("planner_p99_ms", [](const TrialRecord& r) { return r.planner_p99_ms; }, "ms", "planner wall time per tick, p99");
-  column("control_median_ms", [](const TrialRecord& r) { return r.control_median_ms; }, "ms", "NMPC wall time per tick, median");
-  column("control_p99_ms", [](const TrialRecord& r) { return r.control_p99_ms; }, "ms", "NMPC wall time per tick, p99");
-  column("controller_failures", [](const TrialRecord& r) { return r.controller_failures; }, "-", "ticks answered by a fallback");
-  column("wall_time_s", [](const TrialRecord& r) { return r.wall_time_s; }, "s", "wall time of the trial");
   for (std::size_t i = 0; i < n; ++i) keys[i] = records[i].key, seeds[i] = std::to_string(records[i].seed), messages[i] = records[i].message;
   w.strings("/trials/key", keys, "trial key: axis=level/.../trial=k");
   w.strings("/trials/seed", seeds, "sim.seed of the trial (decimal uint64): conisim run BASE --set sim.seed=... replays it");
@@ -211,13 +243,13 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   std::vector<bool> have(trials.size(), false);
   for (const auto& r : done)
     if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size()) have[static_cast<std::size_t>(r.index)] = true;
-  std::vector<std::int64_t> todo;
+  std::vector<std::int64_t> pending;
   CampaignRunSummary s;
   for (const auto& t : trials) {
     if (t.index % opt.shards != opt.shard - 1) continue;
     ++s.selected;
     if (have[static_cast<std::size_t>(t.index)]) ++s.already_done;
-    else todo.push_back(t.index);
+    else pending.push_back(t.index);
   }
   if (!std::filesystem::exists(journal) || std::filesystem::file_size(journal) == 0) {
     std::ofstream(journal) << fp << "\n";
@@ -230,7 +262,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
     if (last != '\n') std::ofstream(journal, std::ios::app) << "\n";
   }
   log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done << " already done, "
-      << todo.size() << " to run with " << opt.jobs << " worker process(es)\n";
+      << pending.size() << " to run with " << opt.jobs << " worker process(es)\n";
   g_stop = 0;
   auto old_int = std::signal(SIGINT, on_stop);
   auto old_term = std::signal(SIGTERM, on_stop);
@@ -241,9 +273,9 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
   auto* next = new (shared) std::atomic<std::int64_t>(0);
   static_assert(std::atomic<std::int64_t>::is_always_lock_free, "a process-shared counter must be lock-free");
-  const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, static_cast<std::int64_t>(todo.size()))));
+  const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, static_cast<std::int64_t>(pending.size()))));
   log.flush();
-  for (int w = 0; w < jobs && !todo.empty(); ++w) {
+  for (int w = 0; w < jobs && !pending.empty(); ++w) {
     const pid_t pid = fork();
     if (pid < 0) throw InputError(std::string("fork failed: ") + std::strerror(errno));
     if (pid == 0) {
@@ -252,8 +284,8 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       const int fd = ::open(journal.c_str(), O_WRONLY | O_APPEND);
       if (fd < 0) _exit(3);
       // Each finished trial is one write + fsync.
-      for (std::int64_t i = next->fetch_add(1); i < static_cast<std::int64_t>(todo.size()); i = next->fetch_add(1)) {
-        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(todo[static_cast<std::size_t>(i)])]);
+      for (std::int64_t i = next->fetch_add(1); i < static_cast<std::int64_t>(pending.size()); i = next->fetch_add(1)) {
+        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(pending[static_cast<std::size_t>(i)])]);
         const std::string line = journal_line(r);
         if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(4);
         ::fsync(fd);
@@ -288,7 +320,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       const double new_done = static_cast<double>(have_now) - static_cast<double>(done.size());
       const double rate = new_done / std::max(el, 1e-9);
       log << "campaign: " << have_now << " trials in the journal, " << rate << " trials/s";
-      if (rate > 0.0) log << ", ETA " << (static_cast<double>(todo.size()) - new_done) / rate << " s";
+      if (rate > 0.0) log << ", ETA " << (static_cast<double>(pending.size()) - new_done) / rate << " s";
       log << "\n";
       log.flush();
     }
@@ -312,11 +344,6 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
 }
 
 namespace {
-/// The per-trial columns of campaign.h5 other than the level_AXIS ones (write_campaign_h5).
-constexpr const char* kNumericColumns[] = {"index", "cell", "trial", "ran", "outcome", "outcome_time_s", "min_clearance_m",
-                                           "tracking_rmse_m", "uav_path_m", "ugv_path_m", "planner_median_ms", "planner_p99_ms",
-                                           "control_median_ms", "control_p99_ms", "controller_failures", "wall_time_s"};
-constexpr const char* kStringColumns[] = {"key", "seed", "message"};
 
 std::vector<std::string> split_tabs(const std::string& s) {
   std::vector<std::string> f;
@@ -360,7 +387,8 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   // Columns, concatenated, then every column permuted by index.
   const io::H5Reader& first = *shards.front().h5;
   const auto axes = first.strings("/header/axis_order");
-  std::vector<std::string> numeric(std::begin(kNumericColumns), std::end(kNumericColumns));
+  std::vector<std::string> numeric(std::begin(kExpansionColumns), std::end(kExpansionColumns));
+  for (const RecordColumn& c : kRecordColumns) numeric.push_back(c.name);
   for (const auto& a : axes) numeric.push_back("level_" + a);
   std::map<std::string, std::vector<double>> num_cols;
   std::map<std::string, std::vector<std::string>> str_cols;
@@ -440,15 +468,7 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   rec.key = keys[row];
   rec.seed = std::stoull(h5->strings("/trials/seed")[row]);
   rec.message = h5->strings("/trials/message")[row];
-  auto at = [&](const char* c) { return h5->matrix(std::string("/trials/") + c, &rows, &cols)[row]; };
-  rec.ran = at("ran") != 0.0;
-  rec.outcome = static_cast<TrialOutcome>(static_cast<int>(at("outcome")));
-  rec.outcome_time_s = at("outcome_time_s"), rec.min_clearance_m = at("min_clearance_m"), rec.tracking_rmse_m = at("tracking_rmse_m");
-  rec.uav_path_m = at("uav_path_m"), rec.ugv_path_m = at("ugv_path_m");
-  rec.planner_median_ms = at("planner_median_ms"), rec.planner_p99_ms = at("planner_p99_ms");
-  rec.control_median_ms = at("control_median_ms"), rec.control_p99_ms = at("control_p99_ms");
-  rec.controller_failures = static_cast<std::int64_t>(at("controller_failures"));
-  rec.wall_time_s = at("wall_time_s");
+  for (const RecordColumn& c : kRecordColumns) c.set(rec, h5->matrix(std::string("/trials/") + c.name, &rows, &cols)[row]);
   if (rec.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
   return r;
 }

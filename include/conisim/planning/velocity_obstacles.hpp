@@ -152,8 +152,6 @@ class VoPlanner final : public VelocityObstaclePlanner {
  public:
   VoPlanner(const VoParams& params, const ReferenceParams& ref);
   const char* name() const override { return "vo"; }
-  /// Time to collision of the UAV at p moving with v against every neighbour at time t_s (s; inf: none).
-  double time_to_collision(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double t_s);
 
  private:
   Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) override;
