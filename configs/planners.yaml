@@ -11,9 +11,10 @@ planner:
     d_scal_m: 0.1122                  # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
     robot_radius_m: 0.2               # R of Eq. 7: the UAV's collision sphere (m)
-    w_max: 6.39                       # w_max of Eq. 6: |r| passes 1 (normal velocity reverses) at 0.5 m
+    w_max: 3.0                        # w_max of Eq. 6: tuned (results/tuning: 21 of 40 against 9 at the
+                                      # calibrated 6.39, where |r| passes 1 at 0.5 m: lower reverses farther out)
     min_distance_m: 0.001             # D_o floor (FOA: distances shifted so the least is 1e-3 m)
-    k_p: 3.0                          # gain of Eq. 13 (1/s); the paper gives none: 3 halves 1's lag (docs/coni_oa.md)
+    k_p: 5.0                          # gain of Eq. 13 (1/s); the paper gives none: tuned (results/tuning; 3 before)
     tail_power_c: 2.0                 # c of Eq. 12 (the paper: 2)
     theta_low_deg: 30.0               # lowest elevation of the thrust axis (deg)
     horizon: 20                       # h of Algorithm 2 (the NMPC horizon)
@@ -61,9 +62,8 @@ planner:
   vo:                                 # van den Berg, Lin, Manocha, ICRA 2008 (sampling form), passive obstacles
     neighbor_dist_m: 3.0              # obstacles within this of the rollout's reach, 3 + max_speed x 2 s (m)
     max_neighbors: 100                # the nearest this many points (planar: one per 0.1 m x-y column)
-    time_horizon_s: 1.0               # collisions later than this are ignored (s): 1 against 2 on seeds
-                                      # 101-105 (docs/baselines.md, "Tuning"); 2 s in N, with every
-                                      # point moving and noisy, kept the UAV from its goal
+    time_horizon_s: 2.0               # collisions later than this are ignored (s): tuned (results/tuning:
+                                      # 22 of 40 against 20 at 1 s, 16 at 0.5 s, 19 at 3 s)
     robot_radius_m: 0.3               # UAV sphere 0.2 m + the 0.1 m success clearance (m)
     obstacle_radius_m: 0.05           # a downsampled point stands for a 0.1 m voxel (m)
     max_speed_mps: 2.0                # Ego-Planner's max_vel: one speed limit for every baseline (m/s)

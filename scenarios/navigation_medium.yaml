@@ -14,6 +14,10 @@ initial:
 task:
   type: navigation
   point_N: [23.0, 0.0, 0.5]
+planner:
+  coni_oa:                          # the calibrated field (docs/coni_oa.md): the values tuned for the
+    w_max: 6.39                     # relative tasks (results/tuning/) stall here (seed 1: 4.7 m, then a
+    k_p: 3.0                        # timeout), the field reversing too far from the pillars
 uav_controller:
   type: mpc
 ugv_driver:

@@ -39,8 +39,10 @@ conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/buil
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
 conisim_component(sim SOURCES sim/simulation.cpp sim/run.cpp sim/ugv_driver.cpp sim/campaign.cpp sim/campaign_table.cpp
+                          sim/regression.cpp
                   DEPENDS conisim::config conisim::control conisim::dynamics conisim::io conisim::world
-                          conisim::sensors conisim::perception conisim::mpc conisim::planning)
+                          conisim::sensors conisim::perception conisim::mpc conisim::planning
+                  PRIVATE_DEPENDS yaml-cpp)
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11
                                   Eigen3::Eigen)

@@ -1,11 +1,15 @@
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <ostream>
 #include <vector>
 
 #include "conisim/cli/commands.hpp"
 #include "conisim/config/loader.hpp"
+#include "conisim/sim/campaign.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/simulation.hpp"
 #include "conisim/math/rng.hpp"
@@ -474,6 +478,71 @@ int bench_trial(int repeats, const std::vector<std::string>& overrides, bool jso
     out << "\n";
   }
   return 0;
+}
+
+}  // namespace conisim
+
+namespace conisim {
+
+int bench_campaign(const std::string& file, const std::string& shard, const std::vector<int>& jobs_list, bool json,
+                   std::ostream& out, std::ostream& log) {
+  // The same campaign slice with each worker count, from scratch in a fresh directory: wall time,
+  // trials per second, the speed-up over the first count, and whether the records agree.
+  const CampaignSpec spec = load_campaign(file);
+  CampaignRunOptions base;
+  parse_shard(shard, base);
+  if (jobs_list.empty()) throw InputError("--jobs-list: give at least one worker count");
+  char tmpl[] = "/tmp/conisim-bench-campaign-XXXXXX";
+  if (!::mkdtemp(tmpl)) throw InputError("cannot make a temporary directory");
+  const std::filesystem::path root = tmpl;
+  struct Result {
+    int jobs;
+    double wall_s;
+    std::int64_t trials;
+  };
+  std::vector<Result> results;
+  std::vector<std::vector<TrialRecord>> records;
+  for (int j : jobs_list) {
+    CampaignRunOptions o = base;
+    o.jobs = j;
+    o.out_dir = root / ("jobs_" + std::to_string(j));
+    o.progress_period_s = 30.0;
+    const CampaignRunSummary s = run_campaign(spec, o, log);
+    results.push_back({j, s.wall_time_s, s.finished});
+    records.push_back(read_journal(o.out_dir / "journal.tsv", campaign_fingerprint(spec, o)));
+    std::sort(records.back().begin(), records.back().end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+  }
+  // Every field but the wall and compute times must agree between worker counts.
+  auto same = [](const TrialRecord& a, const TrialRecord& b) {
+    return a.index == b.index && a.key == b.key && a.seed == b.seed && a.ran == b.ran && a.outcome == b.outcome &&
+           a.outcome_time_s == b.outcome_time_s && a.min_clearance_m == b.min_clearance_m && a.tracking_rmse_m == b.tracking_rmse_m &&
+           a.uav_path_m == b.uav_path_m && a.ugv_path_m == b.ugv_path_m && a.controller_failures == b.controller_failures &&
+           a.message == b.message;
+  };
+  bool identical = true;
+  for (std::size_t k = 1; k < records.size(); ++k) {
+    identical = identical && records[k].size() == records[0].size();
+    for (std::size_t i = 0; identical && i < records[k].size(); ++i) identical = same(records[0][i], records[k][i]);
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(root, ec);
+  const double full_factor = static_cast<double>(base.shards);
+  if (json) {
+    out << "{\"benchmark\":\"campaign\",\"campaign\":\"" << spec.name << "\",\"shard\":\"" << shard << "\",\"runs\":[";
+    for (std::size_t i = 0; i < results.size(); ++i)
+      out << (i ? "," : "") << "{\"jobs\":" << results[i].jobs << ",\"trials\":" << results[i].trials << ",\"wall_s\":" << results[i].wall_s
+          << ",\"trials_per_s\":" << static_cast<double>(results[i].trials) / results[i].wall_s
+          << ",\"speedup\":" << results[0].wall_s / results[i].wall_s << ",\"whole_campaign_estimate_s\":" << results[i].wall_s * full_factor
+          << "}";
+    out << "],\"records_identical\":" << (identical ? "true" : "false") << "}\n";
+  } else {
+    for (const auto& r : results)
+      out << "campaign " << spec.name << " shard " << shard << ", -j " << r.jobs << ": " << r.trials << " trials in " << r.wall_s << " s ("
+          << static_cast<double>(r.trials) / r.wall_s << " trials/s, " << results[0].wall_s / r.wall_s << "x; whole campaign ~"
+          << r.wall_s * full_factor / 3600.0 << " h)\n";
+    out << "records " << (identical ? "identical" : "DIFFER") << " across worker counts\n";
+  }
+  return identical ? 0 : 1;
 }
 
 }  // namespace conisim

@@ -1,6 +1,8 @@
 #include "conisim/cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "conisim/io/pointcloud.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/campaign.hpp"
+#include "conisim/sim/regression.hpp"
 #include "conisim/sim/campaign_table.hpp"
 #include "conisim/world/world.hpp"
 
@@ -93,24 +96,38 @@ LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
   return load_scenario(path, opts);
 }
 
-int cmd_campaign(const std::string& file, const std::string& out, int jobs, const std::string& shard) {
+int cmd_campaign(const std::string& file, const std::string& out, int jobs, const std::string& shard, const std::string& time_series) {
   const CampaignSpec spec = load_campaign(file);
   CampaignRunOptions o;
   o.out_dir = out;
   o.jobs = jobs;
-  const auto slash = shard.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument(shard);
-    o.shard = std::stoi(shard.substr(0, slash));
-    o.shards = std::stoi(shard.substr(slash + 1));
-  } catch (const std::exception&) {
-    throw InputError("--shard: expected K/N, got '" + shard + "'");
-  }
+  parse_shard(shard, o);
+  o.progress_bar = ::isatty(STDERR_FILENO) == 1;
+  if (!time_series.empty())
+    for (const auto& e : enum_labels(TimeSeriesMode{}))
+      if (time_series == e.label) o.time_series_override = static_cast<int>(e.value);
   const CampaignRunSummary s = run_campaign(spec, o, std::cerr);
   std::cout << "{\"campaign\":\"" << spec.name << "\",\"selected\":" << s.selected << ",\"already_done\":" << s.already_done
-            << ",\"finished\":" << s.finished << ",\"interrupted\":" << (s.interrupted ? "true" : "false") << ",\"output\":\""
-            << s.h5.string() << "\"}\n";
+            << ",\"finished\":" << s.finished << ",\"interrupted\":" << (s.interrupted ? "true" : "false") << ",\"wall_time_s\":"
+            << s.wall_time_s << ",\"time_series\":" << s.series << ",\"output\":\"" << s.h5.string() << "\"}\n";
   return s.interrupted ? 130 : 0;
+}
+
+int cmd_regress(const std::string& file, const std::string& floors_path, bool write, int slack) {
+  const CampaignTable t = build_campaign_table(file);
+  if (write) {
+    const FloorsFile f = floors_from(t, "", slack);
+    save_floors(f, floors_path, "Set by `conisim regress " + std::filesystem::path(file).filename().string() + " --floors " +
+                                    std::filesystem::path(floors_path).filename().string() + " --write` at commit " +
+                                    build_info().git_commit + ", " + utc_now_iso8601() + ".");
+    RegressionReport r = check_floors(t, f);
+    print_regression(r, std::cout);
+    std::cout << "floors written to " << floors_path << "\n";
+    return 0;
+  }
+  const RegressionReport r = check_floors(t, load_floors(floors_path));
+  print_regression(r, std::cout);
+  return r.passed() ? 0 : 1;
 }
 
 int cmd_version(bool json) {
@@ -530,6 +547,19 @@ int cli_main(int argc, char** argv) {
   campaign->add_option("--out", campaign_out, "Output directory: journal.tsv (resumable) and campaign.h5")->required();
   campaign->add_option("-j,--jobs", campaign_jobs, "Worker processes")->check(CLI::PositiveNumber);
   campaign->add_option("--shard", campaign_shard, "K/N: run the trials whose index % N == K - 1");
+  std::string campaign_series;
+  campaign->add_option("--time-series", campaign_series, "none | failures | all: trials whose full time series go into "
+                                                         "campaign.h5 (default: the file's campaign.time_series, else none)")
+      ->check(CLI::IsMember({"none", "failures", "all"}));
+  auto* regress = app.add_subcommand("regress", "Check a campaign's success counts per planner against stored floors "
+                                                "(exit 1 below a floor; tests/regression/README.md)");
+  std::string regress_file, regress_floors;
+  bool regress_write = false;
+  int regress_slack = 2;
+  regress->add_option("file", regress_file, "campaign.h5 of the regression campaign")->required();
+  regress->add_option("--floors", regress_floors, "floors.yaml")->required();
+  regress->add_flag("--write", regress_write, "Refresh: write floors = measured - slack from this campaign");
+  regress->add_option("--slack", regress_slack, "With --write: successes a planner may lose before it fails")->check(CLI::NonNegativeNumber);
   auto* merge = app.add_subcommand("merge", "Join the campaign.h5 files of `campaign --shard K/N` runs into one");
   std::vector<std::string> merge_inputs;
   std::string merge_out;
@@ -561,7 +591,7 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, gridmap, mpc, trial");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, gridmap, mpc, trial, campaign");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
@@ -571,6 +601,11 @@ int cli_main(int argc, char** argv) {
   std::vector<std::string> bench_set;
   bench->add_option("--set", bench_set, "Override for `bench mpc` and `bench trial`, key.path=value (repeatable), e.g. "
                                         "uav_controller.mpc.hessian=exact")->type_name("KEY=VALUE");
+  std::string bench_campaign_file = "scenarios/table1.yaml", bench_shard = "1/100";
+  std::vector<int> bench_jobs{1, 2};
+  bench->add_option("--campaign", bench_campaign_file, "Campaign for `bench campaign` (default scenarios/table1.yaml)");
+  bench->add_option("--shard", bench_shard, "Slice of it for `bench campaign` (default 1/100: trial 0 of each of Table I's 48 cells)");
+  bench->add_option("--jobs-list", bench_jobs, "Worker counts for `bench campaign` (default 1,2)")->delimiter(',');
 
   try {
     app.parse(argc, argv);
@@ -599,7 +634,8 @@ int cli_main(int argc, char** argv) {
     if (*lidar_cmd)
       return cmd_lidar(lidar_scenario, lidar_time, lidar_out, lidar_binary, lidar_frame, lidar_pattern_out,
                        lidar_pattern_seconds, lidar_common);
-    if (*campaign) return cmd_campaign(campaign_file, campaign_out, campaign_jobs, campaign_shard);
+    if (*campaign) return cmd_campaign(campaign_file, campaign_out, campaign_jobs, campaign_shard, campaign_series);
+    if (*regress) return cmd_regress(regress_file, regress_floors, regress_write, regress_slack);
     if (*merge) {
       const std::vector<std::filesystem::path> in(merge_inputs.begin(), merge_inputs.end());
       const MergeSummary m = merge_campaign_files(in, merge_out);
@@ -623,7 +659,10 @@ int cli_main(int argc, char** argv) {
       if (bench_target == "gridmap") return bench_gridmap(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "mpc") return bench_mpc(bench_set, bench_json, std::cout, std::cerr);
       if (bench_target == "trial") return bench_trial(bench_repeats, bench_set, bench_json, std::cout, std::cerr);
-      std::cerr << "error: unknown bench target '" << bench_target << "' (expected one of: physics, lidar, planner, gridmap, mpc, trial)\n";
+      if (bench_target == "campaign")
+        return bench_campaign(bench_campaign_file, bench_shard, bench_jobs, bench_json, std::cout, std::cerr);
+      std::cerr << "error: unknown bench target '" << bench_target
+                << "' (expected one of: physics, lidar, planner, gridmap, mpc, trial, campaign)\n";
       return kExitBadInput;
     }
   } catch (const ConfigError& e) {

@@ -69,7 +69,7 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
   r.only_keys(root, "", {"campaign"});
   const YAML::Node c = root["campaign"];
   if (!c.IsMap()) r.fail(Kind::wrong_type, c, "campaign", "expected a mapping");
-  r.only_keys(c, "campaign.", {"name", "base", "seed", "trials", "set", "matrix"});
+  r.only_keys(c, "campaign.", {"name", "base", "seed", "trials", "set", "time_series", "matrix"});
   CampaignSpec spec;
   spec.file = file;
   if (!c["name"]) r.fail(Kind::invalid, c, "campaign.name", "required");
@@ -85,6 +85,13 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
     if (spec.trials < 1) r.fail(Kind::out_of_range, c["trials"], "campaign.trials", "must be >= 1");
   }
   if (c["set"]) spec.overrides = r.strings(c["set"], "campaign.set");
+  if (c["time_series"]) {
+    const std::string mode = r.scalar(c["time_series"], "campaign.time_series");
+    bool known = false;
+    for (const auto& e : enum_labels(TimeSeriesMode{}))
+      if (mode == e.label) spec.time_series = e.value, known = true;
+    if (!known) r.fail(Kind::invalid, c["time_series"], "campaign.time_series", "expected none, failures or all; got \"" + mode + "\"");
+  }
   if (c["matrix"]) {
     const YAML::Node m = c["matrix"];
     if (!m.IsSequence()) r.fail(Kind::wrong_type, m, "campaign.matrix", "expected a list of axes");

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace conisim::io {
@@ -153,6 +154,16 @@ void H5Writer::attribute(const std::string& object, const std::string& key, std:
   impl_->with_object(object, [&](H5::H5Object& o) { write_scalar_attr(o, key, H5::PredType::NATIVE_INT64, value); });
 }
 
+void H5Writer::copy_from(const fs::path& source, const std::string& source_object, const std::string& path) {
+  const std::string full = impl_->parent_groups(path);
+  const hid_t src = H5Fopen(source.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (src < 0) throw std::runtime_error(source.string() + ": not a readable HDF5 file");
+  const std::string from = source_object == "/" || source_object.empty() ? "." : source_object;
+  const herr_t status = H5Ocopy(src, from.c_str(), impl_->file.getId(), full.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  H5Fclose(src);
+  if (status < 0) throw std::runtime_error("cannot copy " + source.string() + ":" + source_object + " to " + full);
+}
+
 void H5Writer::commit() {
   impl_->file.flush(H5F_SCOPE_GLOBAL);
   impl_->file.close();
@@ -257,6 +268,19 @@ double H5Reader::number_attribute(const std::string& object, const std::string& 
   } catch (const H5::Exception& e) {
     throw std::runtime_error(impl_->name + ": no numeric attribute " + key + " on " + object);
   }
+}
+
+std::vector<std::string> H5Reader::children(const std::string& group) const {
+  std::vector<std::string> out;
+  if (!exists(group)) return out;
+  try {
+    H5::Group g = impl_->file.openGroup(group);
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) out.push_back(g.getObjnameByIdx(i));
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(impl_->name + ": " + group + " is not a group (" + e.getDetailMsg() + ")");
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace conisim::io

@@ -22,6 +22,7 @@
 #include "conisim/io/build_info.hpp"
 #include "conisim/io/h5.hpp"
 #include "conisim/math/rng.hpp"
+#include "conisim/sim/run.hpp"
 
 namespace conisim {
 
@@ -43,6 +44,14 @@ std::string num(double x) {
 
 constexpr const char* kJournalMagic = "conisim-campaign-journal/1";
 }  // namespace
+
+void parse_shard(const std::string& text, CampaignRunOptions& options) {
+  int k = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+  options.shard = k, options.shards = n;
+}
 
 std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOptions& options) {
   // The expansion (keys and seeds) and every override decide the records; hash them.
@@ -106,7 +115,8 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
   return out;
 }
 
-TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial) {
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5,
+                               TimeSeriesMode mode) {
   TrialRecord r;
   r.index = trial.index;
   r.key = trial.key;
@@ -116,13 +126,26 @@ TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& tr
     LoadOptions o;
     o.overrides = trial_overrides(spec, trial);
     const LoadedScenario loaded = load_scenario(spec.base, o);
-    Simulation sim(loaded.scenario);
-    while (sim.advance()) {
+    TrialMetrics m;
+    if (mode == TimeSeriesMode::none || series_h5.empty()) {
+      Simulation sim(loaded.scenario);
+      while (sim.advance()) {
+      }
+      m = sim.metrics();
+      r.outcome = sim.outcome();
+      r.message = sim.outcome_message();
+      r.outcome_time_s = sim.outcome_time();
+    } else {
+      // The recorded run (conisim run's loop) gives the same trajectory as the bare loop above
+      // (CampaignRun.AReplayedTrialReproducesItsCampaignRecord).
+      const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, series_h5, [&](const RunSummary& done) {
+        return mode == TimeSeriesMode::all || done.outcome != TrialOutcome::success;
+      });
+      m = s.metrics;
+      r.outcome = s.outcome;
+      r.message = s.message;
+      r.outcome_time_s = s.outcome_time_s;
     }
-    const TrialMetrics m = sim.metrics();
-    r.outcome = sim.outcome();
-    r.message = sim.outcome_message();
-    r.outcome_time_s = sim.outcome_time();
     r.min_clearance_m = m.min_clearance_m;
     r.tracking_rmse_m = m.tracking_rmse_m;
     r.uav_path_m = m.uav_path_m;
@@ -187,16 +210,53 @@ constexpr const char* kStringColumns[] = {"key", "seed", "message"};
 }  // namespace
 
 namespace {
-void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& spec, const std::vector<CampaignTrial>& trials,
-                       std::vector<TrialRecord> records, const std::string& fingerprint, bool complete) {
+/// What the header says about the invocation that wrote the file.
+struct RunFacts {
+  std::string start_utc, end_utc;
+  double wall_time_s = 0.0;
+  int jobs = 1;
+  TimeSeriesMode time_series = TimeSeriesMode::none;
+  std::filesystem::path series_dir;  // per-trial run files (index.h5) to copy into /series
+};
+
+std::string series_group(std::int64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "/series/trial_%06lld", static_cast<long long>(index));
+  return buf;
+}
+
+std::string read_text_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream t;
+  t << in.rdbuf();
+  return t.str();
+}
+
+std::int64_t write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& spec, const std::vector<CampaignTrial>& trials,
+                               std::vector<TrialRecord> records, const std::string& fingerprint, bool complete, const RunFacts& facts) {
   std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
   io::H5Writer w(path);
   const BuildInfo& b = build_info();
+  w.attribute("/", "format", std::string("conisim-campaign"));
+  w.attribute("/", "host", host_name());
+  w.attribute("/", "cpu", cpu_model());
+  w.attribute("/", "start_time_utc", facts.start_utc);
+  w.attribute("/", "end_time_utc", facts.end_utc);
+  w.attribute("/", "wall_time_s", facts.wall_time_s);
+  w.attribute("/", "jobs", static_cast<std::int64_t>(facts.jobs));
+  w.attribute("/", "time_series", std::string(to_string(facts.time_series)));
+  w.text("/header/campaign_yaml", read_text_file(spec.file), "the campaign file as it was read");
+  try {
+    w.text("/header/base_resolved_yaml", load_scenario(spec.base).resolved_yaml,
+           "the base scenario resolved (every key); each trial adds its overrides (conisim run --replay)");
+  } catch (const std::exception& e) {
+    w.text("/header/base_resolved_yaml", "", std::string("the base scenario no longer loads: ") + e.what());
+  }
   w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
   w.text("/header/campaign_file", std::filesystem::absolute(spec.file).string(), "replays (conisim run --replay) load it");
   w.text("/header/base_scenario", spec.base.string());
   w.attribute("/", "conisim_version", b.version);
-  w.attribute("/", "git_commit", b.git_commit);
+  w.attribute("/", "git_commit", std::string(b.git_commit) + (b.git_dirty ? "-dirty" : ""));
   w.attribute("/", "campaign_seed", std::to_string(spec.seed));
   w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(spec.trials));
@@ -228,14 +288,66 @@ void write_campaign_h5(const std::filesystem::path& path, const CampaignSpec& sp
   w.strings("/trials/key", keys, "trial key: axis=level/.../trial=k");
   w.strings("/trials/seed", seeds, "sim.seed of the trial (decimal uint64): conisim run BASE --set sim.seed=... replays it");
   w.strings("/trials/message", messages, "outcome message");
+  std::int64_t series = 0;
+  if (facts.time_series != TimeSeriesMode::none && !facts.series_dir.empty()) {
+    for (const auto& r : records) {
+      const auto file = facts.series_dir / (std::to_string(r.index) + ".h5");
+      if (!std::filesystem::exists(file)) continue;
+      w.copy_from(file, "/", series_group(r.index));
+      w.attribute(series_group(r.index), "key", r.key);
+      ++series;
+    }
+  }
   w.commit();
+  return series;
+}
+}  // namespace
+
+namespace {
+std::string clock_text(double seconds) {
+  const auto t = static_cast<long long>(seconds + 0.5);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+  else std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  return buf;
+}
+
+/// A bar redrawn in place on a terminal; a plain line otherwise (logs, CI).
+void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_t total, std::int64_t new_done, double elapsed_s,
+                     std::int64_t to_run) {
+  const double rate = static_cast<double>(new_done) / std::max(elapsed_s, 1e-9);
+  const double eta = rate > 0.0 ? static_cast<double>(to_run - new_done) / rate : 0.0;
+  char buf[160];
+  if (bar) {
+    constexpr int kWidth = 30;
+    const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    std::string b(kWidth, ' ');
+    for (int i = 0; i < static_cast<int>(f * kWidth); ++i) b[static_cast<std::size_t>(i)] = '#';
+    std::snprintf(buf, sizeof buf, "\r[%s] %lld/%lld %5.1f%%  %.2f trials/s  ETA %s   ", b.c_str(), static_cast<long long>(done),
+                  static_cast<long long>(total), 100.0 * f, rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    log << buf;
+  } else {
+    std::snprintf(buf, sizeof buf, "campaign: %lld of %lld trials done, %.3f trials/s, ETA %s\n", static_cast<long long>(done),
+                  static_cast<long long>(total), rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    log << buf;
+  }
+  log.flush();
 }
 }  // namespace
 
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
   if (opt.jobs < 1) throw InputError("-j must be at least 1");
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw InputError("--shard K/N needs 1 <= K <= N");
+  RunFacts facts;
+  facts.start_utc = utc_now_iso8601();
+  facts.jobs = opt.jobs;
+  facts.time_series = opt.time_series_override >= 0 ? static_cast<TimeSeriesMode>(opt.time_series_override) : spec.time_series;
+  const auto wall0 = std::chrono::steady_clock::now();
   std::filesystem::create_directories(opt.out_dir);
+  if (facts.time_series != TimeSeriesMode::none) {
+    facts.series_dir = opt.out_dir / "series";
+    std::filesystem::create_directories(facts.series_dir);
+  }
   const std::filesystem::path journal = opt.out_dir / "journal.tsv";
   const std::string fp = campaign_fingerprint(spec, opt);
   const auto trials = expand_campaign(spec);
@@ -268,11 +380,15 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   auto old_term = std::signal(SIGTERM, on_stop);
   std::vector<pid_t> workers;
   // The next pending trial, shared by the workers (anonymous shared memory made before the forks):
-  // a free worker takes the next one, so long and short trials balance across workers.
-  void* shared = ::mmap(nullptr, sizeof(std::atomic<std::int64_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
-  auto* next = new (shared) std::atomic<std::int64_t>(0);
+  // a free worker takes the next one, so long and short trials balance across workers. `finished`
+  // counts the journal lines written in this invocation, for the progress report.
+  struct Shared {
+    std::atomic<std::int64_t> next{0}, finished{0};
+  };
   static_assert(std::atomic<std::int64_t>::is_always_lock_free, "a process-shared counter must be lock-free");
+  void* shared = ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
+  auto* counters = new (shared) Shared();
   const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, static_cast<std::int64_t>(pending.size()))));
   log.flush();
   for (int w = 0; w < jobs && !pending.empty(); ++w) {
@@ -284,11 +400,15 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       const int fd = ::open(journal.c_str(), O_WRONLY | O_APPEND);
       if (fd < 0) _exit(3);
       // Each finished trial is one write + fsync.
-      for (std::int64_t i = next->fetch_add(1); i < static_cast<std::int64_t>(pending.size()); i = next->fetch_add(1)) {
-        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(pending[static_cast<std::size_t>(i)])]);
+      for (std::int64_t i = counters->next.fetch_add(1); i < static_cast<std::int64_t>(pending.size()); i = counters->next.fetch_add(1)) {
+        const auto index = pending[static_cast<std::size_t>(i)];
+        // A series file is complete before its journal line: a resumed trial is never without it.
+        const auto series = facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
+        const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
         const std::string line = journal_line(r);
         if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(4);
         ::fsync(fd);
+        counters->finished.fetch_add(1);
       }
       ::close(fd);
       _exit(0);
@@ -313,19 +433,19 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_report).count() >= opt.progress_period_s) {
+    const double period = opt.progress_bar ? 0.5 : opt.progress_period_s;
+    if (std::chrono::duration<double>(now - last_report).count() >= period) {
       last_report = now;
-      const auto have_now = read_journal(journal, fp).size();
-      const double el = std::chrono::duration<double>(now - t0).count();
-      const double new_done = static_cast<double>(have_now) - static_cast<double>(done.size());
-      const double rate = new_done / std::max(el, 1e-9);
-      log << "campaign: " << have_now << " trials in the journal, " << rate << " trials/s";
-      if (rate > 0.0) log << ", ETA " << (static_cast<double>(pending.size()) - new_done) / rate << " s";
-      log << "\n";
-      log.flush();
+      report_progress(log, opt.progress_bar, s.already_done + counters->finished.load(), s.selected,
+                      counters->finished.load(), std::chrono::duration<double>(now - t0).count(), static_cast<std::int64_t>(pending.size()));
     }
   }
-  ::munmap(shared, sizeof(std::atomic<std::int64_t>));
+  if (opt.progress_bar) {
+    report_progress(log, true, s.already_done + counters->finished.load(), s.selected, counters->finished.load(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), static_cast<std::int64_t>(pending.size()));
+    log << "\n";
+  }
+  ::munmap(shared, sizeof(Shared));
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   std::vector<TrialRecord> records = read_journal(journal, fp);
@@ -338,7 +458,10 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   s.finished = static_cast<std::int64_t>(records.size());
   s.interrupted = stopping;
   s.h5 = opt.out_dir / "campaign.h5";
-  write_campaign_h5(s.h5, spec, trials, records, fp, s.finished == s.selected);
+  facts.end_utc = utc_now_iso8601();
+  facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.wall_time_s = facts.wall_time_s;
+  s.series = write_campaign_h5(s.h5, spec, trials, records, fp, s.finished == s.selected, facts);
   log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in " << s.h5.string() << "\n";
   return s;
 }
@@ -414,11 +537,23 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
       throw InputError("merge: trial " + std::to_string(static_cast<std::int64_t>(index[order[i]])) + " is in two shards (overlapping slices)");
   io::H5Writer w(out);
   w.text("/header/fingerprint", identity + "\tshard merged of " + std::to_string(n_shards), "campaign identity; the shards merged");
-  for (const char* t : {"/header/campaign_file", "/header/base_scenario"}) w.text(t, first.text(t));
+  for (const char* t : {"/header/campaign_file", "/header/base_scenario", "/header/campaign_yaml", "/header/base_resolved_yaml"})
+    w.text(t, first.text(t));
   w.strings("/header/axis_order", axes, "axes, the first slowest");
   for (const auto& a : axes) w.strings("/header/axes/" + a, first.strings("/header/axes/" + a), "levels");
   w.strings("/enums/trial_outcome", first.strings("/enums/trial_outcome"), "TrialOutcome labels; /trials/outcome holds the index");
-  for (const char* k : {"conisim_version", "git_commit", "campaign_seed"}) w.attribute("/", k, first.string_attribute("/", k));
+  for (const char* k : {"format", "conisim_version", "git_commit", "campaign_seed", "time_series"}) w.attribute("/", k, first.string_attribute("/", k));
+  // Each shard ran on its own host and clock: their facts, one entry per shard in shard order.
+  for (const char* k : {"host", "cpu", "start_time_utc", "end_time_utc"}) {
+    std::vector<std::string> per_shard;
+    for (const auto& sh : shards) per_shard.push_back(sh.h5->string_attribute("/", k));
+    w.strings(std::string("/header/shards/") + k, per_shard, "per merged shard, in the order given");
+  }
+  {
+    std::vector<double> walls;
+    for (const auto& sh : shards) walls.push_back(sh.h5->number_attribute("/", "wall_time_s"));
+    w.matrix("/header/shards/wall_time_s", walls.data(), walls.size(), 1, {"s", "", "per merged shard: wall time of its run", ""});
+  }
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(first.number_attribute("/", "trials_per_cell")));
   w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
   std::vector<double> col(order.size());
@@ -431,6 +566,8 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
     for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
     w.strings(std::string("/trials/") + c, scol);
   }
+  for (const auto& sh : shards)
+    for (const auto& g : sh.h5->children("/series")) w.copy_from(sh.path, "/series/" + g, "/series/" + g);
   w.commit();
   return {static_cast<int>(shards.size()), n_shards, static_cast<std::int64_t>(order.size()), complete};
 }

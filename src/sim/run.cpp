@@ -157,7 +157,8 @@ void RunRecorder::sample_frame(const Simulation& sim, int every) {
   frame_p_NB_N.insert(frame_p_NB_N.end(), {obs.x_hat.p_NB_N.x(), obs.x_hat.p_NB_N.y(), obs.x_hat.p_NB_N.z()});
 }
 
-RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5) {
+RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5,
+                        const std::function<bool(const RunSummary&)>& write_if) {
   const std::string start = utc_now_iso8601();
   const auto wall0 = std::chrono::steady_clock::now();
   Simulation sim(scenario);
@@ -187,7 +188,7 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   s.lidar_frames = sim.lidar() ? sim.lidar()->frames_completed() : 0;
   s.obstacles = static_cast<std::int64_t>(sim.world().obstacles().size());
   s.metrics = sim.metrics();
-  if (!out_h5.empty()) {
+  if (!out_h5.empty() && (!write_if || write_if(s))) {
     write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.world());
     s.output = out_h5.string();
   }

@@ -22,5 +22,9 @@ int bench_gridmap(int repeats, bool json, std::ostream& out, std::ostream& log);
 int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench trial [--repeats N] [--set k=v]`: whole default trials, wall time and real-time factor.
 int bench_trial(int repeats, const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
+/// `conisim bench campaign [--campaign FILE] [--shard K/N] [--jobs-list 1,2]`: one campaign slice
+/// from scratch per worker count: wall time, trials/s, speed-up, records identical (exit 1 if not).
+int bench_campaign(const std::string& file, const std::string& shard, const std::vector<int>& jobs_list, bool json,
+                   std::ostream& out, std::ostream& log);
 
 }  // namespace conisim

@@ -6,8 +6,11 @@
 // the same map, UGV start and goals, and noise streams under every paired level.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
+
+#include "conisim/config/fields.hpp"
 
 namespace conisim {
 
@@ -22,6 +25,12 @@ struct CampaignAxis {
   std::vector<CampaignLevel> levels;
 };
 
+/// Which trials keep their full time series (the `conisim run` file layout) in campaign.h5.
+enum class TimeSeriesMode { none, failures, all };
+inline constexpr EnumLabel<TimeSeriesMode> kTimeSeriesModeLabels[] = {
+    {TimeSeriesMode::none, "none"}, {TimeSeriesMode::failures, "failures"}, {TimeSeriesMode::all, "all"}};
+inline std::span<const EnumLabel<TimeSeriesMode>> enum_labels(TimeSeriesMode) { return kTimeSeriesModeLabels; }
+
 struct CampaignSpec {
   std::string name;
   std::filesystem::path file;            // the campaign file itself
@@ -30,6 +39,7 @@ struct CampaignSpec {
   int trials = 1;                        // per cell
   std::vector<std::string> overrides;    // for every trial, before the levels'
   std::vector<CampaignAxis> axes;
+  TimeSeriesMode time_series = TimeSeriesMode::none;  // not part of the records: a resume may change it
 };
 
 /// One trial: its cell (row-major over the axes, the first axis slowest), the level index per

@@ -15,6 +15,9 @@ const BuildInfo& build_info();
 
 /// This machine's host name; UTC time now as ISO 8601 ("2026-12-14T17:09:42Z").
 std::string host_name();
+/// The CPU's model name and the logical CPUs online ("AMD EPYC 9R14 (2 logical CPUs)"); Linux'
+/// /proc/cpuinfo, "unknown" elsewhere.
+std::string cpu_model();
 std::string utc_now_iso8601();
 
 }  // namespace conisim

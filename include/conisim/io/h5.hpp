@@ -34,6 +34,9 @@ class H5Writer {
   void attribute(const std::string& object, const std::string& key, const std::string& value);
   void attribute(const std::string& object, const std::string& key, double value);
   void attribute(const std::string& object, const std::string& key, std::int64_t value);
+  /// Copies object `source_object` ("/" for the whole file, with its attributes) of the HDF5
+  /// file `source` to `path` in this file (H5Ocopy; groups above it are created).
+  void copy_from(const std::filesystem::path& source, const std::string& source_object, const std::string& path);
   /// Flush, close and rename into place.
   void commit();
 
@@ -55,6 +58,8 @@ class H5Reader {
   std::vector<std::string> strings(const std::string& path) const;
   std::string string_attribute(const std::string& object, const std::string& key) const;
   double number_attribute(const std::string& object, const std::string& key) const;
+  /// Names of the members of a group, sorted ("" when the group does not exist).
+  std::vector<std::string> children(const std::string& group) const;
 
  private:
   struct Impl;

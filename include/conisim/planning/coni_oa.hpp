@@ -15,9 +15,9 @@ struct ConiOaParams {
   double d_scal_m = 0.1122;       // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
   double power_s = 2.0;           // s of Eq. 7 (-)
   double robot_radius_m = 0.2;    // R of Eq. 7: the UAV's collision sphere (m)
-  double w_max = 6.39;            // w_max of Eq. 6 (-); calibrated, docs/coni_oa.md
+  double w_max = 3.0;             // w_max of Eq. 6 (-); tuned (results/tuning/), calibrated 6.39 (docs/coni_oa.md)
   double min_distance_m = 1e-3;   // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
-  double k_p = 3.0;               // proportional gain of Eq. 13 (1/s)
+  double k_p = 5.0;               // proportional gain of Eq. 13 (1/s); tuned (results/tuning/)
   double tail_power_c = 2.0;      // c of Eq. 12 (the paper: 2)
   double theta_low_deg = 30.0;    // lowest elevation of the thrust axis above N's x-y plane (deg)
   int horizon = 20;               // h of Algorithm 2 (matches the NMPC horizon)

@@ -62,6 +62,8 @@ struct VelocityObstacleCommon {
 struct VoParams : VelocityObstacleCommon {
   int samples = 250;           // candidate velocities per decision (the 2008 paper's 250)
   double safety_factor = 1.0;  // w of the penalty w / t_c + |v_pref - v| (m)
+  // The tuning sweep chose a 2 s horizon for VO and kept 1 s for AVO (results/tuning/).
+  VoParams() { time_horizon_s = 2.0; }
 
   template <class A> void visit(A& a) {
     VelocityObstacleCommon::visit(a);

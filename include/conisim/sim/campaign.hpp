@@ -32,6 +32,8 @@ struct CampaignRunOptions {
   int jobs = 1;                   // worker processes
   int shard = 1, shards = 1;      // run trials whose index % shards == shard - 1
   double progress_period_s = 5.0; // a progress line on the log this often
+  bool progress_bar = false;      // a terminal: one bar redrawn in place (twice a second) instead
+  int time_series_override = -1;  // >= 0: a TimeSeriesMode replacing the campaign file's
 };
 
 struct CampaignRunSummary {
@@ -39,8 +41,13 @@ struct CampaignRunSummary {
   std::int64_t already_done = 0;  // found in the journal at the start
   std::int64_t finished = 0;      // in the journal at the end
   bool interrupted = false;       // SIGINT or SIGTERM: the file holds the trials finished so far
+  double wall_time_s = 0.0;       // of this invocation
+  std::int64_t series = 0;        // trials with their time series in the file
   std::filesystem::path h5;
 };
+
+/// Parses "K/N" (--shard) into options.shard and options.shards; InputError when malformed.
+void parse_shard(const std::string& text, CampaignRunOptions& options);
 
 /// The journal's identity line for a campaign: refuses to resume another campaign's journal.
 std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOptions& options);
@@ -71,8 +78,11 @@ struct ReplaySpec {
 /// campaign file is gone or no longer expands to the same trials (fingerprint).
 ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::string& id);
 
-/// One trial in this process (what each worker does).
-TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial);
+/// One trial in this process (what each worker does). With a non-empty `series_h5` and a
+/// `mode` other than none, the trial's full time series go there (`conisim run`'s layout) when
+/// the mode keeps the trial (failures: every outcome but success).
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5 = {},
+                               TimeSeriesMode mode = TimeSeriesMode::none);
 
 /// Journal lines: one per finished trial; a torn last line (a kill mid-write) is ignored.
 std::string journal_line(const TrialRecord& r);

@@ -2,6 +2,7 @@
 // `conisim run`: simulate one scenario for its duration and write the HDF5 time series.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,8 +61,10 @@ class RunRecorder {
 };
 
 /// Runs the scenario to its end. With a non-empty `out_h5` writes the time series, the resolved
-/// configuration and the run metadata there (atomically: temporary name, then rename).
-RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5);
+/// configuration and the run metadata there (atomically: temporary name, then rename), unless
+/// `write_if` is given and returns false for the finished run (campaigns keep only failures).
+RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5,
+                        const std::function<bool(const RunSummary&)>& write_if = nullptr);
 
 /// Writes a finished run's HDF5 file (layout in docs/output.md).
 void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenario, const std::string& resolved_yaml,
