@@ -24,3 +24,7 @@ echo
 "$CONISIM_BUILD/conisim" table "$out_dir/quick/campaign.h5"
 echo
 echo "demo: campaign records in $out_dir/quick/campaign.h5 (layout: docs/campaign.md)"
+if /usr/bin/python3 -c "import h5py, matplotlib, numpy" 2>/dev/null; then
+  echo "demo: plots of the campaign (success rates with intervals beside the paper's, clearances, compute times):"
+  /usr/bin/python3 "$CONISIM_ROOT/scripts/plot_campaign.py" "$out_dir/quick/campaign.h5" --conisim "$CONISIM_BUILD/conisim"
+fi

@@ -77,46 +77,64 @@ def trial_columns(path):
     return axes, names, cols, labels
 
 
+def ordered(values):
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
 def plot_success(table, out):
+    """One panel per (first row axis, speed) -- (task, speed) for Table I -- and within it one
+    group of bars per value of the remaining row axes (the obstacle count)."""
     cells = table["cells"]
-    tasks = sorted({c["task"] for c in cells}, key=[c["task"] for c in cells].index)
-    speeds = sorted({c["speed"] for c in cells}, key=[c["speed"] for c in cells].index)
-    obstacles = sorted({c["obstacles"] for c in cells}, key=[c["obstacles"] for c in cells].index)
-    planners = sorted({c["planner"] for c in cells}, key=[c["planner"] for c in cells].index)
-    fig, axs = plt.subplots(len(tasks), len(speeds), figsize=(5.5 * len(speeds), 3.6 * len(tasks)),
+    rows = table.get("row_axes", [])
+    panel_axis = rows[0] if len(rows) > 1 else None
+    group_axes = rows[1:] if len(rows) > 1 else rows
+    panel_values = ordered(c[panel_axis] for c in cells) if panel_axis else [""]
+    speeds = ordered(c["speed"] for c in cells)
+    groups = ordered(tuple(c[a] for a in group_axes) for c in cells)
+    planners = ordered(c["planner"] for c in cells)
+    fig, axs = plt.subplots(len(panel_values), len(speeds),
+                            figsize=(max(5.5, 1.6 * len(groups) * len(planners) / 2) * len(speeds), 3.6 * len(panel_values)),
                             squeeze=False, sharey=True)
     width = 0.8 / max(1, len(planners))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, task in enumerate(tasks):
+    paper_labelled = False
+    for i, pv in enumerate(panel_values):
         for j, speed in enumerate(speeds):
             ax = axs[i][j]
             for k, planner in enumerate(planners):
-                xs, ys, lo, hi, paper, ns = [], [], [], [], [], []
-                for o, obs in enumerate(obstacles):
-                    c = [c for c in cells if (c["task"], c["speed"], c["obstacles"], c["planner"]) ==
-                         (task, speed, obs, planner)]
-                    if not c or c[0]["trials"] == 0:
+                xs, ys, lo, hi, paper = [], [], [], [], []
+                for g, group in enumerate(groups):
+                    match = [c for c in cells if c["speed"] == speed and c["planner"] == planner
+                             and (panel_axis is None or c[panel_axis] == pv)
+                             and tuple(c[a] for a in group_axes) == group]
+                    if not match or match[0]["trials"] == 0:
                         continue
-                    c = c[0]
+                    c = match[0]
                     rate = 100.0 * c["successes"] / c["trials"]
-                    xs.append(o + (k - (len(planners) - 1) / 2) * width)
+                    xs.append(g + (k - (len(planners) - 1) / 2) * width)
                     ys.append(rate)
                     lo.append(rate - 100.0 * c["ci_low"])
                     hi.append(100.0 * c["ci_high"] - rate)
                     paper.append(c.get("paper_percent", -1))
-                    ns.append(c["trials"])
                 colour = colours[k % len(colours)]
                 ax.bar(xs, ys, width, yerr=[lo, hi], capsize=2, color=colour, alpha=0.8,
                        label=planner if (i, j) == (0, 0) else None)
                 px = [x for x, p in zip(xs, paper) if p is not None and p >= 0]
                 py = [p for p in paper if p is not None and p >= 0]
-                ax.plot(px, py, "D", color="black", markersize=4, markerfacecolor="white",
-                        label="paper (Table I)" if (i, j, k) == (0, 0, 0) else None)
-            ax.set_xticks(range(len(obstacles)))
-            ax.set_xticklabels(obstacles)
+                if px:
+                    ax.plot(px, py, "D", color="black", markersize=4, markerfacecolor="white",
+                            label=None if paper_labelled else "paper (Table I)")
+                    paper_labelled = True
+            ax.set_xticks(range(len(groups)))
+            ax.set_xticklabels(["/".join(g) for g in groups], fontsize=8)
             ax.set_ylim(0, 105)
-            ax.set_title("%s, %s UGV" % (task, speed) if speed else task)
-            ax.set_xlabel("obstacles")
+            title = ", ".join(t for t in (pv, ("%s UGV" % speed) if speed else "") if t)
+            ax.set_title(title)
+            ax.set_xlabel("/".join(group_axes))
             if j == 0:
                 ax.set_ylabel("success rate (%), Wilson 95 %")
             ax.grid(axis="y", alpha=0.3)

@@ -50,3 +50,20 @@ conisim_test(planning/ego_planner_test.cpp LIBS conisim::planning)
 conisim_test(sim/campaign_test.cpp LIBS conisim::sim conisim::io)
 add_dependencies(sim_campaign_test conisim)
 conisim_test(sim/campaign_table_test.cpp LIBS conisim::sim conisim::io)
+
+# The CI regression on success rates (tests/regression/README.md): a reduced campaign, then its
+# success counts per planner against the stored floors. The campaign restarts from scratch.
+add_test(NAME Regression.Campaign
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/../regression' && exec '$<TARGET_FILE:conisim>' campaign '${PROJECT_SOURCE_DIR}/tests/regression/regression.yaml' --out '${CMAKE_CURRENT_BINARY_DIR}/../regression' -j 2")
+set_tests_properties(Regression.Campaign PROPERTIES FIXTURES_SETUP regression_campaign LABELS regression TIMEOUT 900 RUN_SERIAL TRUE)
+add_test(NAME Regression.SuccessRatesAtOrAboveFloors
+         COMMAND conisim regress ${CMAKE_CURRENT_BINARY_DIR}/../regression/campaign.h5
+                 --floors ${PROJECT_SOURCE_DIR}/tests/regression/floors.yaml)
+set_tests_properties(Regression.SuccessRatesAtOrAboveFloors PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression)
+# The plots of a campaign file (Debian's python3 with matplotlib and h5py: scripts/common.sh installs them).
+add_test(NAME Plots.CampaignPlotsAreWritten
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py ${CMAKE_CURRENT_BINARY_DIR}/../regression/campaign.h5
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/../regression/plots --conisim $<TARGET_FILE:conisim>)
+set_tests_properties(Plots.CampaignPlotsAreWritten PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression
+                     PASS_REGULAR_EXPRESSION "success_rates.png.*clearance.png.*compute_times.png")
+conisim_test(sim/regression_test.cpp LIBS conisim::sim)

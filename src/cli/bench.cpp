@@ -492,8 +492,8 @@ int bench_campaign(const std::string& file, const std::string& shard, const std:
   CampaignRunOptions base;
   parse_shard(shard, base);
   if (jobs_list.empty()) throw InputError("--jobs-list: give at least one worker count");
-  char tmpl[] = "/tmp/conisim-bench-campaign-XXXXXX";
-  if (!::mkdtemp(tmpl)) throw InputError("cannot make a temporary directory");
+  std::string tmpl = (std::filesystem::temp_directory_path() / "conisim-bench-campaign-XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) throw InputError("cannot make a temporary directory under " + tmpl);
   const std::filesystem::path root = tmpl;
   struct Result {
     int jobs;

@@ -119,7 +119,8 @@ int cmd_regress(const std::string& file, const std::string& floors_path, bool wr
     const FloorsFile f = floors_from(t, "", slack);
     save_floors(f, floors_path, "Set by `conisim regress " + std::filesystem::path(file).filename().string() + " --floors " +
                                     std::filesystem::path(floors_path).filename().string() + " --write` at commit " +
-                                    build_info().git_commit + ", " + utc_now_iso8601() + ".");
+                                    build_info().git_commit + (build_info().git_dirty ? "-dirty" : "") + ", " +
+                                    utc_now_iso8601() + ".");
     RegressionReport r = check_floors(t, f);
     print_regression(r, std::cout);
     std::cout << "floors written to " << floors_path << "\n";

@@ -301,9 +301,7 @@ std::int64_t write_campaign_h5(const std::filesystem::path& path, const Campaign
   w.commit();
   return series;
 }
-}  // namespace
 
-namespace {
 std::string clock_text(double seconds) {
   const auto t = static_cast<long long>(seconds + 0.5);
   char buf[32];

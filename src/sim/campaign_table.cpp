@@ -209,7 +209,9 @@ void print_table_csv(const CampaignTable& t, std::ostream& out) {
 }
 
 void print_table_json(const CampaignTable& t, std::ostream& out) {
-  out << "{\"trials_per_cell\":" << t.trials_per_cell << ",\"cells\":[";
+  out << "{\"trials_per_cell\":" << t.trials_per_cell << ",\"row_axes\":[";
+  for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << (a ? "," : "") << "\"" << t.row_axes[a] << "\"";
+  out << "],\"cells\":[";
   for (std::size_t i = 0; i < t.cells.size(); ++i) {
     const TableCell& c = t.cells[i];
     out << (i ? "," : "") << "{";

@@ -75,7 +75,7 @@ TEST_F(Cli, VersionListsEveryLibrary) {
 }
 
 TEST_F(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "campaign", "table", "plan", "bench", "version"}) {
+  for (const char* sub : {"run", "campaign", "merge", "table", "regress", "plan", "bench", "version"}) {
     const Result r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -92,6 +92,39 @@ TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
   r = run("table " + run_file.string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("not a campaign file"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, RegressExits1BelowAFloorAnd2ForBadFloors) {
+  // A real two-trial campaign, then floors that it meets, floors it misses, and broken floors.
+  const std::string spec = write("c.yaml", "campaign:\n  name: floors\n  base: " CONISIM_SOURCE_DIR
+                                           "/scenarios/navigation_pillar.yaml\n  seed: 3\n  trials: 1\n  matrix:\n"
+                                           "    - {axis: planner, paired: true, key: planner.type, values: [none, ego_planner]}\n");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run("campaign " + spec + " --out " + out.string()).status, 0);
+  const std::string h5 = (out / "campaign.h5").string();
+  const fs::path floors = dir_ / "floors.yaml";
+  Result r = run("regress " + h5 + " --floors " + floors.string() + " --write --slack 0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("| ego_planner | 1 | 1 (0) |"), std::string::npos) << r.out;  // arrives past the pillar
+  EXPECT_NE(r.out.find("| none | 0 | 1 (0) |"), std::string::npos) << r.out;        // flies into it
+  r = run("regress " + h5 + " --floors " + floors.string());
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  // Raise none's floor above what it measured: a regression, exit 1, and the table says which.
+  std::ifstream in(floors);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto at = text.find("none: {floor: 0");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 15, "none: {floor: 1");
+  write("floors.yaml", text);
+  r = run("regress " + h5 + " --floors " + floors.string());
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("below_floor"), std::string::npos) << r.out;
+  // A floors file with an unknown key: exit 2, file, line and key.
+  const std::string bad = write("bad.yaml", "campaign: \"x y\"\nfloors:\n  vo: {floor: 3, florr: 2}\n");
+  r = run("regress " + h5 + " --floors " + bad);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("floors.vo.florr"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, CampaignWithAMissingFileExits2AndWritesNothing) {

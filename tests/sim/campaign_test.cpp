@@ -241,5 +241,57 @@ TEST_F(CampaignRun, AReplayedTrialReproducesItsCampaignRecord) {
   EXPECT_THROW(replay_spec(dir_ / "out" / "campaign.h5", "planner=vo/trial=7"), InputError);
 }
 
+TEST_F(CampaignRun, FailuresKeepTheirTimeSeriesInTheCampaignFileAndThroughMerge) {
+  // navigation_pillar: `none` flies into the pillar (collision at ~0.9 s), ego_planner arrives
+  // (success at ~5.9 s). `failures` keeps only the first's time series, `all` both.
+  const fs::path spec_file = dir_ / "series.yaml";
+  std::ofstream(spec_file) << "campaign:\n  name: series\n  base: " CONISIM_SOURCE_DIR "/scenarios/navigation_pillar.yaml\n"
+                           << "  seed: 3\n  trials: 1\n  time_series: failures\n  matrix:\n"
+                           << "    - {axis: planner, paired: true, key: planner.type, values: [none, ego_planner]}\n";
+  const CampaignSpec spec = load_campaign(spec_file);
+  EXPECT_EQ(spec.time_series, TimeSeriesMode::failures);
+  CampaignRunSummary s;
+  const auto records = run(spec_file, dir_ / "failures", 1, &s);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].outcome, TrialOutcome::collision) << records[0].message;
+  EXPECT_EQ(records[1].outcome, TrialOutcome::success) << records[1].message;
+  EXPECT_EQ(s.series, 1);
+  {
+    io::H5Reader h5(dir_ / "failures" / "campaign.h5");
+    EXPECT_EQ(h5.children("/series"), std::vector<std::string>{"trial_000000"});
+    // The series is a whole run file: its outcome, its time series, its resolved scenario.
+    EXPECT_EQ(h5.string_attribute("/series/trial_000000", "outcome"), "collision");
+    EXPECT_EQ(h5.string_attribute("/series/trial_000000", "key"), records[0].key);
+    std::size_t rows = 0, cols = 0;
+    EXPECT_GT(h5.matrix("/series/trial_000000/uav/p_WB_W", &rows, &cols).size(), 30u);
+    EXPECT_NE(h5.text("/series/trial_000000/config/resolved_yaml").find("type: none"), std::string::npos);
+    // The header: where and when it ran, and what it ran.
+    EXPECT_FALSE(h5.string_attribute("/", "host").empty());
+    EXPECT_NE(h5.string_attribute("/", "cpu").find("logical CPUs"), std::string::npos);
+    EXPECT_EQ(h5.string_attribute("/", "start_time_utc").size(), 20u);
+    EXPECT_EQ(h5.string_attribute("/", "end_time_utc").size(), 20u);
+    EXPECT_GT(h5.number_attribute("/", "wall_time_s"), 0.0);
+    EXPECT_NE(h5.text("/header/campaign_yaml").find("time_series: failures"), std::string::npos);
+    EXPECT_NE(h5.text("/header/base_resolved_yaml").find("navigation_pillar"), std::string::npos);
+  }
+  // `all`, from the command-line override, and two shards merged: both series survive the merge,
+  // and the records are those of the single run.
+  for (int k = 1; k <= 2; ++k) {
+    CampaignRunOptions o;
+    o.out_dir = dir_ / ("all" + std::to_string(k));
+    o.shard = k, o.shards = 2;
+    o.time_series_override = static_cast<int>(TimeSeriesMode::all);
+    std::ostringstream log;
+    EXPECT_EQ(run_campaign(spec, o, log).series, 1);
+  }
+  merge_campaign_files({dir_ / "all1", dir_ / "all2"}, dir_ / "merged.h5");
+  io::H5Reader merged(dir_ / "merged.h5");
+  EXPECT_EQ(merged.children("/series"), (std::vector<std::string>{"trial_000000", "trial_000001"}));
+  EXPECT_EQ(merged.string_attribute("/series/trial_000001", "outcome"), "success");
+  std::size_t rows = 0, cols = 0;
+  EXPECT_EQ(merged.matrix("/trials/min_clearance_m", &rows, &cols),
+            (std::vector<double>{records[0].min_clearance_m, records[1].min_clearance_m}));
+}
+
 }  // namespace
 }  // namespace conisim
