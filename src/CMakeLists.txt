@@ -23,7 +23,7 @@ conisim_component(control SOURCES control/command_schedule.cpp control/controlle
 conisim_component(world SOURCES world/primitives.cpp world/world.cpp world/clearance.cpp
                   DEPENDS conisim::math PRIVATE_DEPENDS fcl ccd octomap octomath)
 target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out its OcTree
-conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp
+conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp sensors/faults.cpp
                   DEPENDS conisim::world)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::sensors conisim::dynamics)
 conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planning/reference.cpp planning/grid_map.cpp

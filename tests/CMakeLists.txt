@@ -67,3 +67,4 @@ add_test(NAME Plots.CampaignPlotsAreWritten
 set_tests_properties(Plots.CampaignPlotsAreWritten PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression
                      PASS_REGULAR_EXPRESSION "success_rates.png.*clearance.png.*compute_times.png")
 conisim_test(sim/regression_test.cpp LIBS conisim::sim)
+conisim_test(sim/faults_test.cpp LIBS conisim::sim)

@@ -517,6 +517,7 @@ int bench_campaign(const std::string& file, const std::string& shard, const std:
     return a.index == b.index && a.key == b.key && a.seed == b.seed && a.ran == b.ran && a.outcome == b.outcome &&
            a.outcome_time_s == b.outcome_time_s && a.min_clearance_m == b.min_clearance_m && a.tracking_rmse_m == b.tracking_rmse_m &&
            a.uav_path_m == b.uav_path_m && a.ugv_path_m == b.ugv_path_m && a.controller_failures == b.controller_failures &&
+           a.faults_injected == b.faults_injected && a.inputs_rejected == b.inputs_rejected &&
            a.message == b.message;
   };
   bool identical = true;

@@ -35,6 +35,7 @@ void Scenario::validate() const {
   within("world", [&] { world.validate(); });
   within("lidar", [&] { lidar.validate(); });
   within("planner", [&] { planner.validate(); });
+  within("faults", [&] { faults.validate(); });
   if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });

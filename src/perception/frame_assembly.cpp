@@ -62,6 +62,10 @@ void FrameAssembler::assemble(const LidarFrame& frame, std::vector<Eigen::Vector
   const double r2 = params_.self_filter_radius_m * params_.self_filter_radius_m;
   Pose pose = estimate_at(frame.t_end);
   for (std::size_t i = 0; i < frame.points_S.size(); ++i) {
+    if (!frame.points_S[i].allFinite()) {
+      ++nonfinite_points_;
+      continue;
+    }
     const Eigen::Vector3d p_B = T_BS_ * frame.points_S[i].cast<double>();
     if (p_B.squaredNorm() < r2) continue;  // the UAV's own body
     if (params_.deskew) pose = estimate_at(frame.t_start + frame.time_s[i]);

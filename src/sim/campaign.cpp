@@ -77,7 +77,7 @@ std::string journal_line(const TrialRecord& r) {
     << '\t' << num(r.outcome_time_s) << '\t' << num(r.min_clearance_m) << '\t' << num(r.tracking_rmse_m) << '\t'
     << num(r.uav_path_m) << '\t' << num(r.ugv_path_m) << '\t' << num(r.planner_median_ms) << '\t' << num(r.planner_p99_ms)
     << '\t' << num(r.control_median_ms) << '\t' << num(r.control_p99_ms) << '\t' << r.controller_failures << '\t'
-    << num(r.wall_time_s) << '\t' << clean(r.message) << "\tEND\n";
+    << num(r.wall_time_s) << '\t' << clean(r.message) << '\t' << r.faults_injected << '\t' << r.inputs_rejected << "\tEND\n";
   return o.str();
 }
 
@@ -96,7 +96,9 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
     std::stringstream ss(line);
     std::string item;
     while (std::getline(ss, item, '\t')) f.push_back(item);
-    if (f.size() != 19 || f[0] != "R" || f[18] != "END") continue;  // torn or foreign line
+    // 21 fields; the 19 of journals written before the fault counters are read with zeros.
+    const bool v21 = f.size() == 21 && f[20] == "END", v19 = f.size() == 19 && f[18] == "END";
+    if (f.empty() || f[0] != "R" || !(v21 || v19)) continue;  // torn or foreign line
     TrialRecord r;
     r.index = std::stoll(f[1]);
     r.key = f[2];
@@ -110,6 +112,7 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
     r.controller_failures = std::stoll(f[15]);
     r.wall_time_s = std::stod(f[16]);
     r.message = f[17];
+    if (v21) r.faults_injected = std::stoll(f[18]), r.inputs_rejected = std::stoll(f[19]);
     out.push_back(std::move(r));
   }
   return out;
@@ -155,6 +158,8 @@ TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& tr
     r.control_median_ms = m.control_median_ms;
     r.control_p99_ms = m.control_p99_ms;
     r.controller_failures = m.controller_failures;
+    r.faults_injected = m.faults.total();
+    r.inputs_rejected = m.rejected_points + m.rejected_imu;
   } catch (const std::exception& e) {
     // Trouble inside one trial is that trial's record, never the campaign's end.
     r.ran = false;
@@ -201,6 +206,10 @@ constexpr RecordColumn kRecordColumns[] = {
      [](TrialRecord& r, double v) { r.control_p99_ms = v; }},
     {"controller_failures", "-", "ticks answered by a fallback", [](const TrialRecord& r) { return static_cast<double>(r.controller_failures); },
      [](TrialRecord& r, double v) { r.controller_failures = static_cast<std::int64_t>(v); }},
+    {"faults_injected", "-", "faults injected by the scenario's `faults` section", [](const TrialRecord& r) { return static_cast<double>(r.faults_injected); },
+     [](TrialRecord& r, double v) { r.faults_injected = static_cast<std::int64_t>(v); }},
+    {"inputs_rejected", "-", "non-finite LiDAR points and IMU samples the stack's guards caught", [](const TrialRecord& r) { return static_cast<double>(r.inputs_rejected); },
+     [](TrialRecord& r, double v) { r.inputs_rejected = static_cast<std::int64_t>(v); }},
     {"wall_time_s", "s", "wall time of the trial", [](const TrialRecord& r) { return r.wall_time_s; },
      [](TrialRecord& r, double v) { r.wall_time_s = v; }},
 };
@@ -516,8 +525,10 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   bool complete = static_cast<int>(shards.size()) == n_shards;
   for (const auto& sh : shards) {
     std::size_t rows = 0, cols = 0;
+    const std::size_t n_rows = sh.h5->strings("/trials/key").size();
     for (const auto& c : numeric) {
-      const auto v = sh.h5->matrix("/trials/" + c, &rows, &cols);
+      // A column newer than the shard's file (the fault counters) merges as zeros.
+      const auto v = sh.h5->exists("/trials/" + c) ? sh.h5->matrix("/trials/" + c, &rows, &cols) : std::vector<double>(n_rows, 0.0);
       num_cols[c].insert(num_cols[c].end(), v.begin(), v.end());
     }
     for (const char* c : kStringColumns) {
@@ -603,7 +614,8 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   rec.key = keys[row];
   rec.seed = std::stoull(h5->strings("/trials/seed")[row]);
   rec.message = h5->strings("/trials/message")[row];
-  for (const RecordColumn& c : kRecordColumns) c.set(rec, h5->matrix(std::string("/trials/") + c.name, &rows, &cols)[row]);
+  for (const RecordColumn& c : kRecordColumns)
+    if (h5->exists(std::string("/trials/") + c.name)) c.set(rec, h5->matrix(std::string("/trials/") + c.name, &rows, &cols)[row]);
   if (rec.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
   return r;
 }

@@ -42,6 +42,7 @@ Simulation::Simulation(const Scenario& scenario)
       uav_model_(scenario.uav, scenario.sim.gravity_mps2),
       ugv_model_(scenario.ugv),
       imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
+      faults_(scenario.faults, Rng(scenario.sim.seed, "faults")),
       estimator_(scenario.estimate, Rng(scenario.sim.seed, "estimate_noise")),
       controller_(make_controller(scenario.uav_controller, scenario.sim.gravity_mps2)) {
   // The open-loop controller ignores references; a planner is only worth running for the NMPC.
@@ -65,6 +66,7 @@ Simulation::Simulation(const Scenario& scenario)
   if (!init.uav_rotors_at_hover) uav_.rotor_speed.setZero();
   rotor_cmd_ = uav_.rotor_speed;
   rate_loop_.reset(uav_.omega_B);
+  last_good_imu_(2) = scenario.sim.gravity_mps2;  // at rest: the specific force is +g along z
   if (scenario.lidar.enabled) {
     pattern_ = std::make_shared<const ScanPattern>(ScanPattern::build(scenario.lidar.pattern));
     tracer_ = make_ray_tracer(world_, scenario.lidar.backend, scenario.lidar.grid_cell_m);
@@ -113,7 +115,14 @@ std::vector<std::pair<std::string, double>> metric_values(const TrialMetrics& m)
           {"control_ticks", static_cast<double>(m.control_ticks)},
           {"controller_failures", static_cast<double>(m.controller_failures)},
           {"lidar_frames", static_cast<double>(m.lidar_frames)},
-          {"lidar_points_per_frame", m.lidar_points_per_frame}};
+          {"lidar_points_per_frame", m.lidar_points_per_frame},
+          {"faults_injected", static_cast<double>(m.faults.total())},
+          {"faults_nonfinite_points", static_cast<double>(m.faults.nonfinite_points)},
+          {"faults_empty_frames", static_cast<double>(m.faults.empty_frames + m.faults.blackout_frames)},
+          {"faults_nonfinite_imu", static_cast<double>(m.faults.nonfinite_imu)},
+          {"faults_imu_spikes", static_cast<double>(m.faults.imu_spikes)},
+          {"rejected_points", static_cast<double>(m.rejected_points)},
+          {"rejected_imu", static_cast<double>(m.rejected_imu)}};
 }
 
 TrialMetrics Simulation::metrics() const {
@@ -132,6 +141,9 @@ TrialMetrics Simulation::metrics() const {
   m.controller_failures = controller_failures_;
   m.lidar_frames = frames_seen_;
   m.lidar_points_per_frame = frames_seen_ ? points_sum_ / static_cast<double>(frames_seen_) : 0.0;
+  m.faults = faults_.counts();
+  m.rejected_points = assembler_.nonfinite_points();
+  m.rejected_imu = rejected_imu_;
   if (driver_ && driver_->status() != UgvDriverStatus::no_goal) {
     m.ugv_goal_distance_m = (driver_->goal_W() - Eigen::Vector2d(scenario_.initial.ugv_xy_W_m)).norm();
     m.ugv_planned_path_m = driver_->path_length_m();
@@ -210,10 +222,15 @@ void Simulation::run_events() {
     obs_.t_s = t;
     obs_.x_hat = estimator_.estimate(true_relative());
     obs_.n_hat = imu_.last();
+    faults_.imu(&obs_.n_hat);
+    // A non-finite sample (a faulty driver) never reaches the planner or the NMPC: the stack
+    // keeps the last good one, as a driver watchdog would, and the trial counts it.
+    if (obs_.n_hat.allFinite()) last_good_imu_ = obs_.n_hat;
+    else obs_.n_hat = last_good_imu_, ++rejected_imu_;
     assembler_.push_estimate(t, obs_.x_hat);
     if (lidar_ && lidar_->frames_completed() != obs_.frame_seq) {
       const Clock::time_point tp = Clock::now();
-      assembler_.assemble(lidar_->last_frame(), &obs_.points_N);
+      assembler_.assemble(faults_.frame(lidar_->last_frame()), &obs_.points_N);
       times_.perception_s += seconds_since(tp);
       obs_.points_time_s = lidar_->last_frame().t_end;
       obs_.frame_seq = lidar_->frames_completed();

@@ -194,7 +194,7 @@ TEST(ConfigFiles, RestateTheStructDefaults) {
   LoadOptions o;
   o.overrides = {"name=\"unnamed\""};
   const LoadedScenario l =
-      load_scenario_text("include: [sim, uav, ugv, estimate, world, lidar, perception, planners, task, mpc, ugv_driver]\n", CONISIM_SOURCE_DIR "/scenarios/defaults_check.yaml", o);
+      load_scenario_text("include: [sim, uav, ugv, estimate, world, lidar, perception, planners, task, mpc, ugv_driver, faults]\n", CONISIM_SOURCE_DIR "/scenarios/defaults_check.yaml", o);
   EXPECT_EQ(l.resolved_yaml, dump_yaml(Scenario{}));
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "conisim/math/rotation.hpp"
 
 namespace conisim {
@@ -50,6 +52,22 @@ TEST(FrameAssembly, PointsGoToNWithTheEstimateAndFiltersApply) {
   EXPECT_NEAR(out[0].x(), 1.0f, 1e-6);
   EXPECT_NEAR(out[0].y(), 2.0f, 1e-6);
   EXPECT_NEAR(out[0].z(), 1.1f, 1e-6);
+}
+
+TEST(FrameAssembly, NonFinitePointsAreDroppedAndCounted) {
+  // A driver's NaN or Inf never reaches the voxel filter (a NaN's cell index is undefined).
+  PerceptionParams p;
+  p.voxel_size_m = 0.1;
+  FrameAssembler a(p, Eigen::Isometry3d::Identity(), {-0.3, -0.2, -0.3}, {0.3, 0.2, 0.0});
+  RelativeState x;
+  x.p_NB_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+  a.push_estimate(0.1, x);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::vector<Eigen::Vector3f> out;
+  a.assemble(frame_of({{2.0f, 0.0f, 0.0f}, {nan, 1.0f, 0.0f}, {0.0f, -inf, 0.0f}, {0.0f, 0.0f, inf}, {3.0f, 0.0f, 0.0f}}), &out);
+  ASSERT_EQ(out.size(), 2u);
+  for (const auto& q : out) EXPECT_TRUE(q.allFinite());
+  EXPECT_EQ(a.nonfinite_points(), 3);
 }
 
 TEST(FrameAssembly, DeskewUsesThePoseAtEachPointsTime) {

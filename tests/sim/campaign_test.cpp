@@ -293,5 +293,50 @@ TEST_F(CampaignRun, FailuresKeepTheirTimeSeriesInTheCampaignFileAndThroughMerge)
             (std::vector<double>{records[0].min_clearance_m, records[1].min_clearance_m}));
 }
 
+TEST_F(CampaignRun, InjectedFaultsAreCountedInTheRecordsAndTheCampaignGoesOn) {
+  const fs::path spec_file = dir_ / "faults.yaml";
+  std::ofstream(spec_file) << "campaign:\n  name: faults\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+                           << "  seed: 5\n  trials: 1\n  set: [sim.duration_s=3]\n  matrix:\n"
+                           << "    - axis: fault\n      levels:\n        none: []\n"
+                           << "        points: [faults.point_nonfinite_probability=0.05]\n"
+                           << "        imu: [faults.imu_nonfinite_probability=0.1]\n"
+                           << "        blackout: [\"faults.lidar_blackouts_s=[[0.5, 2.0]]\"]\n"
+                           << "        solver: [uav_controller.mpc.inject_failure_every=5]\n";
+  const auto records = run(spec_file, dir_ / "out", 2);
+  ASSERT_EQ(records.size(), 5u);
+  for (const auto& r : records) EXPECT_TRUE(r.ran) << r.key << ": " << r.message;
+  EXPECT_EQ(records[0].faults_injected + records[0].inputs_rejected, 0);
+  EXPECT_GT(records[1].faults_injected, 0);
+  EXPECT_EQ(records[1].inputs_rejected, records[1].faults_injected);  // every bad point dropped
+  EXPECT_GT(records[2].faults_injected, 0);
+  EXPECT_EQ(records[2].inputs_rejected, records[2].faults_injected);  // every bad sample replaced
+  EXPECT_GE(records[3].faults_injected, 19);                          // frames ending in [0.5, 2.5) s
+  EXPECT_EQ(records[3].inputs_rejected, 0);
+  EXPECT_GT(records[4].controller_failures, 0);
+  io::H5Reader h5(dir_ / "out" / "campaign.h5");
+  std::size_t rows = 0, cols = 0;
+  EXPECT_EQ(h5.matrix("/trials/faults_injected", &rows, &cols)[1], static_cast<double>(records[1].faults_injected));
+}
+
+TEST_F(CampaignRun, JournalsWithoutTheFaultCountersStillResume) {
+  // A line as journals before the fault counters wrote it (19 fields) reads with zeros.
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  CampaignRunOptions o;
+  o.out_dir = dir_ / "old";
+  fs::create_directories(o.out_dir);
+  TrialRecord r = run_campaign_trial(spec, expand_campaign(spec)[0]);
+  std::string line = journal_line(r);
+  const auto tail = line.rfind('\t', line.rfind('\t', line.rfind('\t') - 1) - 1);  // drop the two counters
+  line = line.substr(0, tail) + "\tEND\n";
+  std::ofstream(o.out_dir / "journal.tsv") << campaign_fingerprint(spec, o) << "\n" << line;
+  const auto back = read_journal(o.out_dir / "journal.tsv", campaign_fingerprint(spec, o));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].faults_injected, 0);
+  EXPECT_EQ(back[0].min_clearance_m, r.min_clearance_m);
+  std::ostringstream log;
+  EXPECT_EQ(run_campaign(spec, o, log).already_done, 1);
+}
+
 }  // namespace
 }  // namespace conisim

@@ -16,6 +16,7 @@
 #include "conisim/planning/factory.hpp"
 #include "conisim/planning/task.hpp"
 #include "conisim/sensors/lidar.hpp"
+#include "conisim/sensors/faults.hpp"
 #include "conisim/sim/ugv_driver.hpp"
 #include "conisim/world/world.hpp"
 
@@ -129,6 +130,7 @@ struct Scenario {
   TaskParams task;
   ControllerConfig uav_controller;
   UgvDriverConfig ugv_driver;
+  FaultParams faults;
 
   template <class A> void visit(A& a) {
     a("name", name, "", Check::any());
@@ -144,6 +146,7 @@ struct Scenario {
     a("task", task);
     a("uav_controller", uav_controller);
     a("ugv_driver", ugv_driver);
+    a("faults", faults);
   }
   /// Cross-section checks (rates divide the physics rate, schedules well formed, ...);
   /// throws ValidationError with the full key path.

@@ -56,6 +56,9 @@ class FrameAssembler {
   /// Points of `frame` in N. Without deskew all use the latest estimate (at or before the frame
   /// end); with deskew each point uses the estimate interpolated at its own time.
   void assemble(const LidarFrame& frame, std::vector<Eigen::Vector3f>* points_N);
+  /// Points dropped so far because a coordinate was NaN or infinite (a faulty driver): they never
+  /// reach the voxel filter, whose cell index of a NaN would be undefined.
+  std::int64_t nonfinite_points() const { return nonfinite_points_; }
 
  private:
   Pose estimate_at(double t) const;
@@ -64,6 +67,7 @@ class FrameAssembler {
   Eigen::Vector3d box_min_, box_max_;
   std::array<std::pair<double, Pose>, 64> history_{};
   std::size_t history_size_ = 0, history_head_ = 0;
+  std::int64_t nonfinite_points_ = 0;
   VoxelGrid grid_;
 };
 

@@ -23,6 +23,8 @@ struct TrialRecord {
   double outcome_time_s = 0.0, min_clearance_m = 0.0, tracking_rmse_m = 0.0, uav_path_m = 0.0, ugv_path_m = 0.0;
   double planner_median_ms = 0.0, planner_p99_ms = 0.0, control_median_ms = 0.0, control_p99_ms = 0.0;
   std::int64_t controller_failures = 0;
+  std::int64_t faults_injected = 0;  // by the scenario's `faults` section (sensors/faults.hpp)
+  std::int64_t inputs_rejected = 0;  // non-finite LiDAR points and IMU samples the stack's guards caught
   double wall_time_s = 0.0;       // with the *_ms compute times, the only fields that differ between runs
   std::string message;
 };

@@ -16,6 +16,7 @@
 #include "conisim/dynamics/ugv.hpp"
 #include "conisim/mpc/mpc_controller.hpp"
 #include "conisim/perception/frame_assembly.hpp"
+#include "conisim/sensors/faults.hpp"
 #include "conisim/sensors/lidar.hpp"
 #include "conisim/sim/ugv_driver.hpp"
 #include "conisim/world/clearance.hpp"
@@ -59,6 +60,9 @@ struct TrialMetrics {
   std::int64_t lidar_frames = 0;
   double ugv_goal_distance_m = std::numeric_limits<double>::quiet_NaN();  // start to goal (random_goal)
   double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
+  FaultCounts faults;                    // what the `faults` section injected
+  std::int64_t rejected_points = 0;      // non-finite LiDAR points the perception dropped
+  std::int64_t rejected_imu = 0;         // non-finite IMU samples replaced by the last good one
 };
 
 /// Wall time spent per component of the loop (s), accumulated over the run (steady clock: three
@@ -180,6 +184,9 @@ class Simulation {
   RateController rate_loop_;
   Eigen::Vector4d rotor_cmd_ = Eigen::Vector4d::Zero();
   ImuSensor imu_;
+  FaultInjector faults_;
+  Eigen::Matrix<double, 9, 1> last_good_imu_ = Eigen::Matrix<double, 9, 1>::Zero();
+  std::int64_t rejected_imu_ = 0;
   RelativeStateEstimator estimator_;
   std::unique_ptr<UavController> controller_;
   Observation obs_;
