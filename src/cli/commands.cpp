@@ -592,7 +592,7 @@ int cli_main(int argc, char** argv) {
   int bench_repeats = 5;
   double bench_seconds = 10.0;
   bool bench_json = false;
-  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, gridmap, mpc, trial, campaign");
+  auto* bench = app.add_subcommand("bench", "Benchmarks users quote. Targets: physics, lidar, planner, gridmap, mpc, trial, campaign, scale");
   bench->add_option("target", bench_target, "What to measure")->required();
   bench->add_option("--repeats", bench_repeats, "Repetitions; the median is reported")->check(CLI::PositiveNumber);
   bench->add_option("--seconds", bench_seconds, "Simulated seconds per repetition")->check(CLI::PositiveNumber);
@@ -660,10 +660,11 @@ int cli_main(int argc, char** argv) {
       if (bench_target == "gridmap") return bench_gridmap(bench_repeats, bench_json, std::cout, std::cerr);
       if (bench_target == "mpc") return bench_mpc(bench_set, bench_json, std::cout, std::cerr);
       if (bench_target == "trial") return bench_trial(bench_repeats, bench_set, bench_json, std::cout, std::cerr);
+      if (bench_target == "scale") return bench_scale(bench_json, std::cout, std::cerr);
       if (bench_target == "campaign")
         return bench_campaign(bench_campaign_file, bench_shard, bench_jobs, bench_json, std::cout, std::cerr);
       std::cerr << "error: unknown bench target '" << bench_target
-                << "' (expected one of: physics, lidar, planner, gridmap, mpc, trial, campaign)\n";
+                << "' (expected one of: physics, lidar, planner, gridmap, mpc, trial, campaign, scale)\n";
       return kExitBadInput;
     }
   } catch (const ConfigError& e) {

@@ -46,6 +46,7 @@ void PointsSoA::assign(std::span<const Eigen::Vector3f> points, const Eigen::Vec
   origin = o;
   source = points;
   x.resize(points.size()), y.resize(points.size()), z.resize(points.size());
+  near_blocks.reserve(points.size() / 512 + 1);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d q = points[i].cast<double>() - o;
     x[i] = static_cast<float>(q.x()), y[i] = static_cast<float>(q.y()), z[i] = static_cast<float>(q.z());
@@ -63,8 +64,10 @@ struct Sums {
 
 /// One vectorised pass over the far points: sums of w = (D_scal / (D + shift))^2 and of the
 /// weighted unit directions, the least D and the count of near points (left out). Float lanes
-/// over blocks of 512 points, block sums added in double.
-Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz) {
+/// over blocks of 512 points, block sums added in double. With `near_blocks`, the blocks holding
+/// near points are listed there, so the exact near pass visits only them.
+Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz,
+              std::vector<int>* near_blocks = nullptr) {
   Sums s;
   const int n = static_cast<int>(pts.size());
   for (int b0 = 0; b0 < n; b0 += 512) {
@@ -93,12 +96,13 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
     s.w += sw, s.x += sx, s.y += sy, s.z += sz;
     s.d_min = std::min(s.d_min, dmin);
     s.near += near;
+    if (near_blocks && near > 0) near_blocks->push_back(b0);
   }
   return s;
 }
 }  // namespace
 
-Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points,
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, PointsSoA& points,
                                          double* raw_weight_sum) {
   if (raw_weight_sum) *raw_weight_sum = 0.0;
   if (points.size() == 0) return Eigen::Vector3d::Zero();
@@ -106,25 +110,33 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
   const float kz = p.planar ? 0.0f : 1.0f;
   auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
-  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz);
+  points.near_blocks.clear();
+  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz, &points.near_blocks);
   double shift = 0.0;
   if (s.near > 0) {
-    // Exact floor and exact near terms, in double, from the original points.
-    double d_min = std::numeric_limits<double>::infinity();
-    for (const auto& q : points.source) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
-    if (d_min < p.min_distance_m) {
-      shift = p.min_distance_m - d_min;
-      s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz);
+    // Exact floor and exact near terms, in double, from the original points. The exact least D_o
+    // is only needed when the float one comes within 1 mm (far above float rounding here) of the
+    // floor: otherwise the floor cannot apply.
+    if (s.d_min < static_cast<float>(p.min_distance_m + 1e-3)) {
+      double d_min = std::numeric_limits<double>::infinity();
+      for (const auto& q : points.source) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
+      if (d_min < p.min_distance_m) {
+        shift = p.min_distance_m - d_min;
+        s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz);
+      }
     }
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      // The same near/far split as the float pass (decided on the float geometry); summed exactly.
-      const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
-      if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= kNearD) continue;
-      const Eigen::Vector3d diff = offset(points.source[i]);
-      const double dist = diff.norm();
-      const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
-      s.w += w;
-      if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
+    const int n = static_cast<int>(points.size());
+    for (const int b0 : points.near_blocks) {
+      for (int i = b0; i < std::min(n, b0 + 512); ++i) {
+        // The same near/far split as the float pass (decided on the float geometry); summed exactly.
+        const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
+        if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= kNearD) continue;
+        const Eigen::Vector3d diff = offset(points.source[static_cast<std::size_t>(i)]);
+        const double dist = diff.norm();
+        const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
+        s.w += w;
+        if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
+      }
     }
   }  // without near points every D_o exceeds 5 cm, so the 1 mm floor cannot apply
   if (raw_weight_sum) *raw_weight_sum = s.w;

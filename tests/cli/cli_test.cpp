@@ -127,6 +127,15 @@ TEST_F(Cli, RegressExits1BelowAFloorAnd2ForBadFloors) {
   EXPECT_NE(r.err.find("floors.vo.florr"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, BenchScaleReadsAMillionPointsAndBuildsTenThousandObstacles) {
+  // Handled, not rejected or crashed; its times are the benchmark's (exit 1 past a limit on a
+  // busy machine is a measurement, so both 0 and 1 pass here, never 2 or a signal).
+  const Result r = run("bench scale --json");
+  EXPECT_TRUE(r.status == 0 || r.status == 1) << r.status << r.err;
+  EXPECT_NE(r.out.find("\"points\":1000000,\"obstacles\":10000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"within_limits\":"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, CampaignWithAMissingFileExits2AndWritesNothing) {
   const fs::path out = dir_ / "campaign_out";
   const Result r = run("campaign " + (dir_ / "no_such.yaml").string() + " --out " + out.string());

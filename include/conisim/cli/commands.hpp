@@ -24,6 +24,9 @@ int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream
 int bench_trial(int repeats, const std::vector<std::string>& overrides, bool json, std::ostream& out, std::ostream& log);
 /// `conisim bench campaign [--campaign FILE] [--shard K/N] [--jobs-list 1,2]`: one campaign slice
 /// from scratch per worker count: wall time, trials/s, speed-up, records identical (exit 1 if not).
+/// `conisim bench scale`: a 1,000,000-point cloud file and a 10,000-obstacle map, read, planned,
+/// built, ray cast and queried, each against a stated time or memory limit (exit 1 over one).
+int bench_scale(bool json, std::ostream& out, std::ostream& log);
 int bench_campaign(const std::string& file, const std::string& shard, const std::vector<int>& jobs_list, bool json,
                    std::ostream& out, std::ostream& log);
 

@@ -55,6 +55,7 @@ struct PointsSoA {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
   std::vector<float> x, y, z;
   std::span<const Eigen::Vector3f> source;          // the points themselves, for the exact near terms
+  std::vector<int> near_blocks;                     // workspace: 512-point blocks holding near points
   void assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& origin);
   std::size_t size() const { return x.size(); }
 };
@@ -63,7 +64,7 @@ struct PointsSoA {
 /// where float rounding of D_o would show in w = (D_scal / D_o)^2, are summed in double; the
 /// floor shift reruns the pass. Needs power_s == 2 (the paper's setting); within 1e-5 relative of
 /// the double path (test ConiOa.SimdPathMatchesTheDoubleReference).
-Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, const PointsSoA& points,
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, PointsSoA& points,
                                          double* raw_weight_sum = nullptr);
 /// conisim's escape velocity (not in the paper): escape_speed along r / max(1, |r|), faded in as
 /// the raw weight sum rises from escape_onset to w_max (where Eq. 6 saturates).
