@@ -4,6 +4,7 @@
 
 #include "conisim/config/fields.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -99,7 +100,13 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
     fail(file, std::to_string(lineno), "FIELDS, SIZE and TYPE must list the same number of entries");
   if (counts.empty()) counts.assign(fields.size(), 1);
   if (counts.size() != fields.size()) fail(file, std::to_string(lineno), "COUNT must list one entry per field");
-  if (points < 0) points = width * height;
+  for (const int c : counts)
+    if (c < 1 || c > 4096) fail(file, std::to_string(lineno), "COUNT entries must be between 1 and 4096");
+  if (points < 0) {
+    if (width < 0 || height < 0 || (height > 0 && width > (1LL << 40) / height))
+      fail(file, std::to_string(lineno), "no POINTS line, and WIDTH x HEIGHT is missing or too large");
+    points = width * height;
+  }
   int ix = -1, iy = -1, iz = -1, values = 0;
   std::vector<int> offset(fields.size());
   int stride = 0;
@@ -116,8 +123,20 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
       fail(file, std::to_string(lineno), "field '" + fields[i] + "' has unsupported TYPE/SIZE");
   }
   if (ix < 0 || iy < 0 || iz < 0) fail(file, std::to_string(lineno), "FIELDS must include x, y and z");
+  // Reserve no more than the bytes after the header can hold (ASCII: at least a digit and a
+  // separator per value): a hostile POINTS never becomes a huge allocation, and a short file is
+  // still reported where its data ends.
+  long long fits = points;
+  {
+    const std::streamoff here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const long long rest = static_cast<long long>(in.tellg() - here);
+    in.seekg(here);
+    const long long per_point = data == "ascii" ? 2LL * values : static_cast<long long>(stride);
+    if (per_point > 0) fits = std::min(points, rest / per_point);
+  }
   std::vector<Eigen::Vector3f> out;
-  out.reserve(static_cast<std::size_t>(points));
+  out.reserve(static_cast<std::size_t>(std::max(0LL, fits)));
   if (data == "ascii") {
     for (long long n = 0; n < points; ++n) {
       if (!std::getline(in, line)) fail(file, std::to_string(lineno + 1), "expected " + std::to_string(points) + " points, file ends after " + std::to_string(n));

@@ -70,6 +70,14 @@ TEST(PointCloud, MalformedFilesNameFileAndLineOrByte) {
   std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n";
   EXPECT_NE(error_of(f).find("binary_compressed"), std::string::npos);
   EXPECT_NE(error_of(temp("missing.pcd")).find("cannot open"), std::string::npos);
+  // A hostile header: a trillion points promised, a zero COUNT, an overflowing WIDTH x HEIGHT.
+  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1000000000000\nDATA binary\n"
+                   << "0123456789ab";
+  EXPECT_NE(error_of(f).find("binary data ends after 1 of 1000000000000 points"), std::string::npos) << error_of(f);
+  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(error_of(f).find("COUNT entries"), std::string::npos) << error_of(f);
+  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4000000000\nHEIGHT 4000000000\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(error_of(f).find("WIDTH x HEIGHT"), std::string::npos) << error_of(f);
   std::ofstream(temp("bad.csv")) << "1,2,3\n4,5\n";
   EXPECT_THROW(read_xyz_csv(temp("bad.csv")), InputError);
 }
