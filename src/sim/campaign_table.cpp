@@ -91,6 +91,7 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
   // Successes per (row, speed, planner, trial) for the pairing.
   std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::int64_t>, bool> success_of;
   const std::string success_label = to_string(TrialOutcome::success);
+  const std::string no_goal_label = to_string(TrialOutcome::no_ugv_goal);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = row_of(k), s = has_speed ? static_cast<std::size_t>(level["speed"][k]) : 0,
                       p = static_cast<std::size_t>(level["planner"][k]);
@@ -98,6 +99,10 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
     const bool did_run = ran[k] != 0.0;
     const std::string label = did_run ? labels[static_cast<std::size_t>(outcome[k])] : "not_run";
     ++c.outcomes[label];
+    if (label == no_goal_label) {
+      ++c.excluded;  // no pair either: McNemar pairs trials both planners flew
+      continue;
+    }
     ++c.trials;
     const bool ok = label == success_label;
     c.successes += ok;
@@ -106,7 +111,7 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
   const auto coni = std::find(t.planners.begin(), t.planners.end(), "coni_oa");
   for (TableCell& c : t.cells) {
     c.ci = wilson_interval(c.successes, c.trials);
-    c.missing = std::max<std::int64_t>(0, t.trials_per_cell - c.trials);
+    c.missing = std::max<std::int64_t>(0, t.trials_per_cell - c.trials - c.excluded);
   }
   if (coni != t.planners.end()) {
     const std::size_t pc = static_cast<std::size_t>(coni - t.planners.begin());
@@ -162,6 +167,7 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
         out << " " << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "-") << " ["
             << pct(100.0 * c.ci.low) << ", " << pct(100.0 * c.ci.high) << "] n=" << c.trials;
         if (c.missing) out << " (" << c.missing << " missing)";
+        if (c.excluded) out << " (" << c.excluded << " without a UGV goal)";
         std::string extra;
         if (c.paper_percent >= 0.0) extra += "paper " + pct(c.paper_percent);
         if (c.mcnemar_p >= 0.0) extra += std::string(extra.empty() ? "" : "; ") + "p=" + pval(c.mcnemar_p);
@@ -217,7 +223,7 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
     out << (i ? "," : "") << "{";
     for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << "\"" << t.row_axes[a] << "\":\"" << c.row[a] << "\",";
     out << "\"speed\":\"" << c.speed << "\",\"planner\":\"" << c.planner << "\",\"successes\":" << c.successes
-        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
+        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"excluded\":" << c.excluded << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
     if (c.paper_percent >= 0.0) out << ",\"paper_percent\":" << c.paper_percent;
     if (c.mcnemar_p >= 0.0)
       out << ",\"mcnemar_p\":" << c.mcnemar_p << ",\"coni_oa_only\":" << c.discordant_coni_only << ",\"other_only\":" << c.discordant_other_only;

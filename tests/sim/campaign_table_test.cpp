@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 /// A campaign.h5 as `conisim campaign` writes it: planner x task x obstacles x speed, 10 trials.
 /// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
-fs::path write_fake_campaign(const fs::path& path, int drop_last = 0) {
+fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false) {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -36,7 +36,8 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0) {
         if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
         const bool ok = p == 0 ? k < 8 : (s == 0 && k >= 2);
         planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k), ran.push_back(1);
-        outcome.push_back(static_cast<double>(ok ? TrialOutcome::success : TrialOutcome::collision));
+        const TrialOutcome o = trial9_without_goal && k == 9 ? TrialOutcome::no_ugv_goal : ok ? TrialOutcome::success : TrialOutcome::collision;
+        outcome.push_back(static_cast<double>(o));
         index.push_back(static_cast<double>(index.size()));
       }
   auto col = [&](const char* name, const std::vector<double>& v) { w.matrix(std::string("/trials/") + name, v.data(), v.size(), 1, {}); };
@@ -67,6 +68,27 @@ TEST(CampaignTable, CellsCarryWilsonIntervalsPaperValuesAndPairedMcNemarTests) {
   EXPECT_EQ(vo_fast.discordant_coni_only, 8);
   EXPECT_NEAR(vo_fast.mcnemar_p, mcnemar_exact_p(8, 0), 1e-15);
   EXPECT_EQ(vo_fast.outcomes.at("collision"), 10);
+  fs::remove(p);
+}
+
+TEST(CampaignTable, TrialsWithoutAReachableUgvGoalAreLeftOutOfNAndShown) {
+  // Trial 9 of every cell: the map leaves the UGV no goal (the same map for both planners).
+  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table3_" + std::to_string(::getpid()) + ".h5"), 0, true);
+  const CampaignTable t = build_campaign_table(p);
+  const TableCell& coni_slow = t.at(0, 0, 0);
+  EXPECT_EQ(coni_slow.trials, 9);
+  EXPECT_EQ(coni_slow.excluded, 1);
+  EXPECT_EQ(coni_slow.missing, 0);
+  EXPECT_EQ(coni_slow.successes, 8);
+  EXPECT_EQ(coni_slow.outcomes.at("no_ugv_goal"), 1);
+  // vo succeeded in trial 9 of the slow cells before; now that pair is gone: b = 2, c = 1.
+  const TableCell& vo_slow = t.at(0, 0, 1);
+  EXPECT_EQ(vo_slow.successes, 7);
+  EXPECT_EQ(vo_slow.discordant_coni_only, 2);
+  EXPECT_EQ(vo_slow.discordant_other_only, 1);
+  std::ostringstream md;
+  print_table_markdown(t, md);
+  EXPECT_NE(md.str().find("n=9 (1 without a UGV goal)"), std::string::npos) << md.str();
   fs::remove(p);
 }
 

@@ -19,7 +19,10 @@ struct TableCell {
   std::vector<std::string> row;     // level names of the row axes
   std::string speed;                // "" without a speed axis
   std::string planner;
-  std::int64_t successes = 0, trials = 0, missing = 0;  // trials: records present; missing: expected - present
+  std::int64_t successes = 0, trials = 0, missing = 0;  // trials: records counted; missing: expected - present
+  // Trials whose map leaves the UGV no reachable goal (outcome no_ugv_goal): the UGV cannot
+  // drive, whatever the planner, so they are left out of n and shown beside it.
+  std::int64_t excluded = 0;
   Interval ci;
   double paper_percent = -1.0;      // Table I's value; < 0: none
   double mcnemar_p = -1.0;          // coni_oa against this planner; < 0: not applicable
