@@ -484,6 +484,30 @@ int bench_trial(int repeats, const std::vector<std::string>& overrides, bool jso
 
 namespace conisim {
 
+namespace {
+/// A fresh directory under the system's temporary directory, removed with everything in it when
+/// the benchmark ends, also when it ends by an exception. mkdtemp(3) replaces the trailing
+/// "XXXXXX" of its template with a unique suffix.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& prefix) {
+    std::string templ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (!::mkdtemp(templ.data())) throw InputError("cannot make a temporary directory under " + templ);
+    path_ = templ;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+}  // namespace
+
 int bench_campaign(const std::string& file, const std::string& shard, const std::vector<int>& jobs_list, bool json,
                    std::ostream& out, std::ostream& log) {
   // The same campaign slice with each worker count, from scratch in a fresh directory: wall time,
@@ -492,9 +516,8 @@ int bench_campaign(const std::string& file, const std::string& shard, const std:
   CampaignRunOptions base;
   parse_shard(shard, base);
   if (jobs_list.empty()) throw InputError("--jobs-list: give at least one worker count");
-  std::string tmpl = (std::filesystem::temp_directory_path() / "conisim-bench-campaign-XXXXXX").string();
-  if (!::mkdtemp(tmpl.data())) throw InputError("cannot make a temporary directory under " + tmpl);
-  const std::filesystem::path root = tmpl;
+  const ScratchDir scratch("conisim-bench-campaign");
+  const std::filesystem::path& root = scratch.path();
   struct Result {
     int jobs;
     double wall_s;
@@ -525,8 +548,6 @@ int bench_campaign(const std::string& file, const std::string& shard, const std:
     identical = identical && records[k].size() == records[0].size();
     for (std::size_t i = 0; identical && i < records[k].size(); ++i) identical = same(records[0][i], records[k][i]);
   }
-  std::error_code ec;
-  std::filesystem::remove_all(root, ec);
   const double full_factor = static_cast<double>(base.shards);
   if (json) {
     out << "{\"benchmark\":\"campaign\",\"campaign\":\"" << spec.name << "\",\"shard\":\"" << shard << "\",\"runs\":[";
@@ -579,9 +600,8 @@ int bench_scale(bool json, std::ostream& out, std::ostream& log) {
     const char* unit;
   };
   std::vector<Figure> figures;
-  std::string dir = (std::filesystem::temp_directory_path() / "conisim-bench-scale-XXXXXX").string();
-  if (!::mkdtemp(dir.data())) throw InputError("cannot make a temporary directory under " + dir);
-  const std::filesystem::path root = dir;
+  const ScratchDir scratch("conisim-bench-scale");
+  const std::filesystem::path& root = scratch.path();
   const double rss0 = peak_rss_mb();
 
   // ---- 1M points: a 40 x 40 x 4 m box of random points about the UAV, as a dense map export.
@@ -680,8 +700,6 @@ int bench_scale(bool json, std::ostream& out, std::ostream& log) {
   figures.push_back({"peak_rss_total_mb", peak_rss_mb() - rss0, 1500.0, "MB"});
   log << "bench scale: " << world.obstacles().size() << " obstacles, " << lidar.last_frame().points_S.size()
       << " returns per frame, clearance checksum " << sink << "\n";
-  std::error_code ec;
-  std::filesystem::remove_all(root, ec);
 
   bool ok = world.obstacles().size() == 10000;
   for (const auto& f : figures) ok = ok && f.value <= f.limit;
