@@ -8,6 +8,15 @@ function(conisim_settings target)
   if(CONISIM_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
+  if(CONISIM_SANITIZE)
+    # Any finding aborts (no recovery), so ctest and the fuzzers see it as a failure.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(CONISIM_FUZZ)
+    # Coverage feedback for libFuzzer in every library the harnesses call into.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # conisim_component(NAME SOURCES ... DEPENDS ...): one library target per component,

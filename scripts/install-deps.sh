@@ -14,8 +14,12 @@ build_pkgs=(
 )
 plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib)
 
+# scripts/sanitize.sh: clang with its sanitizer and libFuzzer runtimes, llvm-symbolizer for stacks.
+clang_pkgs=(clang-14 libclang-rt-14-dev llvm-14)
+
 want=("${build_pkgs[@]}")
 if [[ "${CONISIM_SKIP_PLOT_DEPS:-0}" != 1 ]]; then want+=("${plot_pkgs[@]}"); fi
+if [[ "${CONISIM_WITH_CLANG:-0}" == 1 ]]; then want+=("${clang_pkgs[@]}"); fi
 
 missing=()
 for p in "${want[@]}"; do

@@ -43,7 +43,8 @@ print("| trials | %d (%d per cell) |" % (n, int(a["trials_per_cell"])))
 print("| host, CPU | %s, %s |" % (s("host"), s("cpu")))
 print("| worker processes | %d |" % int(a["jobs"]))
 print("| start, end (UTC) | %s, %s |" % (s("start_time_utc"), s("end_time_utc")))
-print("| wall time | %.0f s (%.2f h), %.3f trials/s |" % (wall, wall / 3600.0, n / wall))
+# The header holds the invocation that finished the file; a resumed campaign ran earlier ones too.
+print("| wall time of that invocation | %.0f s (%.2f h) |" % (wall, wall / 3600.0))
 PY
 mv "$out/provenance.md.tmp" "$out/provenance.md"
 echo "results/table1/: table.md table.csv table.json success_rates.png clearance.png compute_times.png provenance.md"

@@ -68,3 +68,8 @@ set_tests_properties(Plots.CampaignPlotsAreWritten PROPERTIES FIXTURES_REQUIRED 
                      PASS_REGULAR_EXPRESSION "success_rates.png.*clearance.png.*compute_times.png")
 conisim_test(sim/regression_test.cpp LIBS conisim::sim)
 conisim_test(sim/faults_test.cpp LIBS conisim::sim)
+
+# Fuzz harnesses (tests/fuzz/README.md): with CONISIM_FUZZ they are libFuzzer binaries that
+# scripts/sanitize.sh runs for a bounded time; in every build each runs its seed corpus and its
+# kept crashers as a regression test.
+add_subdirectory(fuzz)

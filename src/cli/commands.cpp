@@ -676,6 +676,9 @@ int cli_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return 1;
+  } catch (...) {  // a library's own exception type (HDF5's is no std::exception)
+    std::cerr << "internal error: an exception of a third-party type\n";
+    return 1;
   }
   return kExitBadInput;
 }

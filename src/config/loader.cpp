@@ -57,25 +57,18 @@ using Kind = ConfigError::Kind;
 
 // ---------------------------------------------------------------------------------------------
 // The tree.
+struct Entry;  // a map entry: key and value (a pair<string, Node> would need Node complete here)
 struct Node {
   enum class Type { null, scalar, sequence, map };
   Type type = Type::null;
   std::string scalar;
   std::vector<Node> items;
-  std::vector<std::pair<std::string, Node>> entries;
+  std::vector<Entry> entries;
   SourceMark mark;      // where the value starts
   SourceMark key_mark;  // where its key is, for map values
 
-  const Node* find(const std::string& key) const {
-    for (const auto& [k, v] : entries)
-      if (k == key) return &v;
-    return nullptr;
-  }
-  Node* find(const std::string& key) {
-    for (auto& [k, v] : entries)
-      if (k == key) return &v;
-    return nullptr;
-  }
+  const Node* find(const std::string& key) const;
+  Node* find(const std::string& key);
   const char* type_name() const {
     switch (type) {
       case Type::null: return "nothing (null)";
@@ -86,6 +79,21 @@ struct Node {
     return "?";
   }
 };
+struct Entry {
+  Entry(std::string k, Node v) : first(std::move(k)), second(std::move(v)) {}
+  std::string first;
+  Node second;
+};
+const Node* Node::find(const std::string& key) const {
+  for (const auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
+}
+Node* Node::find(const std::string& key) {
+  for (auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
+}
 
 SourceMark mark_of(const YAML::Mark& m, const std::string& file, int line_offset = 0, int col_offset = 0) {
   if (m.is_null()) return {file, 0, 0};

@@ -175,6 +175,26 @@ void H5Writer::commit() {
 struct H5Reader::Impl {
   H5::H5File file;
   std::string name;
+  std::uintmax_t file_bytes = 0;
+
+  /// The extent of a dataset of rank <= max_rank, refusing more elements than the file could
+  /// hold: a hostile header claiming 2^40 rows is an error, not a huge allocation. Deflate
+  /// compresses at most about 1032:1, so a real dataset's bytes fit in 1100 x the file's.
+  std::vector<hsize_t> extent(const H5::DataSet& ds, const std::string& path, int max_rank, std::size_t element_bytes) const {
+    const H5::DataSpace space = ds.getSpace();
+    const int rank = space.getSimpleExtentNdims();
+    if (rank < 0 || rank > max_rank)
+      throw std::runtime_error(name + ": dataset " + path + " has rank " + std::to_string(rank) + ", expected at most " +
+                               std::to_string(max_rank));
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)), 1);
+    if (rank > 0) space.getSimpleExtentDims(dims.data());
+    long double elements = 1;
+    for (hsize_t d : dims) elements *= static_cast<long double>(d);
+    if (elements * static_cast<long double>(element_bytes) > 1100.0L * static_cast<long double>(file_bytes) + 1048576.0L)
+      throw std::runtime_error(name + ": dataset " + path + " claims " + std::to_string(static_cast<double>(elements)) +
+                               " elements, more than the file's " + std::to_string(file_bytes) + " bytes hold");
+    return dims;
+  }
 
   H5::Attribute open_attribute(const std::string& object, const std::string& key) {
     if (object == "/" || object.empty()) return file.openGroup("/").openAttribute(key);
@@ -186,6 +206,9 @@ struct H5Reader::Impl {
 H5Reader::H5Reader(const fs::path& path) : impl_(std::make_unique<Impl>()) {
   H5::Exception::dontPrint();
   impl_->name = path.string();
+  std::error_code ec;
+  impl_->file_bytes = fs::file_size(path, ec);
+  if (ec) throw std::runtime_error(path.string() + ": cannot read (" + ec.message() + ")");
   try {
     impl_->file = H5::H5File(path.string(), H5F_ACC_RDONLY);
   } catch (const H5::Exception& e) {
@@ -197,9 +220,13 @@ H5Reader::~H5Reader() = default;
 
 bool H5Reader::exists(const std::string& path) const {
   std::string cur;
-  for (const auto& part : split_path(path)) {
-    cur += "/" + part;
-    if (!impl_->file.nameExists(cur)) return false;
+  try {
+    for (const auto& part : split_path(path)) {
+      cur += "/" + part;
+      if (!impl_->file.nameExists(cur)) return false;
+    }
+  } catch (const H5::Exception& e) {  // a damaged link table: H5::Exception is no std::exception
+    throw std::runtime_error(impl_->name + ": cannot look up " + cur + " (" + e.getDetailMsg() + ")");
   }
   return true;
 }
@@ -207,11 +234,11 @@ bool H5Reader::exists(const std::string& path) const {
 std::vector<double> H5Reader::matrix(const std::string& path, std::size_t* rows, std::size_t* cols) const {
   try {
     H5::DataSet ds = impl_->file.openDataSet(path);
-    H5::DataSpace space = ds.getSpace();
-    hsize_t dims[2] = {0, 1};
-    const int rank = space.getSimpleExtentDims(dims);
+    if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
+      throw std::runtime_error(impl_->name + ": dataset " + path + " is not numeric");
+    const std::vector<hsize_t> dims = impl_->extent(ds, path, 2, ds.getDataType().getSize());
     *rows = dims[0];
-    *cols = rank == 2 ? dims[1] : 1;
+    *cols = dims.size() == 2 ? dims[1] : 1;
     std::vector<double> out(*rows * *cols);
     if (!out.empty()) ds.read(out.data(), H5::PredType::NATIVE_DOUBLE);
     return out;
@@ -223,6 +250,8 @@ std::vector<double> H5Reader::matrix(const std::string& path, std::size_t* rows,
 std::string H5Reader::text(const std::string& path) const {
   try {
     H5::DataSet ds = impl_->file.openDataSet(path);
+    if (ds.getTypeClass() != H5T_STRING) throw std::runtime_error(impl_->name + ": dataset " + path + " is not text");
+    if (impl_->extent(ds, path, 0, 1).front() != 1) throw std::runtime_error(impl_->name + ": dataset " + path + " is not one text");
     std::string s;
     ds.read(s, ds.getStrType());
     return s;
@@ -234,8 +263,9 @@ std::string H5Reader::text(const std::string& path) const {
 std::vector<std::string> H5Reader::strings(const std::string& path) const {
   try {
     H5::DataSet ds = impl_->file.openDataSet(path);
-    hsize_t n = 0;
-    ds.getSpace().getSimpleExtentDims(&n);
+    if (ds.getTypeClass() != H5T_STRING || !ds.getStrType().isVariableStr())
+      throw std::runtime_error(impl_->name + ": dataset " + path + " is not a list of variable-length strings");
+    const hsize_t n = impl_->extent(ds, path, 1, 1).front();  // each element takes at least a byte
     std::vector<char*> ptrs(n, nullptr);
     const H5::StrType t = ds.getStrType();
     if (n > 0) ds.read(ptrs.data(), t);

@@ -54,7 +54,7 @@ void PointsSoA::assign(std::span<const Eigen::Vector3f> points, const Eigen::Vec
 }
 
 namespace {
-constexpr float kNearD = 0.05f;  // below this D_o (m), a point's term is summed in double
+constexpr float kNearD = 0.05f;  // below this D_o (m), a point's term is summed in double (floors up to 4.8 cm)
 
 struct Sums {
   double w = 0.0, x = 0.0, y = 0.0, z = 0.0;
@@ -66,7 +66,7 @@ struct Sums {
 /// weighted unit directions, the least D and the count of near points (left out). Float lanes
 /// over blocks of 512 points, block sums added in double. With `near_blocks`, the blocks holding
 /// near points are listed there, so the exact near pass visits only them.
-Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz,
+Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz, float near_d,
               std::vector<int>* near_blocks = nullptr) {
   Sums s;
   const int n = static_cast<int>(pts.size());
@@ -82,7 +82,7 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
       const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = kz * (xi.z() - pz[i]);
       const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
       const float d_raw = dist - R;
-      const bool is_near = d_raw < kNearD;
+      const bool is_near = d_raw < near_d;
       const float q = d_scal / (d_raw + shift);
       const float w = is_near ? 0.0f : q * q;
       const float wd = dist > 0.0f ? w / dist : 0.0f;
@@ -110,27 +110,34 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
   const float kz = p.planar ? 0.0f : 1.0f;
   auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
+  // The near band holds every point whose D_o could reach the floor (plus 1 mm), so a point
+  // outside it can never set the shift.
+  const float near_d = std::max(kNearD, static_cast<float>(p.min_distance_m + 2e-3));
   points.near_blocks.clear();
-  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz, &points.near_blocks);
+  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz, near_d, &points.near_blocks);
   double shift = 0.0;
   if (s.near > 0) {
     // Exact floor and exact near terms, in double, from the original points. The exact least D_o
     // is only needed when the float one comes within 1 mm (far above float rounding here) of the
-    // floor: otherwise the floor cannot apply.
+    // floor: otherwise the floor cannot apply. A point outside the near blocks has D_o >= near_d
+    // (to float rounding, microns here), above the floor: when the least D_o is below the floor,
+    // it is in a near block, so those blocks decide the shift exactly as all points would.
+    const int n = static_cast<int>(points.size());
     if (s.d_min < static_cast<float>(p.min_distance_m + 1e-3)) {
       double d_min = std::numeric_limits<double>::infinity();
-      for (const auto& q : points.source) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
+      for (const int b0 : points.near_blocks)
+        for (int i = b0; i < std::min(n, b0 + 512); ++i)
+          d_min = std::min(d_min, offset(points.source[static_cast<std::size_t>(i)]).norm() - p.robot_radius_m);
       if (d_min < p.min_distance_m) {
         shift = p.min_distance_m - d_min;
-        s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz);
+        s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz, near_d);
       }
     }
-    const int n = static_cast<int>(points.size());
     for (const int b0 : points.near_blocks) {
       for (int i = b0; i < std::min(n, b0 + 512); ++i) {
         // The same near/far split as the float pass (decided on the float geometry); summed exactly.
         const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
-        if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= kNearD) continue;
+        if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= near_d) continue;
         const Eigen::Vector3d diff = offset(points.source[static_cast<std::size_t>(i)]);
         const double dist = diff.norm();
         const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
@@ -138,7 +145,7 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
         if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
       }
     }
-  }  // without near points every D_o exceeds 5 cm, so the 1 mm floor cannot apply
+  }  // without near points every D_o exceeds near_d, so the floor cannot apply
   if (raw_weight_sum) *raw_weight_sum = s.w;
   const double w_hat_sum = std::min(s.w, p.w_max);
   const Eigen::Vector3d sum_dir(s.x, s.y, s.z);

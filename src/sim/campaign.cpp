@@ -7,15 +7,19 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <new>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include "conisim/config/fields.hpp"
 #include "conisim/config/loader.hpp"
@@ -81,6 +85,22 @@ std::string journal_line(const TrialRecord& r) {
   return o.str();
 }
 
+namespace {
+/// The whole field as a number (journal fields are written by journal_line; strtod's forms,
+/// including inf and nan, for doubles).
+template <class T> bool parse_number(const std::string& s, T* out) {
+  if (s.empty()) return false;
+  if constexpr (std::is_floating_point_v<T>) {
+    char* end = nullptr;
+    *out = static_cast<T>(std::strtod(s.c_str(), &end));
+    return end == s.c_str() + s.size();
+  } else {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return ec == std::errc() && end == s.data() + s.size();
+  }
+}
+}  // namespace
+
 std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, const std::string& fingerprint) {
   std::vector<TrialRecord> out;
   std::ifstream in(journal);
@@ -99,20 +119,22 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
     // 21 fields; the 19 of journals written before the fault counters are read with zeros.
     const bool v21 = f.size() == 21 && f[20] == "END", v19 = f.size() == 19 && f[18] == "END";
     if (f.empty() || f[0] != "R" || !(v21 || v19)) continue;  // torn or foreign line
+    // A line that ends in END but does not parse (a damaged disk, a hand edit) is treated like
+    // a torn one: its trial runs again, and records are deterministic, so nothing is lost.
     TrialRecord r;
-    r.index = std::stoll(f[1]);
+    bool ok = parse_number(f[1], &r.index) && r.index >= 0 && parse_number(f[3], &r.seed) && (f[4] == "0" || f[4] == "1");
     r.key = f[2];
-    r.seed = std::stoull(f[3]);
     r.ran = f[4] == "1";
+    bool known = false;
     for (const auto& e : enum_labels(TrialOutcome{}))
-      if (f[5] == e.label) r.outcome = e.value;
+      if (f[5] == e.label) r.outcome = e.value, known = true;
     double* d[] = {&r.outcome_time_s, &r.min_clearance_m, &r.tracking_rmse_m, &r.uav_path_m, &r.ugv_path_m,
                    &r.planner_median_ms, &r.planner_p99_ms, &r.control_median_ms, &r.control_p99_ms};
-    for (int k = 0; k < 9; ++k) *d[k] = std::stod(f[static_cast<std::size_t>(6 + k)]);
-    r.controller_failures = std::stoll(f[15]);
-    r.wall_time_s = std::stod(f[16]);
+    for (int k = 0; k < 9; ++k) ok = ok && parse_number(f[static_cast<std::size_t>(6 + k)], d[k]);
+    ok = ok && known && parse_number(f[15], &r.controller_failures) && parse_number(f[16], &r.wall_time_s);
     r.message = f[17];
-    if (v21) r.faults_injected = std::stoll(f[18]), r.inputs_rejected = std::stoll(f[19]);
+    if (v21) ok = ok && parse_number(f[18], &r.faults_injected) && parse_number(f[19], &r.inputs_rejected);
+    if (!ok) continue;
     out.push_back(std::move(r));
   }
   return out;
@@ -217,6 +239,96 @@ constexpr RecordColumn kRecordColumns[] = {
 constexpr const char* kExpansionColumns[] = {"cell", "trial"};
 constexpr const char* kStringColumns[] = {"key", "seed", "message"};
 }  // namespace
+
+CampaignFileData read_campaign_file(const std::filesystem::path& path) {
+  CampaignFileData d;
+  d.path = path;
+  const std::string p = path.string();
+  try {
+    const io::H5Reader h5(path);
+    for (const char* need : {"/header/fingerprint", "/header/axis_order", "/enums/trial_outcome", "/trials/key"})
+      if (!h5.exists(need)) throw InputError(p + ": not a campaign file (no " + need + ")");
+    d.fingerprint = h5.text("/header/fingerprint");
+    if (h5.exists("/header/campaign_file")) d.campaign_file = h5.text("/header/campaign_file");
+    const double per_cell = h5.number_attribute("/", "trials_per_cell");
+    if (!(per_cell >= 1 && per_cell <= static_cast<double>(kMaxCampaignTrials) && per_cell == std::floor(per_cell)))
+      throw InputError(p + ": attribute trials_per_cell is not an integer in [1, " + std::to_string(kMaxCampaignTrials) + "]");
+    d.trials_per_cell = static_cast<std::int64_t>(per_cell);
+    d.complete = h5.number_attribute("/", "complete") == 1.0;
+    d.axes = h5.strings("/header/axis_order");
+    double cells = 1;
+    for (const auto& a : d.axes) {
+      if (d.levels.count(a)) throw InputError(p + ": /header/axis_order names axis '" + a + "' twice");
+      d.levels[a] = h5.strings("/header/axes/" + a);
+      if (d.levels[a].empty()) throw InputError(p + ": /header/axes/" + a + " has no levels");
+      cells *= static_cast<double>(d.levels[a].size());
+    }
+    d.outcome_labels = h5.strings("/enums/trial_outcome");
+    d.rows = h5.strings("/trials/key").size();
+    for (const char* c : kStringColumns) {
+      d.strings[c] = h5.strings(std::string("/trials/") + c);
+      if (d.strings[c].size() != d.rows)
+        throw InputError(p + ": /trials/" + c + " has " + std::to_string(d.strings[c].size()) + " rows, /trials/key " + std::to_string(d.rows));
+    }
+    // Integer columns must index what they name: a bad value is an error here, not an
+    // out-of-range read in the table or a replay.
+    auto read = [&](const std::string& name, bool required, double end) {
+      const std::string ds = "/trials/" + name;
+      std::vector<double> v(d.rows, 0.0);
+      if (h5.exists(ds)) {
+        std::size_t rows = 0, cols = 0;
+        v = h5.matrix(ds, &rows, &cols);
+        if (rows != d.rows || cols != 1)
+          throw InputError(p + ": " + ds + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", expected " +
+                           std::to_string(d.rows) + " x 1");
+      } else if (required) {
+        throw InputError(p + ": not a campaign file (no " + ds + ")");
+      }
+      if (end > 0)
+        for (std::size_t i = 0; i < v.size(); ++i)
+          if (!(v[i] >= 0 && v[i] < end && v[i] == std::floor(v[i])))
+            throw InputError(p + ": " + ds + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " is not an integer in [0, " +
+                             std::to_string(static_cast<std::int64_t>(end)) + ")");
+      d.numeric[name] = std::move(v);
+    };
+    const double trials = cells * static_cast<double>(d.trials_per_cell);
+    if (trials > static_cast<double>(kMaxCampaignTrials))
+      throw InputError(p + ": the header's axes and trials_per_cell make more than " + std::to_string(kMaxCampaignTrials) +
+                       " trials (the campaign loader's limit)");
+    for (const RecordColumn& c : kRecordColumns) {
+      const std::string n = c.name;
+      const bool newer = n == "faults_injected" || n == "inputs_rejected";
+      read(n, !newer, n == "index" ? trials : n == "outcome" ? static_cast<double>(d.outcome_labels.size()) : n == "ran" ? 2.0 : 0.0);
+    }
+    read("cell", true, cells);
+    read("trial", true, static_cast<double>(d.trials_per_cell));
+    for (const auto& a : d.axes) read("level_" + a, true, static_cast<double>(d.levels[a].size()));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(e.what());  // H5Reader names the file and the dataset
+  }
+  return d;
+}
+
+std::vector<std::string> campaign_numeric_columns() {
+  std::vector<std::string> out;
+  for (const RecordColumn& c : kRecordColumns) out.push_back(c.name);
+  out.insert(out.end(), std::begin(kExpansionColumns), std::end(kExpansionColumns));
+  return out;
+}
+
+TrialRecord CampaignFileData::record(std::size_t row) const {
+  TrialRecord r;
+  for (const RecordColumn& c : kRecordColumns) c.set(r, numeric.at(c.name)[row]);
+  r.key = strings.at("key")[row];
+  r.message = strings.at("message")[row];
+  const std::string& seed = strings.at("seed")[row];
+  const auto [end, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), r.seed);
+  if (ec != std::errc() || end != seed.data() + seed.size() || seed.empty())
+    throw InputError(path.string() + ": /trials/seed[" + std::to_string(row) + "] = '" + seed + "' is not a decimal uint64");
+  return r;
+}
 
 namespace {
 /// What the header says about the invocation that wrote the file.
@@ -484,7 +596,8 @@ std::vector<std::string> split_tabs(const std::string& s) {
 }
 }  // namespace
 
-MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
+namespace {
+MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
   if (inputs.empty()) throw InputError("merge: give the shards' campaign.h5 files (or their directories)");
   struct Shard {
     std::filesystem::path path;
@@ -524,18 +637,13 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   std::map<std::string, std::vector<std::string>> str_cols;
   bool complete = static_cast<int>(shards.size()) == n_shards;
   for (const auto& sh : shards) {
-    std::size_t rows = 0, cols = 0;
-    const std::size_t n_rows = sh.h5->strings("/trials/key").size();
-    for (const auto& c : numeric) {
-      // A column newer than the shard's file (the fault counters) merges as zeros.
-      const auto v = sh.h5->exists("/trials/" + c) ? sh.h5->matrix("/trials/" + c, &rows, &cols) : std::vector<double>(n_rows, 0.0);
-      num_cols[c].insert(num_cols[c].end(), v.begin(), v.end());
-    }
-    for (const char* c : kStringColumns) {
-      const auto v = sh.h5->strings(std::string("/trials/") + c);
-      str_cols[c].insert(str_cols[c].end(), v.begin(), v.end());
-    }
-    complete = complete && sh.h5->number_attribute("/", "complete") == 1.0;
+    // Read whole and checked (a short or out-of-range column is an InputError naming the file);
+    // a column newer than the shard's file (the fault counters) merges as zeros.
+    const CampaignFileData d = read_campaign_file(sh.path);
+    if (d.axes != axes) throw InputError("merge: " + sh.path.string() + " has other axes than " + shards.front().path.string());
+    for (const auto& c : numeric) num_cols[c].insert(num_cols[c].end(), d.column(c).begin(), d.column(c).end());
+    for (const char* c : kStringColumns) str_cols[c].insert(str_cols[c].end(), d.strings.at(c).begin(), d.strings.at(c).end());
+    complete = complete && d.complete;
   }
   const auto& index = num_cols["index"];
   std::vector<std::size_t> order(index.size());
@@ -581,42 +689,54 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   return {static_cast<int>(shards.size()), n_shards, static_cast<std::int64_t>(order.size()), complete};
 }
 
-ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::string& id) {
-  std::unique_ptr<io::H5Reader> h5;
+}  // namespace
+
+MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
   try {
-    h5 = std::make_unique<io::H5Reader>(campaign_h5);
+    return merge_files(inputs, out);
+  } catch (const InputError&) {
+    throw;
+  } catch (const ConfigError&) {
+    throw;
   } catch (const std::exception& e) {
+    // A shard's header lacking an attribute, or a dataset of the wrong type (H5Reader names it).
+    throw InputError(std::string("merge: ") + e.what());
+  }
+}
+
+ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::string& id) {
+  CampaignFileData d;
+  try {
+    d = read_campaign_file(campaign_h5);
+  } catch (const InputError& e) {
     throw InputError(std::string("--replay: ") + e.what());
   }
-  if (!h5->exists("/header/fingerprint")) throw InputError("--replay: " + campaign_h5.string() + " is not a campaign file");
-  const std::filesystem::path file = h5->text("/header/campaign_file");
-  if (!std::filesystem::exists(file)) throw InputError("--replay: the campaign file " + file.string() + " named in " + campaign_h5.string() + " is gone");
+  const std::filesystem::path file = d.campaign_file;
+  if (file.empty() || !std::filesystem::exists(file))
+    throw InputError("--replay: the campaign file '" + file.string() + "' named in " + campaign_h5.string() + " is gone");
   const CampaignSpec spec = load_campaign(file);
-  const auto stored = split_tabs(h5->text("/header/fingerprint"));
+  const auto stored = split_tabs(d.fingerprint);
   const auto now = split_tabs(campaign_fingerprint(spec, CampaignRunOptions{}));
   if (stored.size() < 3 || stored[0] != now[0] || stored[1] != now[1] || stored[2] != now[2])
     throw InputError("--replay: " + file.string() + " no longer expands to the trials of " + campaign_h5.string() + " (fingerprint differs)");
-  const auto keys = h5->strings("/trials/key");
-  std::size_t rows = 0, cols = 0;
-  const auto index = h5->matrix("/trials/index", &rows, &cols);
-  std::size_t row = keys.size();
-  const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
-  for (std::size_t i = 0; i < keys.size(); ++i)
-    if (numeric ? static_cast<std::int64_t>(index[i]) == std::stoll(id) : keys[i] == id) row = i;
-  if (row == keys.size()) throw InputError("--trial: no trial '" + id + "' in " + campaign_h5.string() + " (give its index or key)");
+  const auto& keys = d.strings.at("key");
+  const auto& index = d.column("index");
+  std::int64_t wanted = -1;
+  const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos &&
+                       std::from_chars(id.data(), id.data() + id.size(), wanted).ec == std::errc();
+  std::size_t row = d.rows;
+  for (std::size_t i = 0; i < d.rows; ++i)
+    if (numeric ? static_cast<std::int64_t>(index[i]) == wanted : keys[i] == id) row = i;
+  if (row == d.rows) throw InputError("--trial: no trial '" + id + "' in " + campaign_h5.string() + " (give its index or key)");
   const auto trials = expand_campaign(spec);
-  const CampaignTrial& t = trials[static_cast<std::size_t>(index[row])];
+  const auto at = static_cast<std::size_t>(index[row]);  // < cells x trials of the file's header, which matches the spec
+  if (at >= trials.size()) throw InputError("--replay: trial index " + std::to_string(at) + " is outside the campaign's expansion");
+  const CampaignTrial& t = trials[at];
   ReplaySpec r;
   r.base = spec.base;
   r.overrides = trial_overrides(spec, t);
-  TrialRecord& rec = r.record;
-  rec.index = t.index;
-  rec.key = keys[row];
-  rec.seed = std::stoull(h5->strings("/trials/seed")[row]);
-  rec.message = h5->strings("/trials/message")[row];
-  for (const RecordColumn& c : kRecordColumns)
-    if (h5->exists(std::string("/trials/") + c.name)) c.set(rec, h5->matrix(std::string("/trials/") + c.name, &rows, &cols)[row]);
-  if (rec.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
+  r.record = d.record(row);
+  if (r.record.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
   return r;
 }
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <tuple>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/io/h5.hpp"
+#include "conisim/sim/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
 
 namespace conisim {
@@ -32,30 +34,19 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
 
 CampaignTable build_campaign_table(const std::filesystem::path& path) {
   CampaignTable t;
-  std::unique_ptr<io::H5Reader> h5;
-  try {
-    h5 = std::make_unique<io::H5Reader>(path);
-  } catch (const std::exception& e) {
-    throw InputError(e.what());
-  }
-  if (!h5->exists("/header/axis_order") || !h5->exists("/trials/index"))
-    throw InputError(path.string() + ": not a campaign file (no /header/axis_order or /trials/index)");
-  const auto axes = h5->strings("/header/axis_order");
-  t.campaign = h5->text("/header/fingerprint");
-  t.trials_per_cell = static_cast<std::int64_t>(h5->number_attribute("/", "trials_per_cell"));
-  std::size_t rows = 0, cols = 0;
+  const CampaignFileData d = read_campaign_file(path);  // every index below is checked there
+  const auto& axes = d.axes;
+  t.campaign = d.fingerprint;
+  t.trials_per_cell = d.trials_per_cell;
   std::map<std::string, std::vector<double>> level;
-  std::map<std::string, std::vector<std::string>> names;
-  for (const auto& a : axes) {
-    level[a] = h5->matrix("/trials/level_" + a, &rows, &cols);
-    names[a] = h5->strings("/header/axes/" + a);
-  }
+  std::map<std::string, std::vector<std::string>> names = d.levels;
+  for (const auto& a : axes) level[a] = d.column("level_" + a);
   if (!level.count("planner")) throw InputError(path.string() + ": the table needs an axis named `planner`");
-  const auto outcome = h5->matrix("/trials/outcome", &rows, &cols);
-  const auto ran = h5->matrix("/trials/ran", &rows, &cols);
-  const auto trial = h5->matrix("/trials/trial", &rows, &cols);
-  const auto labels = h5->strings("/enums/trial_outcome");
-  const std::size_t n = rows;
+  const auto& outcome = d.column("outcome");
+  const auto& ran = d.column("ran");
+  const auto& trial = d.column("trial");
+  const auto& labels = d.outcome_labels;
+  const std::size_t n = d.rows;
   const bool has_speed = level.count("speed") > 0;
   for (const auto& a : axes)
     if (a != "planner" && a != "speed") t.row_axes.push_back(a);
@@ -121,9 +112,12 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
           if (p == pc) continue;
           TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
           std::int64_t b = 0, d = 0, pairs = 0;
-          for (std::int64_t k = 0; k < t.trials_per_cell; ++k) {
-            const auto a = success_of.find({r, s, pc, k}), o = success_of.find({r, s, p, k});
-            if (a == success_of.end() || o == success_of.end()) continue;  // only complete pairs
+          // CoNi-OA's trials of this row and speed, in trial order (the map is sorted), each with
+          // the baseline's trial of the same index: only complete pairs count.
+          for (auto a = success_of.lower_bound({r, s, pc, std::numeric_limits<std::int64_t>::min()});
+               a != success_of.end() && std::get<0>(a->first) == r && std::get<1>(a->first) == s && std::get<2>(a->first) == pc; ++a) {
+            const auto o = success_of.find({r, s, p, std::get<3>(a->first)});
+            if (o == success_of.end()) continue;
             ++pairs;
             b += a->second && !o->second;
             d += !a->second && o->second;

@@ -218,6 +218,55 @@ TEST_F(Cli, BadInputClassesExit2WithLocationAndLeaveNoFile) {
   expect_rejected(ok + " --set sim.control_rate_hz=300", "sim.control_rate_hz: rate 300");
 }
 
+// The input files a user brings besides YAML -- point clouds, scan patterns, OctoMaps, HDF5
+// files and campaign matrices -- each rejected with its location, status 2, and no output.
+TEST_F(Cli, BadInputFilesOfEveryKindExit2WithLocationAndLeaveNoOutput) {
+  const std::string ok = CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=0.5";
+  // Scan pattern CSV: a row that is not three numbers.
+  const std::string pattern = write("pattern.csv", "time,azimuth,zenith\n0,0,90\n1e-5,abc,90\n");
+  expect_rejected(ok + " --set lidar.pattern.type=csv --set lidar.pattern.csv_file=" + pattern, "pattern.csv:3");
+  // OctoMap: not an OctoMap at all, and a real one cut short.
+  expect_rejected(ok + " --set world.source=octomap --set world.octomap_file=" + write("garbage.bt", "not an octree\n"), "garbage.bt");
+  const fs::path tree = dir_ / "tree.bt";
+  ASSERT_EQ(run("world " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml --out " + tree.string()).status, 0);
+  {
+    std::ifstream in(tree, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    fs::remove(tree);
+    std::ofstream(dir_ / "cut.bt", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  expect_rejected(ok + " --set world.source=octomap --set world.octomap_file=" + (dir_ / "cut.bt").string(), "cut.bt");
+  // Point clouds: a PCD whose header lies about its size, and a CSV row with two columns.
+  const std::string pcd = write("lying.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
+                                             "POINTS 1000\nDATA binary\n0123456789ab");
+  const std::string csv = write("short.csv", "x,y,z\n1,2,3\n4,5\n");
+  for (const auto& [cloud, where] : {std::pair{pcd, std::string("lying.pcd")}, std::pair{csv, std::string("short.csv:3")}}) {
+    const Result r = run("plan --points " + cloud + " --position 0,0,1 --goal 1,0,1 --out " + (dir_ / "traj.csv").string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "traj.csv"));
+  }
+  // HDF5: a file that is not HDF5, given to every command that reads a campaign file.
+  const std::string not_h5 = write("campaign.h5", "this is not an HDF5 file\n");
+  for (const std::string& cmd : {"table " + not_h5, "run --replay " + not_h5 + " --trial 0 --out " + (dir_ / "replay.h5").string(),
+                                 "merge " + not_h5 + " --out " + (dir_ / "merged.h5").string(),
+                                 "regress " + not_h5 + " --floors " CONISIM_SOURCE_DIR "/tests/regression/floors.yaml"}) {
+    const Result r = run(cmd);
+    EXPECT_EQ(r.status, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("campaign.h5"), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "replay.h5"));
+    EXPECT_FALSE(fs::exists(dir_ / "merged.h5"));
+  }
+  // A campaign whose matrix sets an unknown key: rejected at load time, at the line of the value.
+  const std::string campaign = write("c.yaml", "campaign:\n  name: c\n  base: " CONISIM_SOURCE_DIR
+                                               "/scenarios/leader_following_sparse.yaml\n  matrix:\n    - axis: n\n"
+                                               "      key: world.random_forest.pilars\n      values: [100]\n");
+  const Result r = run("campaign " + campaign + " --out " + (dir_ / "c_out").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("c.yaml:7:16: world.random_forest.pilars: unknown key"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c_out"));
+}
+
 TEST_F(Cli, UnknownOptionsAndTargetsExit2) {
   EXPECT_EQ(run("run --no-such-flag").status, 2);
   EXPECT_EQ(run("bench nonsense").status, 2);

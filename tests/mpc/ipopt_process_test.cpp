@@ -68,7 +68,18 @@ TEST(IpoptProcess, IpoptsOwnTimerCallsReachTheFastClock) {
   }
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CONISIM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CONISIM_ASAN 1
+#endif
+#endif
+
 TEST(IpoptProcess, KeepFreedMemoryKeepsALargeFreedBlockInTheHeap) {
+#ifdef CONISIM_ASAN
+  GTEST_SKIP() << "AddressSanitizer replaces glibc's malloc: mallopt and mallinfo2 describe a heap it does not use";
+#endif
   ipopt_process::keep_freed_memory();
   EXPECT_TRUE(ipopt_process::keeps_freed_memory());
   // Below the raised mmap threshold a 16 MiB block comes from the heap (above the default

@@ -260,6 +260,11 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
          q.d_scal_m = 0.05;
          q.w_max = 4.0;
          return q;
+       }(),
+       [] {  // a floor above the 5 cm near band: the least D_o then comes from every point, not the near blocks
+         ConiOaParams q;
+         q.min_distance_m = 0.08;
+         return q;
        }()}) {
     for (int k = 0; k < 200; ++k) {
       const Eigen::Vector3d xi = k % 20 == 0 ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "conisim/config/fields.hpp"
 #include "conisim/io/h5.hpp"
+#include "conisim/sim/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
 
 namespace conisim {
@@ -17,7 +19,7 @@ namespace fs = std::filesystem;
 /// A campaign.h5 as `conisim campaign` writes it: planner x task x obstacles x speed, 10 trials.
 /// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
-fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false) {
+fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false, const std::string& corrupt = "") {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -40,11 +42,40 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
         outcome.push_back(static_cast<double>(o));
         index.push_back(static_cast<double>(index.size()));
       }
+  if (corrupt == "level_out_of_range") planner[3] = 2;  // only two planners
+  if (corrupt == "nan_outcome") outcome[5] = std::nan("");
+  if (corrupt == "short_column") trial.pop_back();
   auto col = [&](const char* name, const std::vector<double>& v) { w.matrix(std::string("/trials/") + name, v.data(), v.size(), 1, {}); };
   col("index", index), col("level_planner", planner), col("level_task", task), col("level_obstacles", obstacles);
   col("level_speed", speed), col("trial", trial), col("ran", ran), col("outcome", outcome);
+  // The rest of a real file's columns (the reader checks every one is there).
+  const std::vector<double> zeros(index.size(), 0.0);
+  for (const auto& c : campaign_numeric_columns())
+    if (c != "index" && c != "trial" && c != "ran" && c != "outcome") col(c.c_str(), zeros);
+  std::vector<std::string> keys, seeds(index.size(), "1"), messages(index.size());
+  for (std::size_t i = 0; i < index.size(); ++i) keys.push_back("trial " + std::to_string(i));
+  w.strings("/trials/key", keys), w.strings("/trials/seed", seeds), w.strings("/trials/message", messages);
+  w.attribute("/", "complete", static_cast<std::int64_t>(1));
   w.commit();
   return path;
+}
+
+// A damaged file is an InputError naming the file and the dataset, never an out-of-range read.
+TEST(CampaignTable, CorruptFilesAreInputErrorsNamingTheDataset) {
+  const std::pair<const char*, const char*> cases[] = {{"level_out_of_range", "/trials/level_planner[3] = 2"},
+                                                       {"nan_outcome", "/trials/outcome[5]"},
+                                                       {"short_column", "/trials/trial is 39 x 1, expected 40 x 1"}};
+  for (const auto& [corrupt, message] : cases) {
+    const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table_bad_" + std::to_string(::getpid()) + ".h5"), 0,
+                                           false, corrupt);
+    try {
+      build_campaign_table(p);
+      ADD_FAILURE() << corrupt << ": read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p.string() + ": " + message), std::string::npos) << corrupt << ": " << e.what();
+    }
+    fs::remove(p);
+  }
 }
 
 TEST(CampaignTable, CellsCarryWilsonIntervalsPaperValuesAndPairedMcNemarTests) {

@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -119,6 +121,48 @@ TEST_F(CampaignRun, TwoWorkerProcessesGiveTheRecordsOfOne) {
   EXPECT_EQ(h5.number_attribute("/", "complete"), 1.0);
 }
 
+// The determinism contract (docs/robustness.md): one seed, one set of records, whatever the
+// run -- again, with another worker count, or cut into shards and merged. All four planners and
+// the fault injector draw on their random streams, so any shared or global RNG would show.
+TEST_F(CampaignRun, TheSameSeedGivesBitIdenticalRecordsAcrossRunsJobsAndShards) {
+  const fs::path spec_file = dir_ / "det.yaml";
+  std::ofstream(spec_file) << "campaign:\n  name: det\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+                           << "  seed: 99\n  trials: 1\n  set: [sim.duration_s=2.5, faults.point_nonfinite_probability=0.001,\n"
+                           << "        faults.imu_spike_probability=0.01, faults.empty_frame_probability=0.05]\n  matrix:\n"
+                           << "    - {axis: planner, paired: true, key: planner.type, values: [coni_oa, ego_planner, vo, avo]}\n";
+  const CampaignSpec spec = load_campaign(spec_file);
+  run(spec_file, dir_ / "a", 1);
+  run(spec_file, dir_ / "b", 1);
+  run(spec_file, dir_ / "c", 2);
+  std::ostringstream log;
+  for (int k = 1; k <= 3; ++k) {  // 3 shards of 4 trials: uneven slices
+    CampaignRunOptions o;
+    o.out_dir = dir_ / ("s" + std::to_string(k));
+    o.shard = k, o.shards = 3, o.jobs = 2;
+    run_campaign(spec, o, log);
+  }
+  merge_campaign_files({dir_ / "s3", dir_ / "s1", dir_ / "s2"}, dir_ / "merged.h5");
+  const CampaignFileData ref = read_campaign_file(dir_ / "a" / "campaign.h5");
+  ASSERT_EQ(ref.rows, 4u);
+  std::int64_t faults = 0;
+  for (std::size_t i = 0; i < ref.rows; ++i) faults += ref.record(i).faults_injected;
+  EXPECT_GT(faults, 0);  // the fault streams did draw
+  const std::set<std::string> timings = {"planner_median_ms", "planner_p99_ms", "control_median_ms", "control_p99_ms", "wall_time_s"};
+  for (const fs::path& other : {dir_ / "b" / "campaign.h5", dir_ / "c" / "campaign.h5", dir_ / "merged.h5"}) {
+    const CampaignFileData d = read_campaign_file(other);
+    ASSERT_EQ(d.rows, ref.rows) << other;
+    for (const auto& [name, col] : ref.numeric) {
+      if (timings.count(name)) continue;
+      const auto& v = d.column(name);
+      for (std::size_t i = 0; i < ref.rows; ++i)  // bit for bit: memcmp, so NaN == NaN and -0 != +0
+        EXPECT_EQ(std::memcmp(&v[i], &col[i], sizeof(double)), 0) << other << " " << name << "[" << i << "]: " << v[i] << " vs " << col[i];
+    }
+    EXPECT_EQ(d.strings.at("key"), ref.strings.at("key")) << other;
+    EXPECT_EQ(d.strings.at("seed"), ref.strings.at("seed")) << other;
+    EXPECT_EQ(d.strings.at("message"), ref.strings.at("message")) << other;
+  }
+}
+
 TEST_F(CampaignRun, ASigkilledCampaignResumesLosingAndRepeatingNoTrial) {
   const fs::path spec = write_tiny(dir_, 4);
   const auto reference = run(spec, dir_ / "reference", 1);
@@ -181,6 +225,31 @@ TEST_F(CampaignRun, ATornJournalLineIsRerunAndAForeignJournalRefused) {
   o.out_dir = out;
   std::ostringstream log;
   EXPECT_THROW(run_campaign(other, o, log), InputError);
+}
+
+TEST_F(CampaignRun, ADamagedJournalLineIsRerunNotACrash) {
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  const auto reference = run(spec_file, dir_ / "reference", 1);
+  // Whole lines (they end in END) with a field that does not parse: index, outcome, a number.
+  const std::vector<std::pair<std::size_t, std::string>> damage = {{1, "-1"}, {5, "sucess"}, {7, "1.5x"}, {15, ""}};
+  for (const auto& [field, garbage] : damage) {
+    const fs::path out = dir_ / ("damaged_" + std::to_string(field));
+    fs::create_directories(out);
+    std::vector<std::string> f;
+    std::stringstream ss(journal_line(reference[1]));
+    for (std::string item; std::getline(ss, item, '\t');) f.push_back(item);
+    ASSERT_GT(f.size(), field);
+    f[field] = garbage;
+    std::string second;
+    for (std::size_t i = 0; i < f.size(); ++i) second += (i ? "\t" : "") + f[i];
+    std::ofstream(out / "journal.tsv") << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n" << journal_line(reference[0]) << second;
+    CampaignRunSummary s;
+    const auto resumed = run(spec_file, out, 1, &s);
+    EXPECT_EQ(s.already_done, 1) << field;
+    EXPECT_EQ(s.finished, 2) << field;
+    expect_same_records(reference, resumed);
+  }
 }
 
 TEST_F(CampaignRun, ShardsMergedEqualOneRunAndOverlapsAreRefused) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "conisim/config/error.hpp"
 #include "conisim/config/fields.hpp"
 
 namespace conisim {
@@ -17,6 +18,7 @@ namespace conisim {
 struct CampaignLevel {
   std::string name;
   std::vector<std::string> overrides;  // "key.path=value", as --set takes them
+  std::vector<SourceMark> marks;       // where each override is written in the campaign file
 };
 
 struct CampaignAxis {
@@ -38,6 +40,7 @@ struct CampaignSpec {
   std::uint64_t seed = 1;
   int trials = 1;                        // per cell
   std::vector<std::string> overrides;    // for every trial, before the levels'
+  std::vector<SourceMark> override_marks;  // where each is written in the campaign file
   std::vector<CampaignAxis> axes;
   TimeSeriesMode time_series = TimeSeriesMode::none;  // not part of the records: a resume may change it
 };
@@ -53,8 +56,17 @@ struct CampaignTrial {
   std::string key;         // "planner=coni_oa/density=sparse/trial=3"
 };
 
-/// Reads a campaign file (`campaign:` section; docs/campaign.md). Throws ConfigError with file,
-/// line, column and key for anything malformed.
+/// At most this many trials in one campaign (cells x trials): a bigger expansion is a typo, and
+/// the expansion and the journal's index are held in memory.
+inline constexpr std::int64_t kMaxCampaignTrials = 10'000'000;
+/// Up to this many cells, loading a campaign loads every cell's scenario; beyond it, each level
+/// alone (base + campaign.set + that level).
+inline constexpr std::int64_t kMaxCheckedCells = 1024;
+
+/// Reads a campaign file (`campaign:` section; docs/campaign.md) and loads the base scenario with
+/// every cell's overrides, so a bad key or value anywhere fails here, before any trial runs.
+/// Throws ConfigError with file, line, column and key for anything malformed; an error in an
+/// override names the line of the campaign file where that override is written.
 CampaignSpec load_campaign(const std::filesystem::path& file);
 
 /// Every trial of the campaign, in a fixed order (cells row-major, trials inner).

@@ -4,6 +4,7 @@
 // run resumes without losing or repeating one; at the end the records go to campaign.h5.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -28,6 +29,32 @@ struct TrialRecord {
   double wall_time_s = 0.0;       // with the *_ms compute times, the only fields that differ between runs
   std::string message;
 };
+
+/// A campaign.h5 read back whole and checked, as `table`, `merge`, `regress` and replays read
+/// it: every /trials column holds one row per trial, index, cell, trial and the level columns
+/// are integers in range, outcomes index /enums/trial_outcome. Anything else (not HDF5, not a
+/// campaign file, a column missing, short or out of range) is an InputError naming the file
+/// and the dataset. Record columns newer than the file (the fault counters) read as zeros.
+struct CampaignFileData {
+  std::filesystem::path path;
+  std::string fingerprint;                 // /header/fingerprint (the journal's first line)
+  std::string campaign_file;               // /header/campaign_file ("" when absent)
+  std::int64_t trials_per_cell = 0;
+  bool complete = false;
+  std::vector<std::string> axes;           // /header/axis_order, the first slowest
+  std::map<std::string, std::vector<std::string>> levels;  // /header/axes/AXIS: level names
+  std::vector<std::string> outcome_labels; // /enums/trial_outcome
+  std::size_t rows = 0;
+  std::map<std::string, std::vector<double>> numeric;       // /trials/NAME: records, cell, trial, level_AXIS
+  std::map<std::string, std::vector<std::string>> strings;  // /trials/{key,seed,message}
+  const std::vector<double>& column(const std::string& name) const { return numeric.at(name); }
+  /// Row `row` as a record (seed parsed from its decimal text).
+  TrialRecord record(std::size_t row) const;
+};
+CampaignFileData read_campaign_file(const std::filesystem::path& path);
+/// The numeric /trials columns every campaign.h5 has (besides level_AXIS per axis); the text
+/// columns are key, seed and message.
+std::vector<std::string> campaign_numeric_columns();
 
 struct CampaignRunOptions {
   std::filesystem::path out_dir;  // journal.tsv and campaign.h5 go here

@@ -1,0 +1,21 @@
+#pragma once
+// What both campaign.h5 harnesses do with a file: every reader conisim has for it.
+#include <filesystem>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/sim/campaign.hpp"
+#include "conisim/sim/campaign_table.hpp"
+
+namespace conisim::fuzz {
+
+/// read_campaign_file, every row's record, then the table; InputError is the accepted answer.
+inline void read_campaign_file_every_way(const std::filesystem::path& file) {
+  try {
+    const CampaignFileData d = read_campaign_file(file);
+    for (std::size_t i = 0; i < d.rows; ++i) d.record(i);
+    build_campaign_table(file);
+  } catch (const InputError&) {
+  }
+}
+
+}  // namespace conisim::fuzz
