@@ -68,7 +68,7 @@ if ((run_fuzz)); then
     done
     for p in "${pids[@]}"; do
       if wait "${p%%:*}"; then
-        echo "fuzz ${p#*:}: clean for ${SECONDS_PER_HARNESS} s ($(grep -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/fuzz-artifacts/${p#*:}.log" | grep -o '[0-9]*$') inputs)" >&2
+        echo "fuzz ${p#*:}: clean for ${SECONDS_PER_HARNESS} s ($(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$BUILD/fuzz-artifacts/${p#*:}.log" | grep -o '[0-9]*$') inputs)" >&2
       else
         failed+=("${p#*:}")
         echo "fuzz ${p#*:}: FAILED -- log build-sanitize/fuzz-artifacts/${p#*:}.log, input in build-sanitize/fuzz-artifacts/${p#*:}/" >&2

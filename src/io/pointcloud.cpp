@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -200,7 +201,11 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
 
 std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
   std::vector<Eigen::Vector3f> out;
-  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double (&v)[3], int) {
+  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double (&v)[3], int line) {
+    // Points are floats: a finite double beyond float's range would become Inf (found by tests/fuzz).
+    for (const double x : v)
+      if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max()))
+        fail(file, std::to_string(line), "coordinate " + std::to_string(x) + " is beyond the float range of a point");
     out.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
   });
   return out;

@@ -80,6 +80,16 @@ TEST(PointCloud, MalformedFilesNameFileAndLineOrByte) {
   EXPECT_NE(error_of(f).find("WIDTH x HEIGHT"), std::string::npos) << error_of(f);
   std::ofstream(temp("bad.csv")) << "1,2,3\n4,5\n";
   EXPECT_THROW(read_xyz_csv(temp("bad.csv")), InputError);
+  // A finite number too big for a float point (found by tests/fuzz): an error at its line, not Inf.
+  std::ofstream(temp("huge.csv")) << "1,2,3\n2,1e39,1\n";
+  try {
+    read_xyz_csv(temp("huge.csv"));
+    ADD_FAILURE() << "read a coordinate beyond float range";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(temp("huge.csv").string() + ":2: coordinate"), std::string::npos) << e.what();
+  }
+  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 1e39 3\n";
+  EXPECT_NE(error_of(f).find("non-finite coordinate"), std::string::npos) << error_of(f);
 }
 
 }  // namespace
