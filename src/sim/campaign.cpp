@@ -240,6 +240,14 @@ constexpr const char* kExpansionColumns[] = {"cell", "trial"};
 constexpr const char* kStringColumns[] = {"key", "seed", "message"};
 }  // namespace
 
+namespace {
+std::string shortest(double x) {  // 2, 0.5, nan: as a user would write the value
+  std::ostringstream o;
+  o << x;
+  return o.str();
+}
+}  // namespace
+
 CampaignFileData read_campaign_file(const std::filesystem::path& path) {
   CampaignFileData d;
   d.path = path;
@@ -287,7 +295,7 @@ CampaignFileData read_campaign_file(const std::filesystem::path& path) {
       if (end > 0)
         for (std::size_t i = 0; i < v.size(); ++i)
           if (!(v[i] >= 0 && v[i] < end && v[i] == std::floor(v[i])))
-            throw InputError(p + ": " + ds + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " is not an integer in [0, " +
+            throw InputError(p + ": " + ds + "[" + std::to_string(i) + "] = " + shortest(v[i]) + " is not an integer in [0, " +
                              std::to_string(static_cast<std::int64_t>(end)) + ")");
       d.numeric[name] = std::move(v);
     };
