@@ -15,33 +15,42 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
   DEPENDS ${CONISIM_EMBEDDED} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake VERBATIM
   COMMENT "embedding configs/ and scenarios/")
 
+# Layers, bottom up (docs/architecture.md). The UAV side (msgs, perception, planning, control, mpc,
+# stack) never links the truth side (world, sensors, ugv, sim) or the YAML loader (config):
+# conisim_check_truth_wall below and the Wall.* ctest enforce it.
 conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
+# UAV side.
 conisim_component(control SOURCES control/command_schedule.cpp control/controller.cpp
                   DEPENDS conisim::dynamics)
-conisim_component(world SOURCES world/primitives.cpp world/world.cpp world/clearance.cpp
-                  DEPENDS conisim::math PRIVATE_DEPENDS fcl ccd octomap octomath)
-target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out its OcTree
-conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp sensors/faults.cpp
-                  DEPENDS conisim::world)
-conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::sensors conisim::dynamics)
+conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::dynamics)
 conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planning/reference.cpp planning/grid_map.cpp
                   planning/velocity_obstacles.cpp planning/ego_planner.cpp planning/factory.cpp
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
-                  DEPENDS conisim::control conisim::planning conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
+                  DEPENDS conisim::control conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
+conisim_component(stack SOURCES stack/uav_stack.cpp
+                  DEPENDS conisim::perception conisim::planning conisim::control conisim::mpc)
+# Truth side.
+conisim_component(world SOURCES world/primitives.cpp world/world.cpp world/clearance.cpp
+                  DEPENDS conisim::math PRIVATE_DEPENDS fcl ccd octomap octomath)
+target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out its OcTree
+conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp sensors/faults.cpp
+                  DEPENDS conisim::world conisim::dynamics)
+conisim_component(ugv SOURCES ugv/driver.cpp DEPENDS conisim::world conisim::dynamics conisim::control)
+# Configuration, output, the trial and campaigns.
 conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/campaign.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
-                          conisim::planning conisim::mpc
+                          conisim::planning conisim::mpc conisim::ugv
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
-conisim_component(sim SOURCES sim/simulation.cpp sim/run.cpp sim/ugv_driver.cpp sim/campaign.cpp sim/campaign_table.cpp
-                          sim/regression.cpp
-                  DEPENDS conisim::config conisim::control conisim::dynamics conisim::io conisim::world
-                          conisim::sensors conisim::perception conisim::mpc conisim::planning
+conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp sim/campaign.cpp
+                          sim/campaign_table.cpp sim/regression.cpp
+                  DEPENDS conisim::config conisim::stack conisim::ugv conisim::dynamics conisim::io conisim::world
+                          conisim::sensors
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11

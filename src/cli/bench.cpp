@@ -12,6 +12,7 @@
 #include "conisim/sim/campaign.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/simulation.hpp"
+#include "conisim/mpc/mpc_controller.hpp"
 #include "conisim/math/rng.hpp"
 
 namespace conisim {
@@ -90,8 +91,8 @@ int bench_lidar(int repeats, bool json, std::ostream& out, std::ostream& log) {
     const auto t0 = std::chrono::steady_clock::now();
     lidar.cast(f * period, (f + 1) * period, pose, pose);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    rays = lidar.last_frame().rays;
-    returns = static_cast<std::int64_t>(lidar.last_frame().points_S.size());
+    rays = lidar.last_scan().rays;
+    returns = static_cast<std::int64_t>(lidar.last_scan().points_S.size());
   }
   const double med_ms = median_of(ms);
 
@@ -164,9 +165,9 @@ std::pair<Observation, Observation> dense_forest_frames() {
   std::vector<Observation> frames;
   std::int64_t seq = 0;
   while (sim.advance() && frames.size() < 2)
-    if (sim.time() >= 2.0 && sim.last_observation().frame_seq != seq) {
-      seq = sim.last_observation().frame_seq;
-      frames.push_back(sim.last_observation());
+    if (sim.time() >= 2.0 && sim.stack().observation().frame_seq != seq) {
+      seq = sim.stack().observation().frame_seq;
+      frames.push_back(sim.stack().observation());
     }
   if (frames.size() < 2) throw InputError("bench planner: the dense-forest trial ended before two frames");
   return {frames[0], frames[1]};
@@ -369,7 +370,7 @@ int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream
     horizon = loaded.scenario.uav_controller.mpc.horizon;
     hessian = loaded.scenario.uav_controller.mpc.hessian;
     Simulation sim(loaded.scenario);
-    const auto* mpc = dynamic_cast<const MpcController*>(&sim.controller());
+    const auto* mpc = dynamic_cast<const MpcController*>(&sim.stack().controller());
     if (!mpc) throw InputError("bench mpc needs uav_controller.type: mpc");
     double se = 0.0;
     std::int64_t n_se = 0;
@@ -385,7 +386,7 @@ int bench_mpc(const std::vector<std::string>& overrides, bool json, std::ostream
         if (!s.usable()) ++failures;
         if (c == 0 && sim.time() >= 5.0) {
           const TaskSample goal = task_sample(loaded.scenario.task, sim.time());
-          se += (sim.true_relative().p_NB_N - goal.p_N).squaredNorm();
+          se += (sim.plant().true_relative().p_NB_N - goal.p_N).squaredNorm();
           ++n_se;
         }
       }
@@ -698,7 +699,7 @@ int bench_scale(bool json, std::ostream& out, std::ostream& log) {
   }
   figures.push_back({"map_10k_clearance_median_us", percentile(query_us, 0.5), 10.0, "us"});
   figures.push_back({"peak_rss_total_mb", peak_rss_mb() - rss0, 1500.0, "MB"});
-  log << "bench scale: " << world.obstacles().size() << " obstacles, " << lidar.last_frame().points_S.size()
+  log << "bench scale: " << world.obstacles().size() << " obstacles, " << lidar.last_scan().points_S.size()
       << " returns per frame, clearance checksum " << sink << "\n";
 
   bool ok = world.obstacles().size() == 10000;

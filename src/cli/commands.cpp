@@ -268,15 +268,15 @@ int cmd_lidar(const std::string& scenario_path, double time, const std::string& 
   sc.lidar.record_truth = sc.lidar.record_truth || frame_name == "W";
   Simulation sim(sc);
   const auto target = static_cast<std::int64_t>(std::floor(time / period + 1e-9));
-  while (!sim.ended() && (sim.lidar()->frames_completed() < target || sim.last_observation().frame_seq < target)) sim.advance();
-  if (sim.last_observation().frame_seq < target)
+  while (!sim.ended() && (sim.plant().lidar()->frames_completed() < target || sim.stack().observation().frame_seq < target)) sim.advance();
+  if (sim.stack().observation().frame_seq < target)
     throw InputError("the run ended (" + sim.outcome_message() + ") before t = " + format_number(time) + " s");
-  const LidarFrame& f = sim.lidar()->last_frame();
+  const LidarScan& f = sim.plant().lidar()->last_scan();
   std::vector<Eigen::Vector3f> pts;
-  if (frame_name == "N") pts = sim.last_observation().points_N;
+  if (frame_name == "N") pts = sim.stack().observation().points_N;
   if (frame_name == "S") pts = f.points_S;
   if (frame_name == "W")
-    for (const auto& p : f.hit_W) pts.push_back(p.cast<float>());
+    for (const auto& p : sim.plant().lidar()->last_truth().hit_W) pts.push_back(p.cast<float>());
   io::write_pcd(out, pts, binary);
   if (o.json) {
     std::cout << "{\"frame_start_s\":" << json_number(f.t_start) << ",\"frame_end_s\":" << json_number(f.t_end)
@@ -435,7 +435,7 @@ int cmd_calibrate(const std::string& scenario_path, const std::string& out, doub
     x.p_NB_N = Eigen::Vector3d(-(0.3 + d), 0.0, 1.5);
     assembler.push_estimate(0.0, x);
     std::vector<Eigen::Vector3f> pts;
-    assembler.assemble(lidar.last_frame(), &pts);
+    assembler.assemble(lidar.last_scan(), &pts);
     double raw = 0.0;  // sum of (D_scal / D_o)^2: S = raw / D_scal^2 (s = 2), planar or not as configured
     const Eigen::Vector3d r = reference_direction(p, x.p_NB_N, pts, &raw);
     const double S = raw / (p.d_scal_m * p.d_scal_m);

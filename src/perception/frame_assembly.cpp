@@ -55,7 +55,7 @@ Pose FrameAssembler::estimate_at(double t) const {
   return history_[(history_head_ + n - history_size_) % n].second;  // older than the history: the oldest
 }
 
-void FrameAssembler::assemble(const LidarFrame& frame, std::vector<Eigen::Vector3f>* out) {
+void FrameAssembler::assemble(const LidarScan& frame, std::vector<Eigen::Vector3f>* out) {
   out->clear();
   if (history_size_ == 0) return;
   const Eigen::Vector3d lo = box_min_.array() - params_.ugv_filter_margin_m, hi = box_max_.array() + params_.ugv_filter_margin_m;

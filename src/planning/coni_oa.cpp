@@ -282,6 +282,11 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
 }
 
 PlanSummary GoalPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
+  if (!in.task_N.empty()) {  // the task's own trajectory, as the stack computed it
+    out->dt_s = in.task_dt_s;
+    out->points.assign(in.task_N.begin(), in.task_N.end());
+    return {};
+  }
   out->dt_s = dt_;
   out->points.resize(static_cast<std::size_t>(horizon_));
   if (!in.goal_N.allFinite()) return {PlanStatus::invalid_input, "non-finite goal"};

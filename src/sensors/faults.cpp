@@ -25,14 +25,14 @@ template <class T> T bad_value(Rng& rng) {
 }
 }  // namespace
 
-const LidarFrame& FaultInjector::frame(const LidarFrame& in) {
+const LidarScan& FaultInjector::frame(const LidarScan& in) {
   if (!active()) return in;
   bool blackout = false;
   for (const auto& b : params_.lidar_blackouts_s) blackout = blackout || (in.t_end >= b[0] && in.t_end < b[0] + b[1]);
   const bool empty = params_.empty_frame_probability > 0.0 && rng_.uniform() < params_.empty_frame_probability;
   if (blackout || empty) {
     copy_.t_start = in.t_start, copy_.t_end = in.t_end, copy_.rays = in.rays;
-    copy_.points_S.clear(), copy_.time_s.clear(), copy_.hit_W.clear(), copy_.obstacle.clear();
+    copy_.points_S.clear(), copy_.time_s.clear();
     ++(blackout ? counts_.blackout_frames : counts_.empty_frames);
     return copy_;
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "conisim/math/pose.hpp"
 #include "conisim/math/rotation.hpp"
 
 namespace conisim {
@@ -23,49 +24,18 @@ Eigen::Isometry3d LidarParams::T_BS() const {
   return T;
 }
 
-void LidarFrame::clear() {
-  rays = 0;
-  points_S.clear();
-  time_s.clear();
-  hit_W.clear();
-  obstacle.clear();
-}
 
-namespace {
-/// Normalised lerp of unit quaternions qa + s dq (coefficients x, y, z, w; dq2 = |dq|^2), on
-/// scalars so that the batched pose loop vectorises. For unit ends |q|^2 = 1 - s (1 - s) dq2:
-/// within a physics step dq2 ~ 1e-5, where the first-order inverse is exact to 1e-10; larger steps
-/// normalise exactly.
-struct Quat4 {
-  double x, y, z, w;
-};
-inline Quat4 nlerp(const Quat4& qa, const Quat4& dq, double dq2, double s) {
-  Quat4 q{qa.x + s * dq.x, qa.y + s * dq.y, qa.z + s * dq.z, qa.w + s * dq.w};
-  const double k = s * (1.0 - s) * dq2;
-  const double scale = k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-  return {q.x * scale, q.y * scale, q.z * scale, q.w * scale};
-}
-inline Quat4 quat4(const Eigen::Vector4d& c) { return {c[0], c[1], c[2], c[3]}; }
-}  // namespace
-
-Pose interpolate(const Pose& a, const Pose& b, double s) {
-  Pose p;
-  p.p = a.p + s * (b.p - a.p);
-  const double sign = a.q.dot(b.q) < 0.0 ? -1.0 : 1.0;
-  const Eigen::Vector4d qa = a.q.coeffs(), dq = sign * b.q.coeffs() - qa;
-  const Quat4 q = nlerp(quat4(qa), quat4(dq), dq.squaredNorm(), s);
-  p.q.coeffs() << q.x, q.y, q.z, q.w;
-  return p;
-}
 
 LidarSensor::LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPattern> pattern, const RayTracer& tracer,
                          Rng rng)
     : params_(params), pattern_(std::move(pattern)), tracer_(tracer), rng_(rng) {
   // A frame holds about rate / frame_rate rays; reserve so casting never reallocates.
   const std::size_t per_frame = static_cast<std::size_t>(pattern_->rate_hz() / params.frame_rate_hz) + 64;
-  for (LidarFrame* f : {&building_, &done_}) {
+  for (LidarScan* f : {&building_, &done_}) {
     f->points_S.reserve(per_frame);
     f->time_s.reserve(per_frame);
+  }
+  for (LidarTruth* f : {&building_truth_, &done_truth_}) {
     f->hit_W.reserve(per_frame);
     f->obstacle.reserve(per_frame);
   }
@@ -119,8 +89,8 @@ void LidarSensor::record(double t, const Eigen::Vector3d& d_S, double inv_ce, co
   building_.points_S.push_back((r * d_meas).cast<float>());
   building_.time_s.push_back(static_cast<float>(t - frame_start_));
   if (params_.record_truth) {
-    building_.hit_W.push_back(o_W + hit.t * d_W);
-    building_.obstacle.push_back(hit.obstacle);
+    building_truth_.hit_W.push_back(o_W + hit.t * d_W);
+    building_truth_.obstacle.push_back(hit.obstacle);
   }
 }
 
@@ -128,7 +98,9 @@ void LidarSensor::close_frame() {
   building_.t_start = frame_start_;
   building_.t_end = static_cast<double>(frames_ + 1) / params_.frame_rate_hz;
   std::swap(building_, done_);
+  std::swap(building_truth_, done_truth_);
   building_.clear();
+  building_truth_.clear();
   frame_start_ = done_.t_end;  // from the frame count, so boundaries never drift
   ++frames_;
 }

@@ -89,12 +89,14 @@ RunRecorder::RunRecorder(std::int64_t samples, int horizon) : channels_(std::beg
 }
 
 void RunRecorder::sample(const Simulation& sim) {
-  const QuadrotorState& uav = sim.uav();
-  const FrameKinematics k = sim.ugv_kinematics();
+  const Plant& plant = sim.plant();
+  const UavStack& stack = sim.stack();
+  const QuadrotorState& uav = plant.uav();
+  const FrameKinematics k = plant.ugv_kinematics();
   const RelativeState rel = relative_state(uav, k);
-  const Observation& obs = sim.last_observation();
+  const Observation& obs = stack.observation();
   const Eigen::Matrix<double, 9, 1> n_true = true_noninertial(k, sim.scenario().sim.gravity_mps2);
-  const ControlInput& u = sim.command();
+  const ControlInput& u = plant.command();
   auto c = channels_.begin();
   const double t = sim.time();
   (c++)->data.push_back(t);
@@ -107,7 +109,7 @@ void RunRecorder::sample(const Simulation& sim) {
   push(*c++, k.v_WN_W);
   push_quat(*c++, k.q_WN);
   push(*c++, k.omega_N);
-  push(*c++, Eigen::Vector2d(sim.ugv_command().v_mps, sim.ugv_command().omega_radps));
+  push(*c++, Eigen::Vector2d(plant.ugv_command().v_mps, plant.ugv_command().omega_radps));
   push(*c++, rel.p_NB_N);
   push(*c++, rel.v_NB_N);
   push_quat(*c++, rel.q_NB);
@@ -121,23 +123,23 @@ void RunRecorder::sample(const Simulation& sim) {
   push(*c++, obs.n_hat.segment<3>(3));
   push(*c++, obs.n_hat.segment<3>(6));
   push(*c++, Eigen::Vector4d(u.thrust_mps2, u.omega_B.x(), u.omega_B.y(), u.omega_B.z()));
-  push(*c++, sim.achieved_input());
-  (c++)->data.push_back(sim.clearance().distance_m);
-  (c++)->data.push_back(sim.clearance().obstacle);
+  push(*c++, plant.achieved_input());
+  (c++)->data.push_back(plant.clearance().distance_m);
+  (c++)->data.push_back(plant.clearance().obstacle);
   (c++)->data.push_back(static_cast<double>(obs.points_N.size()));
-  (c++)->data.push_back(sim.ugv_clearance());
-  (c++)->data.push_back(sim.ugv_in_collision() ? 1.0 : 0.0);
+  (c++)->data.push_back(plant.ugv_clearance());
+  (c++)->data.push_back(plant.ugv_in_collision() ? 1.0 : 0.0);
   push(*c++, task_sample(sim.scenario().task, t).p_N);
-  push(*c++, sim.reference().points.empty() ? Eigen::Vector3d::Constant(std::nan("")) : sim.reference().points.front().p_NB_N);
-  const ControlReport& rep = sim.controller().report();
+  push(*c++, stack.reference().points.empty() ? Eigen::Vector3d::Constant(std::nan("")) : stack.reference().points.front().p_NB_N);
+  const ControlReport& rep = stack.controller().report();
   (c++)->data.push_back(static_cast<double>(rep.status));
   (c++)->data.push_back(static_cast<double>(rep.solver_status));
   (c++)->data.push_back(static_cast<double>(rep.iterations));
   (c++)->data.push_back(rep.compute_time_s);
-  (c++)->data.push_back(static_cast<double>(sim.plan_summary().status));
-  (c++)->data.push_back(sim.plan_time_s());
+  (c++)->data.push_back(static_cast<double>(stack.plan_summary().status));
+  (c++)->data.push_back(stack.last_tick().plan_time_s);
   RecordedChannel& traj = *c++;
-  const auto& pts = sim.reference().points;
+  const auto& pts = stack.reference().points;
   for (int k = 0; k < traj.width / 3; ++k) {
     const Eigen::Vector3d p = k < static_cast<int>(pts.size()) ? pts[static_cast<std::size_t>(k)].p_NB_N
                                                                : Eigen::Vector3d::Constant(std::nan(""));
@@ -147,7 +149,7 @@ void RunRecorder::sample(const Simulation& sim) {
 }
 
 void RunRecorder::sample_frame(const Simulation& sim, int every) {
-  const Observation& obs = sim.last_observation();
+  const Observation& obs = sim.stack().observation();
   if (every <= 0 || obs.frame_seq == last_frame_) return;
   last_frame_ = obs.frame_seq;
   if (obs.frame_seq % every != 0) return;
@@ -181,15 +183,15 @@ RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_ya
   s.real_time_factor = wall > 0.0 ? s.sim_time_s / wall : 0.0;
   s.physics_ticks = sim.tick();
   s.samples = recorder.rows();
-  s.controller_failures = sim.controller_failures();
-  s.seed = scenario.sim.seed;
-  s.min_clearance_m = sim.min_clearance().distance_m;
-  s.min_clearance_time_s = sim.min_clearance_time();
-  s.lidar_frames = sim.lidar() ? sim.lidar()->frames_completed() : 0;
-  s.obstacles = static_cast<std::int64_t>(sim.world().obstacles().size());
   s.metrics = sim.metrics();
+  s.controller_failures = s.metrics.controller_failures;
+  s.seed = scenario.sim.seed;
+  s.min_clearance_m = sim.monitor().min_clearance().distance_m;
+  s.min_clearance_time_s = sim.monitor().min_clearance_time();
+  s.lidar_frames = sim.plant().lidar() ? sim.plant().lidar()->frames_completed() : 0;
+  s.obstacles = static_cast<std::int64_t>(sim.plant().world().obstacles().size());
   if (!out_h5.empty() && (!write_if || write_if(s))) {
-    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.world());
+    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.plant().world());
     s.output = out_h5.string();
   }
   return s;

@@ -24,7 +24,7 @@ LoopStats run_loop(const std::string& scenario, const std::vector<std::string>& 
   o.overrides = overrides;
   const LoadedScenario l = load_scenario(std::string(CONISIM_SOURCE_DIR) + "/scenarios/" + scenario, o);
   Simulation sim(l.scenario);
-  const auto& mpc = dynamic_cast<const MpcController&>(sim.controller());
+  const auto& mpc = dynamic_cast<const MpcController&>(sim.stack().controller());
   LoopStats s;
   double se = 0.0;
   std::int64_t n = 0;
@@ -32,13 +32,13 @@ LoopStats run_loop(const std::string& scenario, const std::vector<std::string>& 
     const bool control = sim.tick() % sim.plan().control == 0;
     sim.run_events();
     if (control) {
-      const ControlInput& u = sim.command();
+      const ControlInput& u = sim.plant().command();
       s.max_thrust = std::max(s.max_thrust, u.thrust_mps2);
       s.min_thrust = std::min(s.min_thrust, u.thrust_mps2);
       s.max_rate_rp = std::max({s.max_rate_rp, std::abs(u.omega_B.x()), std::abs(u.omega_B.y())});
       s.max_rate_yaw = std::max(s.max_rate_yaw, std::abs(u.omega_B.z()));
       if (sim.time() >= t_from) {
-        const double e = (sim.true_relative().p_NB_N - task_sample(l.scenario.task, sim.time()).p_N).norm();
+        const double e = (sim.plant().true_relative().p_NB_N - task_sample(l.scenario.task, sim.time()).p_N).norm();
         se += e * e;
         s.max_err_m = std::max(s.max_err_m, e);
         ++n;
@@ -49,7 +49,7 @@ LoopStats run_loop(const std::string& scenario, const std::vector<std::string>& 
   s.rmse_m = std::sqrt(se / std::max<std::int64_t>(n, 1));
   s.counters_copy = mpc.counters();
   s.solves = mpc.counters().solves;
-  s.failures = sim.controller_failures();
+  s.failures = sim.metrics().controller_failures;
   s.outcome = sim.outcome();
   return s;
 }

@@ -25,8 +25,8 @@ TEST(FrameAssembly, VoxelGridKeepsOneCentroidPerVoxel) {
   EXPECT_EQ(cloud.size(), 20000u);
 }
 
-LidarFrame frame_of(const std::vector<Eigen::Vector3f>& pts_S) {
-  LidarFrame f;
+LidarScan frame_of(const std::vector<Eigen::Vector3f>& pts_S) {
+  LidarScan f;
   f.t_start = 0.0;
   f.t_end = 0.1;
   f.points_S = pts_S;
@@ -83,7 +83,7 @@ TEST(FrameAssembly, DeskewUsesThePoseAtEachPointsTime) {
     plain.push_estimate(0.01 * k, x);
     deskew.push_estimate(0.01 * k, x);
   }
-  LidarFrame f = frame_of({{1.0f, 0.0f, 0.0f}});
+  LidarScan f = frame_of({{1.0f, 0.0f, 0.0f}});
   f.time_s = {0.025f};  // seen at t = 0.025 s, when the UAV was at x = 0.05
   std::vector<Eigen::Vector3f> a, b;
   plain.assemble(f, &a);

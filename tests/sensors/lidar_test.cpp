@@ -46,7 +46,7 @@ TEST(Lidar, FrameStatisticsMatchTheConfiguredSensor) {
   LidarSensor l(noiseless(), rig.pattern, *rig.tracer, Rng(1));
   fly(l, 0.35);
   EXPECT_EQ(l.frames_completed(), 3);
-  const LidarFrame& f = l.last_frame();
+  const LidarScan& f = l.last_scan();
   EXPECT_EQ(f.rays, 20000);  // 200 kHz / 10 Hz
   EXPECT_NEAR(f.t_start, 0.2, 1e-12);
   EXPECT_NEAR(f.t_end, 0.3, 1e-12);
@@ -69,15 +69,16 @@ TEST(Lidar, EachRayIsCastFromThePoseAtItsOwnTime) {
   Rig rig;
   LidarSensor l(noiseless(), rig.pattern, *rig.tracer, Rng(1));
   fly(l, 0.25);
-  const LidarFrame& f = l.last_frame();
+  const LidarScan& f = l.last_scan();
+  const LidarTruth& truth = l.last_truth();
   double worst_pose = 0.0, worst_sdf = 0.0, worst_frame_end = 0.0;
   for (std::size_t i = 0; i < f.points_S.size(); ++i) {
-    worst_sdf = std::max(worst_sdf, std::abs(rig.world.brute_force_distance(f.hit_W[i], nullptr)));
+    worst_sdf = std::max(worst_sdf, std::abs(rig.world.brute_force_distance(truth.hit_W[i], nullptr)));
     const double t = f.t_start + f.time_s[i];
     const Pose at = pose_at(t);
-    worst_pose = std::max(worst_pose, (at.p + at.q * f.points_S[i].cast<double>() - f.hit_W[i]).norm());
+    worst_pose = std::max(worst_pose, (at.p + at.q * f.points_S[i].cast<double>() - truth.hit_W[i]).norm());
     const Pose end = pose_at(f.t_end);
-    worst_frame_end = std::max(worst_frame_end, (end.p + end.q * f.points_S[i].cast<double>() - f.hit_W[i]).norm());
+    worst_frame_end = std::max(worst_frame_end, (end.p + end.q * f.points_S[i].cast<double>() - truth.hit_W[i]).norm());
   }
   EXPECT_LT(worst_sdf, 1e-6);
   EXPECT_LT(worst_pose, 5e-4);       // float storage of points and time, nlerp within a 1 ms step
@@ -90,9 +91,9 @@ TEST(Lidar, SameSeedSameFrameDifferentSeedDifferentNoise) {
   LidarSensor b(LidarParams{}, rig.pattern, *rig.tracer, Rng(5, "lidar_noise"));
   LidarSensor c(LidarParams{}, rig.pattern, *rig.tracer, Rng(6, "lidar_noise"));
   fly(a, 0.15), fly(b, 0.15), fly(c, 0.15);
-  ASSERT_EQ(a.last_frame().points_S.size(), b.last_frame().points_S.size());
-  for (std::size_t i = 0; i < a.last_frame().points_S.size(); ++i) ASSERT_EQ(a.last_frame().points_S[i], b.last_frame().points_S[i]);
-  EXPECT_NE(a.last_frame().points_S[0], c.last_frame().points_S[0]);
+  ASSERT_EQ(a.last_scan().points_S.size(), b.last_scan().points_S.size());
+  for (std::size_t i = 0; i < a.last_scan().points_S.size(); ++i) ASSERT_EQ(a.last_scan().points_S[i], b.last_scan().points_S[i]);
+  EXPECT_NE(a.last_scan().points_S[0], c.last_scan().points_S[0]);
 }
 
 TEST(Lidar, RangeNoiseAndDropoutHaveTheConfiguredStatistics) {
@@ -105,15 +106,16 @@ TEST(Lidar, RangeNoiseAndDropoutHaveTheConfiguredStatistics) {
   const Pose still = pose_at(0.0);
   l.cast(0.0, 0.1, still, still);
   double s2 = 0.0;
-  const LidarFrame& f = l.last_frame();
+  const LidarScan& f = l.last_scan();
+  const LidarTruth& truth = l.last_truth();
   for (std::size_t i = 0; i < f.points_S.size(); ++i)
-    s2 += std::pow(f.points_S[i].cast<double>().norm() - (f.hit_W[i] - still.p).norm(), 2);
+    s2 += std::pow(f.points_S[i].cast<double>().norm() - (truth.hit_W[i] - still.p).norm(), 2);
   EXPECT_NEAR(std::sqrt(s2 / f.points_S.size()), 0.02, 0.001);
   const std::size_t all = f.points_S.size();
   p.dropout_probability = 0.2;
   LidarSensor d(p, rig.pattern, *rig.tracer, Rng(8));
   d.cast(0.0, 0.1, still, still);
-  EXPECT_NEAR(static_cast<double>(d.last_frame().points_S.size()) / all, 0.8, 0.02);
+  EXPECT_NEAR(static_cast<double>(d.last_scan().points_S.size()) / all, 0.8, 0.02);
 }
 
 TEST(Lidar, InvertedMountLooksDown) {
@@ -134,8 +136,8 @@ TEST(Lidar, MovingBoxIsSeen) {
   Pose s;
   s.p = Eigen::Vector3d(0, 0, 0.5);
   l.cast(0.0, 0.1, s, s, &box);
-  ASSERT_FALSE(l.last_frame().obstacle.empty());
-  for (int id : l.last_frame().obstacle) EXPECT_EQ(id, -4);
+  ASSERT_FALSE(l.last_truth().obstacle.empty());
+  for (int id : l.last_truth().obstacle) EXPECT_EQ(id, -4);
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 namespace conisim {
 namespace {
 
-LidarFrame frame_with(int n, double t_end) {
-  LidarFrame f;
+LidarScan frame_with(int n, double t_end) {
+  LidarScan f;
   f.t_end = t_end;
   f.t_start = t_end - 0.1;
   for (int i = 0; i < n; ++i) f.points_S.emplace_back(1.0f + 0.01f * static_cast<float>(i), 0.0f, 0.0f), f.time_s.push_back(0.0f);
@@ -22,7 +22,7 @@ LidarFrame frame_with(int n, double t_end) {
 
 TEST(Faults, OffTheInjectorHandsOverTheFrameAndSampleUntouched) {
   FaultInjector off(FaultParams{}, Rng(1, "faults"));
-  const LidarFrame f = frame_with(10, 1.0);
+  const LidarScan f = frame_with(10, 1.0);
   EXPECT_EQ(&off.frame(f), &f);
   Eigen::Matrix<double, 9, 1> n = Eigen::Matrix<double, 9, 1>::Constant(0.5);
   off.imu(&n);
@@ -34,7 +34,7 @@ TEST(Faults, InjectedPointsFramesAndSamplesAreCorruptedAtTheirRates) {
   FaultParams p;
   p.point_nonfinite_probability = 0.1;
   FaultInjector points(p, Rng(2, "faults"));
-  const LidarFrame& out = points.frame(frame_with(10000, 1.0));
+  const LidarScan& out = points.frame(frame_with(10000, 1.0));
   int bad = 0;
   for (const auto& q : out.points_S) bad += q.allFinite() ? 0 : 1;
   EXPECT_EQ(bad, points.counts().nonfinite_points);
@@ -117,7 +117,7 @@ TEST(Faults, EachFaultIsSurvivedCountedAndCaught) {
     if (std::string(c.what) == "solver failures") EXPECT_GT(m.controller_failures, 0) << c.what;
     else EXPECT_GT(m.faults.total(), 0) << c.what;
     // Faults draw from their own stream: the map and the UGV's drive are the clean trial's.
-    EXPECT_EQ(sim.world().obstacles().size(), clean.world().obstacles().size()) << c.what;
+    EXPECT_EQ(sim.plant().world().obstacles().size(), clean.plant().world().obstacles().size()) << c.what;
     EXPECT_DOUBLE_EQ(sim.metrics().ugv_goal_distance_m, clean.metrics().ugv_goal_distance_m) << c.what;
   }
   EXPECT_EQ(clean.metrics().faults.total(), 0);

@@ -86,7 +86,7 @@ TEST(Run, ResolvedConfigInTheFileReproducesTheRun) {
   for (bool more = true; more;) {
     const bool m1 = s1.advance(), m2 = s2.advance();
     ASSERT_EQ(m1, m2);
-    ASSERT_EQ(s1.uav().pack(), s2.uav().pack());
+    ASSERT_EQ(s1.plant().uav().pack(), s2.plant().uav().pack());
     more = m1;
   }
   EXPECT_EQ(s1.tick(), s2.tick());

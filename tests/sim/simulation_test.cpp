@@ -35,14 +35,14 @@ Eq1Check check_eq1(const Scenario& sc, NonInertialVec<double> mask = NonInertial
   Eq1Check out;
   sim.run_events();
   while (!sim.ended()) {
-    const UgvCommand cmd = sim.ugv_command();
-    const StateVec<double> xa = sim.true_relative().pack();
-    const InputVec<double> ua = as_input(sim.achieved_input());
-    const NonInertialVec<double> na = true_noninertial(sim.ugv_model().kinematics(sim.ugv(), cmd), g).cwiseProduct(mask);
+    const UgvCommand cmd = sim.plant().ugv_command();
+    const StateVec<double> xa = sim.plant().true_relative().pack();
+    const InputVec<double> ua = as_input(sim.plant().achieved_input());
+    const NonInertialVec<double> na = true_noninertial(sim.plant().ugv_model().kinematics(sim.plant().ugv(), cmd), g).cwiseProduct(mask);
     sim.step_physics();
-    const StateVec<double> xb = sim.true_relative().pack();
-    const InputVec<double> ub = as_input(sim.achieved_input());
-    const FrameKinematics kb = sim.ugv_model().kinematics(sim.ugv(), cmd);
+    const StateVec<double> xb = sim.plant().true_relative().pack();
+    const InputVec<double> ub = as_input(sim.plant().achieved_input());
+    const FrameKinematics kb = sim.plant().ugv_model().kinematics(sim.plant().ugv(), cmd);
     const NonInertialVec<double> nb = true_noninertial(kb, g).cwiseProduct(mask);
     const StateVec<double> f_mean = 0.5 * (f_noninertial<double>(xa, ua, na) + f_noninertial<double>(xb, ub, nb));
     const StateVec<double> fd = (xb - xa) / h;
@@ -51,7 +51,7 @@ Eq1Check check_eq1(const Scenario& sc, NonInertialVec<double> mask = NonInertial
     out.max_speed = std::max(out.max_speed, xb.segment<3>(3).norm());
     out.max_ugv_yaw_rate = std::max(out.max_ugv_yaw_rate, std::abs(kb.omega_N.z()));
     out.max_ugv_alpha = std::max(out.max_ugv_alpha, std::abs(kb.beta_N.z()));
-    const Eigen::Vector3d z = sim.uav().q_WB * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d z = sim.plant().uav().q_WB * Eigen::Vector3d::UnitZ();
     out.max_tilt_deg = std::max(out.max_tilt_deg, std::acos(std::clamp(z.z(), -1.0, 1.0)) * 180.0 / M_PI);
     ++out.steps;
     sim.run_events();
@@ -92,9 +92,9 @@ TEST(Simulation, HoverOverStandingUgvHoldsRelativePosition) {
   o.overrides = {"ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=10"};
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
-  const Eigen::Vector3d p0 = sim.true_relative().p_NB_N;
+  const Eigen::Vector3d p0 = sim.plant().true_relative().p_NB_N;
   double worst = 0.0;
-  while (sim.advance()) worst = std::max(worst, (sim.true_relative().p_NB_N - p0).norm());
+  while (sim.advance()) worst = std::max(worst, (sim.plant().true_relative().p_NB_N - p0).norm());
   EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
   EXPECT_LT(worst, 1e-3);
 }
@@ -103,9 +103,9 @@ TEST(Simulation, SameSeedSameTrajectoryBitForBit) {
   const Scenario sc = aggressive();
   Simulation a(sc), b(sc);
   while (a.advance() && b.advance()) {
-    ASSERT_EQ(a.uav().pack(), b.uav().pack());
-    ASSERT_EQ(a.last_observation().x_hat.pack(), b.last_observation().x_hat.pack());
-    ASSERT_EQ(a.last_observation().n_hat, b.last_observation().n_hat);
+    ASSERT_EQ(a.plant().uav().pack(), b.plant().uav().pack());
+    ASSERT_EQ(a.stack().observation().x_hat.pack(), b.stack().observation().x_hat.pack());
+    ASSERT_EQ(a.stack().observation().n_hat, b.stack().observation().n_hat);
   }
 }
 
@@ -113,8 +113,8 @@ TEST(Simulation, DifferentSeedDifferentNoiseSameTruth) {
   Scenario s1 = aggressive(), s2 = aggressive({"sim.seed=2"});
   Simulation a(s1), b(s2);
   for (int k = 0; k < 100; ++k) a.advance(), b.advance();
-  EXPECT_EQ(a.uav().pack(), b.uav().pack());  // open loop: noise does not reach the truth
-  EXPECT_NE(a.last_observation().x_hat.pack(), b.last_observation().x_hat.pack());
+  EXPECT_EQ(a.plant().uav().pack(), b.plant().uav().pack());  // open loop: noise does not reach the truth
+  EXPECT_NE(a.stack().observation().x_hat.pack(), b.stack().observation().x_hat.pack());
 }
 
 TEST(Simulation, ObservationCarriesMeasuredNoninertialQuantities) {
@@ -122,9 +122,9 @@ TEST(Simulation, ObservationCarriesMeasuredNoninertialQuantities) {
   Simulation sim(sc);
   for (int k = 0; k < 500; ++k) sim.advance();
   sim.run_events();  // tick 500 is a control and IMU tick
-  const auto truth = sim.true_noninertial();
-  EXPECT_LT((sim.last_observation().n_hat.head<6>() - truth.head<6>()).norm(), 1e-12);
-  EXPECT_EQ(sim.last_observation().n_hat.tail<3>(), Eigen::Vector3d::Zero());  // beta_mode zero
+  const auto truth = sim.plant().true_noninertial();
+  EXPECT_LT((sim.stack().observation().n_hat.head<6>() - truth.head<6>()).norm(), 1e-12);
+  EXPECT_EQ(sim.stack().observation().n_hat.tail<3>(), Eigen::Vector3d::Zero());  // beta_mode zero
 }
 
 TEST(Simulation, DivergenceEndsTheRunAsAnOutcome) {
@@ -158,16 +158,16 @@ TEST(Simulation, UavStackReceivesLidarFramesInN) {
   Simulation sim(sc);
   while (sim.advance()) {
   }
-  const Observation& obs = sim.last_observation();
+  const Observation& obs = sim.stack().observation();
   EXPECT_EQ(obs.frame_seq, 2);
   EXPECT_DOUBLE_EQ(obs.points_time_s, 0.2);
   ASSERT_GT(obs.points_N.size(), 1000u);
-  const FrameKinematics k = sim.ugv_kinematics();
+  const FrameKinematics k = sim.plant().ugv_kinematics();
   for (const auto& p : obs.points_N) {
     const Eigen::Vector3d p_W = k.p_WN_W + k.q_WN * p.cast<double>();
-    ASSERT_LT(std::abs(sim.world().brute_force_distance(p_W, nullptr)), 1e-4) << p.transpose();
+    ASSERT_LT(std::abs(sim.plant().world().brute_force_distance(p_W, nullptr)), 1e-4) << p.transpose();
   }
-  EXPECT_GT(sim.min_clearance().distance_m, 1.0);  // keep-out disc of 3 m around the start
+  EXPECT_GT(sim.monitor().min_clearance().distance_m, 1.0);  // keep-out disc of 3 m around the start
 }
 
 TEST(Simulation, LidarCanBeSwitchedOff) {
@@ -177,8 +177,8 @@ TEST(Simulation, LidarCanBeSwitchedOff) {
   Simulation sim(sc);
   while (sim.advance()) {
   }
-  EXPECT_EQ(sim.lidar(), nullptr);
-  EXPECT_TRUE(sim.last_observation().points_N.empty());
+  EXPECT_EQ(sim.plant().lidar(), nullptr);
+  EXPECT_TRUE(sim.stack().observation().points_N.empty());
 }
 
 }  // namespace
@@ -193,9 +193,9 @@ TEST(Simulation, UgvBodyIsAnObstacleForClearance) {
   o.overrides = {"initial.uav_p_NB_N=[0, 0, 0.5]", "sim.duration_s=0.05", "lidar.enabled=false"};
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
-  EXPECT_NEAR(sim.ugv_clearance(), 0.3, 1e-9);
+  EXPECT_NEAR(sim.plant().ugv_clearance(), 0.3, 1e-9);
   sim.advance();
-  EXPECT_FALSE(sim.ugv_in_collision());
+  EXPECT_FALSE(sim.plant().ugv_in_collision());
 }
 
 TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
@@ -206,7 +206,7 @@ TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
   bool hit = false;
-  while (sim.advance()) hit = hit || sim.ugv_in_collision();
+  while (sim.advance()) hit = hit || sim.plant().ugv_in_collision();
   EXPECT_TRUE(hit);  // the box front (0.3 m ahead of N) reaches the pillar (0.7 m ahead) within 3 s
 }
 
@@ -228,15 +228,15 @@ TEST(Simulation, PlannerSitsBetweenTheTaskAndTheNmpcOnLidarPoints) {
     int modulated = 0;
     while (sim.advance()) {
       if (sim.tick() % sim.plan().control != 1) continue;  // just after a control tick
-      if (sim.plan_summary().status == PlanStatus::ok) ++modulated;
+      if (sim.stack().plan_summary().status == PlanStatus::ok) ++modulated;
       ReferenceTrajectory task;
-      task_reference(l.scenario.task, sim.last_observation().t_s, sim.last_observation().n_hat,
+      task_reference(l.scenario.task, sim.stack().observation().t_s, sim.stack().observation().n_hat,
                      l.scenario.planner.coni_oa.theta_low_deg, 20, 0.1, &task);
-      const double diff = (sim.reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
+      const double diff = (sim.stack().reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
       if (std::string(planner) == "none") ASSERT_EQ(diff, 0.0);
     }
     EXPECT_EQ(sim.outcome(), TrialOutcome::timeout);  // 3 s of a random-goal trial: the UGV is still driving
-    EXPECT_EQ(sim.controller_failures(), 0);
+    EXPECT_EQ(sim.metrics().controller_failures, 0);
     if (std::string(planner) == "coni_oa")
       EXPECT_GT(modulated, 250);  // every tick once the first frame arrived (t > 0.1 s)
     else
@@ -301,7 +301,7 @@ TEST(SimulationOutcome, ControlLatencyDelaysEveryCommandByItsTicks) {
     Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario);
     double switched = -1.0;
     while (sim.advance())
-      if (switched < 0.0 && sim.command().thrust_mps2 > 11.0) switched = sim.time();
+      if (switched < 0.0 && sim.plant().command().thrust_mps2 > 11.0) switched = sim.time();
     EXPECT_NEAR(switched, 1.0 + latency + 1e-3, 1.5e-3) << latency;  // seen after the step of the tick it applied
   }
 }
@@ -343,7 +343,7 @@ TEST(SimulationTask, DirectionalLandingTouchesDownOnThePadOfATurningUgv) {
   const Simulation sim = run_scenario_file("directional_landing.yaml");
   EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
   EXPECT_NE(sim.outcome_message().find("touchdown"), std::string::npos);
-  EXPECT_LT(sim.true_relative().p_NB_N.head<2>().norm(), 0.1);
+  EXPECT_LT(sim.plant().true_relative().p_NB_N.head<2>().norm(), 0.1);
 }
 
 TEST(SimulationTask, ATouchdownOutsideItsLimitsIsAFailedLanding) {
@@ -359,7 +359,7 @@ TEST(SimulationTask, NavigationWithAStandingUgvIsTheWorldFrameCase) {
   Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/navigation_medium.yaml", o).scenario);
   double worst_n = 0.0;
   while (sim.advance())
-    worst_n = std::max(worst_n, (sim.last_observation().n_hat - inertial_noninertial(9.81)).cwiseAbs().maxCoeff());
+    worst_n = std::max(worst_n, (sim.stack().observation().n_hat - inertial_noninertial(9.81)).cwiseAbs().maxCoeff());
   EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
   EXPECT_LT(worst_n, 0.2);  // IMU white noise: 0.02 m/s^2 and 0.002 rad/s per sample
 }
@@ -404,7 +404,7 @@ TEST(SimulationTask, APillarOnTheTaskPathIsAvoidedOnlyWithAPlanner) {
   const Simulation escape = run_scenario_file("pillar_on_path.yaml");
   EXPECT_EQ(escape.outcome(), TrialOutcome::completed) << escape.outcome_message();
   EXPECT_GE(escape.metrics().min_clearance_m, 0.1);
-  EXPECT_LT((escape.true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);  // back on its point
+  EXPECT_LT((escape.plant().true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);  // back on its point
 }
 
 TEST(SimulationTask, WorldFrameNavigationCrossesASparseForest) {
@@ -437,7 +437,7 @@ TEST(SimulationBaselines, EachRunsTheSparseLeaderFollowingLoopWithoutCrashingOrS
     EXPECT_EQ(sim.outcome(), TrialOutcome::success) << method << ": " << sim.outcome_message();
     EXPECT_GE(sim.metrics().min_clearance_m, 0.1) << method;
     EXPECT_LT(sim.metrics().tracking_rmse_m, 0.5) << method;
-    EXPECT_NE(sim.plan_summary().status, PlanStatus::invalid_input) << method;
+    EXPECT_NE(sim.stack().plan_summary().status, PlanStatus::invalid_input) << method;
   }
 }
 
@@ -450,7 +450,7 @@ TEST(SimulationTask, SameSeedGivesAnIdenticalTrialRecord) {
     Simulation sim(load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o).scenario);
     std::vector<double> states;
     while (sim.advance()) {
-      const auto x = sim.uav().pack();
+      const auto x = sim.plant().uav().pack();
       states.insert(states.end(), x.data(), x.data() + x.size());
     }
     return std::pair{states, sim.metrics()};

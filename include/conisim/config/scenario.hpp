@@ -11,13 +11,13 @@
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/dynamics/ugv.hpp"
-#include "conisim/mpc/nmpc.hpp"
+#include "conisim/mpc/controller_config.hpp"
 #include "conisim/perception/frame_assembly.hpp"
 #include "conisim/planning/factory.hpp"
 #include "conisim/planning/task.hpp"
 #include "conisim/sensors/lidar.hpp"
 #include "conisim/sensors/faults.hpp"
-#include "conisim/sim/ugv_driver.hpp"
+#include "conisim/ugv/driver.hpp"
 #include "conisim/world/world.hpp"
 
 namespace conisim {
@@ -73,46 +73,6 @@ struct InitialState {
     a("ugv_yaw_deg", ugv_yaw_deg, "deg", Check::closed(-360.0, 360.0));
     a("ugv_speed_mps", ugv_speed_mps, "m/s", Check::any());
     a("ugv_yaw_rate_radps", ugv_yaw_rate_radps, "rad/s", Check::any());
-  }
-};
-
-/// The UAV stack's controller: open_loop replays a command table (dynamics checks); mpc is
-/// CoNi-MPC (configs/mpc.yaml, docs/mpc.md).
-enum class ControllerType { open_loop, mpc };
-inline constexpr EnumLabel<ControllerType> kControllerTypeLabels[] = {{ControllerType::open_loop, "open_loop"},
-                                                                      {ControllerType::mpc, "mpc"}};
-inline std::span<const EnumLabel<ControllerType>> enum_labels(ControllerType) { return kControllerTypeLabels; }
-
-struct ControllerConfig {
-  ControllerType type = ControllerType::open_loop;
-  CommandSchedule open_loop{Interpolation::hold, {{0.0, 9.81, 0.0, 0.0, 0.0}}};  // rows [t (s), T (m/s^2), Omega_B (rad/s)]; default hover
-  double budget_s = 0.0;  // wall-time budget per control tick (s); 0 = none, so results never depend on the machine
-  NmpcParams mpc;
-
-  template <class A> void visit(A& a) {
-    a("type", type, "", Check::any());
-    a("open_loop", open_loop);
-    a("budget_s", budget_s, "s", Check::non_negative());
-    a("mpc", mpc);
-  }
-};
-
-/// What drives the UGV: open_loop replays a command table; random_goal draws a free, reachable
-/// goal, plans an A* path and tracks it (sim/ugv_driver.hpp); the trial succeeds when it arrives.
-enum class UgvDriverType { open_loop, random_goal };
-inline constexpr EnumLabel<UgvDriverType> kUgvDriverTypeLabels[] = {{UgvDriverType::open_loop, "open_loop"},
-                                                                    {UgvDriverType::random_goal, "random_goal"}};
-inline std::span<const EnumLabel<UgvDriverType>> enum_labels(UgvDriverType) { return kUgvDriverTypeLabels; }
-
-struct UgvDriverConfig {
-  UgvDriverType type = UgvDriverType::open_loop;
-  CommandSchedule open_loop{Interpolation::hold, {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
-  RandomGoalParams random_goal;
-
-  template <class A> void visit(A& a) {
-    a("type", type, "", Check::any());
-    a("open_loop", open_loop);
-    a("random_goal", random_goal);
   }
 };
 

@@ -8,8 +8,8 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/control/command_schedule.hpp"
-#include "conisim/control/observation.hpp"
-#include "conisim/planning/planner.hpp"
+#include "conisim/msgs/observation.hpp"
+#include "conisim/msgs/reference.hpp"
 
 namespace conisim {
 
@@ -37,6 +37,8 @@ class UavController {
   /// obs.t_s); `budget_s` the wall-time budget (0: none). Never throws for numerical trouble.
   virtual ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) = 0;
   virtual const ControlReport& report() const = 0;
+  /// Whether compute() uses the reference: the stack plans only for a controller that does.
+  virtual bool tracks_reference() const = 0;
 };
 
 /// Replays [T, Omega_B] from a command table, ignoring observation and reference. Used to
@@ -47,6 +49,7 @@ class OpenLoopController final : public UavController {
   const char* name() const override { return "open_loop"; }
   ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) override;
   const ControlReport& report() const override { return report_; }
+  bool tracks_reference() const override { return false; }
 
  private:
   CommandSchedule schedule_;

@@ -2,7 +2,7 @@
 // CoNi-MPC as a UavController, with its fallback chain, and the controller factory.
 #include <memory>
 
-#include "conisim/config/scenario.hpp"
+#include "conisim/mpc/controller_config.hpp"
 #include "conisim/control/controller.hpp"
 #include "conisim/mpc/nmpc.hpp"
 
@@ -25,6 +25,7 @@ class MpcController final : public UavController {
   const char* name() const override { return "mpc"; }
   ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) override;
   const ControlReport& report() const override { return report_; }
+  bool tracks_reference() const override { return true; }
   const MpcCounters& counters() const { return counters_; }
   const NmpcSummary& last_summary() const { return solver_.last_summary(); }
   const NmpcSolver& solver() const { return solver_; }

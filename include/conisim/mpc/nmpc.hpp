@@ -19,7 +19,7 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/dynamics/noninertial_model.hpp"
-#include "conisim/planning/planner.hpp"
+#include "conisim/msgs/reference.hpp"
 
 namespace conisim {
 

@@ -10,7 +10,8 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/dynamics/relative.hpp"
-#include "conisim/sensors/lidar.hpp"
+#include "conisim/math/pose.hpp"
+#include "conisim/msgs/lidar_scan.hpp"
 
 namespace conisim {
 
@@ -55,7 +56,7 @@ class FrameAssembler {
   void push_estimate(double t, const RelativeState& x_hat);
   /// Points of `frame` in N. Without deskew all use the latest estimate (at or before the frame
   /// end); with deskew each point uses the estimate interpolated at its own time.
-  void assemble(const LidarFrame& frame, std::vector<Eigen::Vector3f>* points_N);
+  void assemble(const LidarScan& frame, std::vector<Eigen::Vector3f>* points_N);
   /// Points dropped so far because a coordinate was NaN or infinite (a faulty driver): they never
   /// reach the voxel filter, whose cell index of a NaN would be undefined.
   std::int64_t nonfinite_points() const { return nonfinite_points_; }

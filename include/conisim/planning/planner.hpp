@@ -10,22 +10,10 @@
 #include <vector>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/control/observation.hpp"
+#include "conisim/msgs/observation.hpp"
+#include "conisim/msgs/reference.hpp"
 
 namespace conisim {
-
-struct ReferencePoint {
-  double t_s = 0.0;                                       // time after the plan's start (s)
-  Eigen::Vector3d p_NB_N = Eigen::Vector3d::Zero();       // (m)
-  Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero();       // (m/s)
-  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();
-  Eigen::Vector4d u = Eigen::Vector4d::Zero();            // [T (m/s^2), Omega_B (rad/s)]
-};
-
-struct ReferenceTrajectory {
-  double dt_s = 0.1;
-  std::vector<ReferencePoint> points;
-};
 
 /// ok: a plan; unmodulated: nothing to avoid, the goal-directed motion; invalid_input: non-finite
 /// state or goal; emergency_stop: no collision-free plan and a collision ahead, so the reference
@@ -49,6 +37,7 @@ struct PlannerInput {
   // The task's own trajectory (the paper's "pre-computed task trajectory", Fig. 1) at the plan's
   // times t + (i + 1) dt; empty: the goal holds still.
   std::span<const ReferencePoint> task_N;
+  double task_dt_s = 0.1;                            // spacing of task_N (s)
   double gravity_mps2 = 9.81;                        // for the hover reference input
   double budget_s = 0.01;                            // compute budget (s)
 };

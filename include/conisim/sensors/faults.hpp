@@ -54,7 +54,7 @@ class FaultInjector {
   FaultInjector(const FaultParams& params, Rng rng) : params_(params), rng_(std::move(rng)) {}
   bool active() const { return params_.any(); }
   /// The frame the stack receives: `frame` itself, or a corrupted copy held by the injector.
-  const LidarFrame& frame(const LidarFrame& frame);
+  const LidarScan& frame(const LidarScan& frame);
   /// Corrupts the IMU sample the stack reads, in place.
   void imu(Eigen::Matrix<double, 9, 1>* n_hat);
   const FaultCounts& counts() const { return counts_; }
@@ -62,7 +62,7 @@ class FaultInjector {
  private:
   FaultParams params_;
   Rng rng_;
-  LidarFrame copy_;
+  LidarScan copy_;
   FaultCounts counts_;
 };
 

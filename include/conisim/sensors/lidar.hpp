@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "conisim/config/fields.hpp"
+#include "conisim/math/pose.hpp"
 #include "conisim/math/rng.hpp"
+#include "conisim/msgs/lidar_scan.hpp"
 #include "conisim/sensors/raycaster.hpp"
 #include "conisim/sensors/scan_pattern.hpp"
 
@@ -51,21 +53,16 @@ struct LidarParams {
   Eigen::Isometry3d T_BS() const;
 };
 
-struct Pose {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-};
 
-/// One frame of raw returns. Truth fields (hit_W, obstacle; filled with lidar.record_truth) are
-/// for tests, plots and exports; the UAV stack reads points_S and time_s only.
-struct LidarFrame {
-  double t_start = 0.0, t_end = 0.0;      // (s)
-  std::int64_t rays = 0;                  // rays fired in the frame
-  std::vector<Eigen::Vector3f> points_S;  // measured points in S (m)
-  std::vector<float> time_s;              // per point, seconds after t_start
-  std::vector<Eigen::Vector3d> hit_W;     // true hit point (m), W
-  std::vector<int> obstacle;              // what was hit (RayHit::obstacle)
-  void clear();
+/// Per-return truth of a frame, index for index with its LidarScan's points (filled with
+/// lidar.record_truth): for tests, plots and exports. It never reaches the UAV stack.
+struct LidarTruth {
+  std::vector<Eigen::Vector3d> hit_W;  // true hit point (m), W
+  std::vector<int> obstacle;           // what was hit (RayHit::obstacle)
+  void clear() {
+    hit_W.clear();
+    obstacle.clear();
+  }
 };
 
 /// A moving box obstacle the rays must see (the UGV body), pose given at both ends of a step.
@@ -81,8 +78,9 @@ class LidarSensor {
   /// Fires every ray with time in [t0, t1) from the sensor pose interpolated between S0 (at t0)
   /// and S1 (at t1), both in W. Completes a frame when t1 crosses a frame boundary.
   void cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box = nullptr);
-  /// The latest completed frame, and a counter that changes whenever a new one completes.
-  const LidarFrame& last_frame() const { return done_; }
+  /// The latest completed frame (and its truth), and a counter that changes whenever a new one completes.
+  const LidarScan& last_scan() const { return done_; }
+  const LidarTruth& last_truth() const { return done_truth_; }
   std::int64_t frames_completed() const { return frames_; }
   const ScanPattern& pattern() const { return *pattern_; }
   const LidarParams& params() const { return params_; }
@@ -103,13 +101,11 @@ class LidarSensor {
   std::size_t pattern_pos_ = 0;  // next_ray_ % pattern size, kept incrementally
   std::int64_t frames_ = 0;
   double frame_start_ = 0.0;
-  LidarFrame building_, done_;
+  LidarScan building_, done_;
+  LidarTruth building_truth_, done_truth_;
   std::unique_ptr<RayBatch> batch_ = std::make_unique<RayBatch>();
   std::vector<RayHit> hits_ = std::vector<RayHit>(RayBatch::kCapacity);
 };
 
-/// Linear interpolation of positions and normalised linear interpolation of rotations (exact to
-/// second order over one physics step).
-Pose interpolate(const Pose& a, const Pose& b, double s);
 
 }  // namespace conisim

@@ -5,10 +5,12 @@
 // any of this: only the UGV's motion, through its IMU and the relative-state estimate.
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "conisim/config/fields.hpp"
+#include "conisim/control/command_schedule.hpp"
 #include "conisim/dynamics/ugv.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/world/world.hpp"
@@ -88,6 +90,25 @@ class RandomGoalDriver {
   std::size_t progress_ = 0;  // index of the path point nearest the UGV so far
   UgvDriverStatus status_ = UgvDriverStatus::no_goal;
   std::string message_;
+};
+
+/// What drives the UGV: open_loop replays a command table; random_goal draws a free, reachable
+/// goal, plans an A* path and tracks it (RandomGoalDriver above); the trial succeeds when it arrives.
+enum class UgvDriverType { open_loop, random_goal };
+inline constexpr EnumLabel<UgvDriverType> kUgvDriverTypeLabels[] = {{UgvDriverType::open_loop, "open_loop"},
+                                                                    {UgvDriverType::random_goal, "random_goal"}};
+inline std::span<const EnumLabel<UgvDriverType>> enum_labels(UgvDriverType) { return kUgvDriverTypeLabels; }
+
+struct UgvDriverConfig {
+  UgvDriverType type = UgvDriverType::open_loop;
+  CommandSchedule open_loop{Interpolation::hold, {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
+  RandomGoalParams random_goal;
+
+  template <class A> void visit(A& a) {
+    a("type", type, "", Check::any());
+    a("open_loop", open_loop);
+    a("random_goal", random_goal);
+  }
 };
 
 }  // namespace conisim

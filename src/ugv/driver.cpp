@@ -1,4 +1,4 @@
-#include "conisim/sim/ugv_driver.hpp"
+#include "conisim/ugv/driver.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "conisim/sim/ugv_driver.hpp"
+#include "conisim/ugv/driver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -77,9 +77,9 @@ TEST(UgvDriver, DrivesToItsGoalWithinItsLimitsWithoutTouchingAPillar) {
     double v_max = 0.0, w_max = 0.0;
     bool touched = false;
     while (sim.advance()) {
-      v_max = std::max(v_max, std::abs(sim.ugv().v_mps));
-      w_max = std::max(w_max, std::abs(sim.ugv().omega_radps));
-      touched = touched || sim.ugv_in_collision();
+      v_max = std::max(v_max, std::abs(sim.plant().ugv().v_mps));
+      w_max = std::max(w_max, std::abs(sim.plant().ugv().omega_radps));
+      touched = touched || sim.plant().ugv_in_collision();
     }
     EXPECT_EQ(sim.outcome(), TrialOutcome::success) << speed << ": " << sim.outcome_message();
     EXPECT_LE(v_max, l.scenario.ugv.v_max_mps + 1e-9) << speed;

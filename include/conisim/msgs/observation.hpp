@@ -1,6 +1,7 @@
 #pragma once
-// What the UAV stack is given each control tick: relative quantities only. No type on the UAV
-// side can hold a world-frame pose; the task goal joins with the closed-loop issue.
+// What the planners and the controller see each control tick: relative quantities only, built
+// by the UAV stack from its SensorData (the LiDAR frame assembled into points in N). No type on
+// the UAV side can hold a world-frame pose; the task goal comes separately (PlannerInput).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

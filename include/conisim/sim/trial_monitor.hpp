@@ -1,0 +1,67 @@
+#pragma once
+// Judges a trial from the truth side: each task's end rules (collision, UGV collision, ground
+// contact, touchdown, goal, the UGV's arrival, timeout, divergence) and the metric accumulators.
+// It reads the plant and the stack; it changes neither.
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "conisim/config/scenario.hpp"
+#include "conisim/sim/plant.hpp"
+#include "conisim/sim/tick_plan.hpp"
+#include "conisim/sim/trial_metrics.hpp"
+#include "conisim/stack/uav_stack.hpp"
+
+namespace conisim {
+
+class TrialMonitor {
+ public:
+  /// `plan.total`: physics ticks in the run (the timeout). Starts from the plant's initial state;
+  /// a map without a goal for the UGV ends the trial at once (no_ugv_goal).
+  TrialMonitor(const Scenario& scenario, const TickPlan& plan, const Plant& plant);
+
+  /// After each control tick, at time t (s): compute times, controller failures, LiDAR frames and
+  /// the tracking error of the true relative position against the task's goal.
+  void on_control_tick(double t, const Plant& plant, const UavStack& stack);
+  /// After each physics step, at tick `tick` and time t (s): path lengths, clearances, end rules.
+  /// `finite`: what Plant::step returned.
+  void on_physics_step(std::int64_t tick, double t, bool finite, const Plant& plant);
+
+  bool ended() const { return ended_; }
+  TrialOutcome outcome() const { return outcome_; }
+  const std::string& outcome_message() const { return outcome_message_; }
+  double outcome_time() const { return outcome_time_; }
+  /// The minimum clearance of the UAV's collision sphere so far, and when it occurred (s).
+  const Clearance& min_clearance() const { return clearance_min_; }
+  double min_clearance_time() const { return clearance_min_time_; }
+  /// Metrics so far (medians and percentiles computed on the call).
+  TrialMetrics metrics(const Plant& plant, const UavStack& stack) const;
+
+ private:
+  void end(TrialOutcome outcome, const std::string& message, double t);
+  void update_minima(std::int64_t tick, double t, const Plant& plant);
+
+  SimOptions sim_;
+  TaskParams task_;
+  UgvParams ugv_;
+  double uav_radius_m_;
+  Eigen::Vector2d ugv_start_xy_W_;
+  std::int64_t total_ticks_;
+  // Accumulators.
+  Clearance clearance_min_;
+  double clearance_min_time_ = 0.0;
+  Eigen::Vector3d clearance_min_p_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double ugv_clearance_min_ = std::numeric_limits<double>::infinity();
+  double track_se_ = 0.0, uav_path_ = 0.0, ugv_path_ = 0.0, points_sum_ = 0.0;
+  std::int64_t frames_seen_ = 0, controller_failures_ = 0;
+  std::vector<double> plan_ms_, control_ms_;
+  // The end.
+  bool ended_ = false;
+  TrialOutcome outcome_ = TrialOutcome::completed;
+  std::string outcome_message_;
+  double outcome_time_ = 0.0;
+};
+
+}  // namespace conisim

@@ -1,0 +1,149 @@
+#include "conisim/sim/trial_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "conisim/math/rotation.hpp"
+
+namespace conisim {
+
+namespace {
+void median_p99(std::vector<double> v, double* median, double* p99) {
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  *median = v[v.size() / 2];
+  *p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
+}
+}  // namespace
+
+TrialMonitor::TrialMonitor(const Scenario& scenario, const TickPlan& plan, const Plant& plant)
+    : sim_(scenario.sim),
+      task_(scenario.task),
+      ugv_(scenario.ugv),
+      uav_radius_m_(scenario.uav.collision_radius_m),
+      ugv_start_xy_W_(scenario.initial.ugv_xy_W_m),
+      total_ticks_(plan.total) {
+  update_minima(0, 0.0, plant);
+  const std::size_t control_ticks = static_cast<std::size_t>(plan.total / plan.control + 1);
+  plan_ms_.reserve(control_ticks);
+  control_ms_.reserve(control_ticks);
+  const RandomGoalDriver* driver = plant.ugv_driver();
+  if (driver && driver->status() == UgvDriverStatus::no_goal) end(TrialOutcome::no_ugv_goal, driver->message(), 0.0);
+}
+
+void TrialMonitor::end(TrialOutcome outcome, const std::string& message, double t) {
+  ended_ = true;
+  outcome_ = outcome;
+  outcome_message_ = message;
+  outcome_time_ = t;
+}
+
+void TrialMonitor::update_minima(std::int64_t tick, double t, const Plant& plant) {
+  if (plant.clearance().distance_m < clearance_min_.distance_m || tick == 0) {
+    clearance_min_ = plant.clearance();
+    clearance_min_time_ = t;
+    clearance_min_p_W_ = plant.uav().p_WB_W;
+  }
+  ugv_clearance_min_ = std::min(ugv_clearance_min_, plant.ugv_clearance());
+}
+
+void TrialMonitor::on_control_tick(double t, const Plant& plant, const UavStack& stack) {
+  const StackTick& k = stack.last_tick();
+  if (k.new_frame) {
+    ++frames_seen_;
+    points_sum_ += static_cast<double>(stack.observation().points_N.size());
+  }
+  if (k.planned) plan_ms_.push_back(k.plan_time_s * 1e3);
+  if (k.control != ControlStatus::ok) ++controller_failures_;
+  control_ms_.push_back(stack.controller().report().compute_time_s * 1e3);
+  track_se_ += (plant.true_relative().p_NB_N - task_sample(task_, t).p_N).squaredNorm();
+}
+
+void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, const Plant& plant) {
+  const QuadrotorState& uav = plant.uav();
+  uav_path_ += (uav.p_WB_W - plant.previous_uav_p_W()).norm();
+  const double ugv_dx = plant.ugv().x_m - plant.previous_ugv().x_m, ugv_dy = plant.ugv().y_m - plant.previous_ugv().y_m;
+  ugv_path_ += std::sqrt(ugv_dx * ugv_dx + ugv_dy * ugv_dy);
+  if (!finite) return end(TrialOutcome::diverged, "non-finite state", t);
+  update_minima(tick, t, plant);
+  const RelativeState rel = plant.true_relative();
+  const double dist = rel.p_NB_N.norm();
+  if (dist > sim_.max_relative_distance_m)
+    return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
+                                           format_number(sim_.max_relative_distance_m) + " m)", t);
+  const SimOptions& so = sim_;
+  auto at = [](const Eigen::Vector3d& p) {
+    return "(" + format_number(p.x()) + ", " + format_number(p.y()) + ", " + format_number(p.z()) + ") m in W";
+  };
+  const Clearance& clearance = plant.clearance();
+  if (so.end_on_contact && clearance.distance_m < so.collision_clearance_m)
+    return end(TrialOutcome::collision, "UAV sphere " + format_number(clearance.distance_m) + " m from obstacle " +
+                                            std::to_string(clearance.obstacle) + " at " + at(uav.p_WB_W) + " (limit " +
+                                            format_number(so.collision_clearance_m) + " m)", t);
+  const TaskParams& task = task_;
+  const double radius = uav_radius_m_;
+  // Landing: above the deck's footprint the deck is the target, not an obstacle; the touchdown
+  // (the sphere reaching the deck plane) ends the trial either way.
+  const Eigen::Vector2d half_deck = 0.5 * ugv_.body_size_m.head<2>();
+  const bool over_deck = task.type == TaskType::directional_landing && std::abs(rel.p_NB_N.x()) <= half_deck.x() &&
+                         std::abs(rel.p_NB_N.y()) <= half_deck.y() && rel.p_NB_N.z() > -radius;
+  const double ugv_clearance = plant.ugv_clearance();
+  if (so.end_on_contact && !over_deck && ugv_clearance < so.collision_clearance_m)
+    return end(TrialOutcome::ugv_collision, "UAV sphere " + format_number(ugv_clearance) + " m from the UGV body at " +
+                                                at(uav.p_WB_W) + " (limit " + format_number(so.collision_clearance_m) + " m)", t);
+  if (so.end_on_contact && uav.p_WB_W.z() <= radius)
+    return end(TrialOutcome::ground_contact, "UAV sphere touched the ground at " + at(uav.p_WB_W), t);
+  if (over_deck && rel.p_NB_N.z() - radius <= 0.0) {
+    const double off = rel.p_NB_N.head<2>().norm(), speed = rel.v_NB_N.norm();
+    const double tilt = rad2deg(std::acos(std::clamp((rel.q_NB * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)));
+    const std::string what = "touchdown " + format_number(off) + " m from the pad centre at " + format_number(speed) +
+                             " m/s, tilted " + format_number(tilt) + " deg";
+    if (off <= task.pad_tolerance_m && speed <= task.max_touchdown_speed_mps && tilt <= task.max_touchdown_tilt_deg)
+      return end(TrialOutcome::success, what, t);
+    return end(TrialOutcome::landing_failed, what + " (limits " + format_number(task.pad_tolerance_m) + " m, " +
+                                                 format_number(task.max_touchdown_speed_mps) + " m/s, " +
+                                                 format_number(task.max_touchdown_tilt_deg) + " deg)", t);
+  }
+  if (task.type == TaskType::navigation && (rel.p_NB_N - task.point_N).norm() < task.goal_tolerance_m)
+    return end(TrialOutcome::success, "reached the goal (" + format_number(task.point_N.x()) + ", " +
+                                          format_number(task.point_N.y()) + ", " + format_number(task.point_N.z()) + ") m in N", t);
+  const bool task_ends_trial = task.type == TaskType::directional_landing || task.type == TaskType::navigation;
+  const RandomGoalDriver* driver = plant.ugv_driver();
+  if (driver && !task_ends_trial && driver->status() == UgvDriverStatus::reached)
+    return end(TrialOutcome::success, "the UGV reached its goal (" + format_number(driver->goal_W().x()) + ", " +
+                                          format_number(driver->goal_W().y()) + ") m", t);
+  if (tick >= total_ticks_) {
+    const bool has_goal = driver || task_ends_trial;
+    end(has_goal ? TrialOutcome::timeout : TrialOutcome::completed,
+        has_goal ? "the task was not completed after " + format_number(so.duration_s) + " s" : "ran the full duration", t);
+  }
+}
+
+TrialMetrics TrialMonitor::metrics(const Plant& plant, const UavStack& stack) const {
+  TrialMetrics m;
+  m.min_clearance_m = clearance_min_.distance_m;
+  m.min_clearance_time_s = clearance_min_time_;
+  m.min_clearance_p_W = clearance_min_p_W_;
+  m.min_clearance_obstacle = clearance_min_.obstacle;
+  m.min_ugv_clearance_m = ugv_clearance_min_;
+  m.control_ticks = static_cast<std::int64_t>(control_ms_.size());
+  m.tracking_rmse_m = m.control_ticks ? std::sqrt(track_se_ / static_cast<double>(m.control_ticks)) : 0.0;
+  m.uav_path_m = uav_path_;
+  m.ugv_path_m = ugv_path_;
+  median_p99(plan_ms_, &m.planner_median_ms, &m.planner_p99_ms);
+  median_p99(control_ms_, &m.control_median_ms, &m.control_p99_ms);
+  m.controller_failures = controller_failures_;
+  m.lidar_frames = frames_seen_;
+  m.lidar_points_per_frame = frames_seen_ ? points_sum_ / static_cast<double>(frames_seen_) : 0.0;
+  m.faults = plant.fault_counts();
+  m.rejected_points = stack.rejected_points();
+  m.rejected_imu = stack.rejected_imu();
+  const RandomGoalDriver* driver = plant.ugv_driver();
+  if (driver && driver->status() != UgvDriverStatus::no_goal) {
+    m.ugv_goal_distance_m = (driver->goal_W() - ugv_start_xy_W_).norm();
+    m.ugv_planned_path_m = driver->path_length_m();
+  }
+  return m;
+}
+
+}  // namespace conisim
