@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace conisim {
 
@@ -28,6 +29,13 @@ double mcnemar_exact_p(std::int64_t b, std::int64_t c) {
   }
   const double tail = std::exp(log_sum);
   return std::min(1.0, 2.0 * tail);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double rank = std::max(0.0, q * static_cast<double>(v.size()));  // floor by the conversion below
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(rank))];
 }
 
 }  // namespace conisim
