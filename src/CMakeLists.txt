@@ -35,7 +35,7 @@ conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/ca
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc
                   PRIVATE_DEPENDS yaml-cpp)
-conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
+conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
 conisim_component(sim SOURCES sim/simulation.cpp sim/run.cpp sim/ugv_driver.cpp sim/campaign.cpp sim/campaign_table.cpp
