@@ -26,8 +26,9 @@ target_link_libraries(conisim_world PUBLIC octomap octomath)  # World hands out 
 conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp sensors/lidar.cpp sensors/faults.cpp
                   DEPENDS conisim::world)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::sensors conisim::dynamics)
-conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planning/reference.cpp planning/grid_map.cpp
-                  planning/velocity_obstacles.cpp planning/ego_planner.cpp planning/factory.cpp
+conisim_component(planning SOURCES planning/coni_oa.cpp planning/coni_oa_calibration.cpp planning/task.cpp
+                  planning/reference.cpp planning/grid_map.cpp planning/velocity_obstacles.cpp planning/ego_planner.cpp
+                  planning/factory.cpp
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::planning conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
