@@ -51,7 +51,12 @@ target_compile_definitions(conisim_deps PRIVATE CONISIM_OCTOMAP_VERSION="${octom
                            CONISIM_YAMLCPP_VERSION="${yaml-cpp_VERSION}" CONISIM_LBFGS_VERSION="${CONISIM_LBFGS_PKG_VERSION}")
 target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
-add_library(conisim_cli_lib STATIC cli/commands.cpp cli/bench.cpp)
+add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_version.cpp cli/cmd_run.cpp cli/cmd_world.cpp
+            cli/cmd_lidar.cpp cli/cmd_calibrate.cpp cli/cmd_campaign.cpp cli/cmd_regress.cpp cli/cmd_merge.cpp
+            cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp
+            cli/bench/registry.cpp cli/bench/printer.cpp cli/bench/support.cpp cli/bench/physics.cpp cli/bench/lidar.cpp
+            cli/bench/planner.cpp cli/bench/gridmap.cpp cli/bench/mpc.cpp cli/bench/trial.cpp cli/bench/campaign.cpp
+            cli/bench/scale.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)

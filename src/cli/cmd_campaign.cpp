@@ -1,0 +1,51 @@
+// `conisim campaign`: run (or resume) every trial of a campaign file.
+#include <unistd.h>
+
+#include "conisim/config/campaign.hpp"
+#include "conisim/sim/campaign.hpp"
+#include "subcommands.hpp"
+
+namespace conisim::cli {
+namespace {
+
+struct CampaignArgs {
+  std::string file, out, shard = "1/1", time_series;
+  int jobs = 1;
+};
+
+int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
+  const CampaignSpec spec = load_campaign(a.file);
+  CampaignRunOptions o;
+  o.out_dir = a.out;
+  o.jobs = a.jobs;
+  parse_shard(a.shard, o);
+  o.progress_bar = ::isatty(STDERR_FILENO) == 1;
+  if (!a.time_series.empty())
+    for (const auto& e : enum_labels(TimeSeriesMode{}))
+      if (a.time_series == e.label) o.time_series_override = static_cast<int>(e.value);
+  const CampaignRunSummary s = run_campaign(spec, o, ctx.log);
+  io::JsonWriter w(ctx.out, kStreamNumbers);
+  w.begin_object().field("campaign", spec.name).field("selected", s.selected).field("already_done", s.already_done);
+  w.field("finished", s.finished).field("interrupted", s.interrupted).field("wall_time_s", s.wall_time_s);
+  w.field("time_series", s.series).field("output", s.h5.string()).end_object();
+  ctx.out << "\n";
+  return s.interrupted ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+void add_campaign_command(CLI::App& app, CliContext& ctx) {
+  CampaignArgs& a = ctx.hold<CampaignArgs>();
+  auto* cmd = app.add_subcommand("campaign", "Run (or resume) every trial of a campaign file (docs/campaign.md)");
+  cmd->add_option("file", a.file, "Campaign YAML (a `campaign:` section)")->required();
+  cmd->add_option("--out", a.out, "Output directory: journal.tsv (resumable) and campaign.h5")->required();
+  cmd->add_option("-j,--jobs", a.jobs, "Worker processes")->check(CLI::PositiveNumber);
+  cmd->add_option("--shard", a.shard, "K/N: run the trials whose index % N == K - 1");
+  cmd->add_option("--time-series", a.time_series,
+                  "none | failures | all: trials whose full time series go into "
+                  "campaign.h5 (default: the file's campaign.time_series, else none)")
+      ->check(CLI::IsMember({"none", "failures", "all"}));
+  cmd->callback([&ctx, &a] { ctx.exit_status = cmd_campaign(a, ctx); });
+}
+
+}  // namespace conisim::cli

@@ -1,0 +1,33 @@
+// `conisim merge`: join the campaign.h5 files of `campaign --shard K/N` runs into one.
+#include "conisim/sim/campaign.hpp"
+#include "subcommands.hpp"
+
+namespace conisim::cli {
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+int cmd_merge(const MergeArgs& a, CliContext& ctx) {
+  const std::vector<std::filesystem::path> in(a.inputs.begin(), a.inputs.end());
+  const MergeSummary m = merge_campaign_files(in, a.out);
+  io::JsonWriter w(ctx.out, kStreamNumbers);
+  w.begin_object().field("merged_shards", m.shards).field("of", m.of).field("trials", m.trials);
+  w.field("complete", m.complete).field("output", a.out).end_object();
+  ctx.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app, CliContext& ctx) {
+  MergeArgs& a = ctx.hold<MergeArgs>();
+  auto* cmd = app.add_subcommand("merge", "Join the campaign.h5 files of `campaign --shard K/N` runs into one");
+  cmd->add_option("shards", a.inputs, "campaign.h5 files (or their directories)")->required();
+  cmd->add_option("--out", a.out, "Merged campaign.h5")->required();
+  cmd->callback([&ctx, &a] { ctx.exit_status = cmd_merge(a, ctx); });
+}
+
+}  // namespace conisim::cli
