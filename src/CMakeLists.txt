@@ -25,8 +25,9 @@ conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynam
 conisim_component(control SOURCES control/command_schedule.cpp control/controller.cpp
                   DEPENDS conisim::dynamics)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::dynamics)
-conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planning/reference.cpp planning/grid_map.cpp
-                  planning/velocity_obstacles.cpp planning/ego_planner.cpp planning/factory.cpp
+conisim_component(planning SOURCES planning/coni_oa.cpp planning/coni_oa_calibration.cpp planning/task.cpp
+                  planning/reference.cpp planning/grid_map.cpp planning/velocity_obstacles.cpp planning/ego_planner.cpp
+                  planning/factory.cpp
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
@@ -44,7 +45,7 @@ conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/ca
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc conisim::ugv
                   PRIVATE_DEPENDS yaml-cpp)
-conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
+conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
 conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp sim/campaign.cpp
@@ -59,7 +60,12 @@ target_compile_definitions(conisim_deps PRIVATE CONISIM_OCTOMAP_VERSION="${octom
                            CONISIM_YAMLCPP_VERSION="${yaml-cpp_VERSION}" CONISIM_LBFGS_VERSION="${CONISIM_LBFGS_PKG_VERSION}")
 target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
-add_library(conisim_cli_lib STATIC cli/commands.cpp cli/bench.cpp)
+add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_version.cpp cli/cmd_run.cpp cli/cmd_world.cpp
+            cli/cmd_lidar.cpp cli/cmd_calibrate.cpp cli/cmd_campaign.cpp cli/cmd_regress.cpp cli/cmd_merge.cpp
+            cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp
+            cli/bench/registry.cpp cli/bench/printer.cpp cli/bench/support.cpp cli/bench/physics.cpp cli/bench/lidar.cpp
+            cli/bench/planner.cpp cli/bench/gridmap.cpp cli/bench/mpc.cpp cli/bench/trial.cpp cli/bench/campaign.cpp
+            cli/bench/scale.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)

@@ -4,15 +4,16 @@
 #include <cmath>
 
 #include "conisim/math/rotation.hpp"
+#include "conisim/math/stats.hpp"
 
 namespace conisim {
 
 namespace {
-void median_p99(std::vector<double> v, double* median, double* p99) {
+/// Nearest-rank median and p99 (math/stats.hpp); both stay 0 when nothing ran.
+void median_p99(const std::vector<double>& v, double* median, double* p99) {
   if (v.empty()) return;
-  std::sort(v.begin(), v.end());
-  *median = v[v.size() / 2];
-  *p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
+  *median = percentile(v, 0.5);
+  *p99 = percentile(v, 0.99);
 }
 }  // namespace
 
