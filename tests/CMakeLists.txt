@@ -75,3 +75,4 @@ conisim_test(sim/faults_test.cpp LIBS conisim::sim)
 # scripts/sanitize.sh runs for a bounded time; in every build each runs its seed corpus and its
 # kept crashers as a regression test.
 add_subdirectory(fuzz)
+conisim_test(wall/truth_wall_test.cpp)
