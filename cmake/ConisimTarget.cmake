@@ -1,12 +1,20 @@
 # Common compile settings for every conisim target.
 function(conisim_settings target)
   # -Wno-array-bounds: GCC 12 false positives inside Eigen's AVX-512 loads of 3-vectors.
+  # -Wno-restrict (GCC 12): false positives in libstdc++'s operator+(const char*, std::string&&)
+  # (GCC bug 105329), reported inside <bits/char_traits.h> for any "text" + std::string.
   # -fno-math-errno and -fno-trapping-math let branch-free SIMD loops (sqrt, compare-and-select)
   # vectorise; neither changes a computed value (floating-point traps are never enabled).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-array-bounds
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                          -fopenmp-simd -fno-math-errno -fno-trapping-math)
   if(CONISIM_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+  elseif(CONISIM_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    target_compile_options(${target} PRIVATE -march=${CONISIM_ARCH})
+  endif()
+  if(CONISIM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(CONISIM_SANITIZE)
     # Any finding aborts (no recovery), so ctest and the fuzzers see it as a failure.

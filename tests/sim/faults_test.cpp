@@ -114,8 +114,11 @@ TEST(Faults, EachFaultIsSurvivedCountedAndCaught) {
     EXPECT_TRUE(std::isfinite(m.tracking_rmse_m)) << c.what;
     EXPECT_EQ(m.rejected_points, m.faults.nonfinite_points) << c.what;
     EXPECT_EQ(m.rejected_imu, m.faults.nonfinite_imu) << c.what;
-    if (std::string(c.what) == "solver failures") EXPECT_GT(m.controller_failures, 0) << c.what;
-    else EXPECT_GT(m.faults.total(), 0) << c.what;
+    if (std::string(c.what) == "solver failures") {
+      EXPECT_GT(m.controller_failures, 0) << c.what;
+    } else {
+      EXPECT_GT(m.faults.total(), 0) << c.what;
+    }
     // Faults draw from their own stream: the map and the UGV's drive are the clean trial's.
     EXPECT_EQ(sim.plant().world().obstacles().size(), clean.plant().world().obstacles().size()) << c.what;
     EXPECT_DOUBLE_EQ(sim.metrics().ugv_goal_distance_m, clean.metrics().ugv_goal_distance_m) << c.what;

@@ -233,7 +233,9 @@ TEST(Simulation, PlannerSitsBetweenTheTaskAndTheNmpcOnLidarPoints) {
       task_reference(l.scenario.task, sim.stack().observation().t_s, sim.stack().observation().n_hat,
                      l.scenario.planner.coni_oa.theta_low_deg, 20, 0.1, &task);
       const double diff = (sim.stack().reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
-      if (std::string(planner) == "none") ASSERT_EQ(diff, 0.0);
+      if (std::string(planner) == "none") {
+        ASSERT_EQ(diff, 0.0);
+      }
     }
     EXPECT_EQ(sim.outcome(), TrialOutcome::timeout);  // 3 s of a random-goal trial: the UGV is still driving
     EXPECT_EQ(sim.metrics().controller_failures, 0);

@@ -93,7 +93,7 @@ std::vector<Violation> tree_violations(const std::set<std::string>& only = {}) {
   const fs::path root(CONISIM_SOURCE_DIR);
   for (const auto& [component, deps] : kLayers) {
     if (!only.empty() && !only.count(component)) continue;
-    for (const fs::path dir : {root / "include" / "conisim" / component, root / "src" / component}) {
+    for (const fs::path& dir : {root / "include" / "conisim" / component, root / "src" / component}) {
       if (!fs::is_directory(dir)) continue;
       for (const auto& e : fs::recursive_directory_iterator(dir)) {
         if (!e.is_regular_file()) continue;
@@ -127,10 +127,12 @@ TEST(Wall, EveryComponentDirectoryIsInTheLayerTable) {
   const fs::path root(CONISIM_SOURCE_DIR);
   std::set<std::string> known;
   for (const auto& [name, deps] : kLayers) known.insert(name);
-  for (const std::string exempt : {"cli", "deps"}) known.insert(exempt);  // the top: the program and its self-test
-  for (const fs::path dir : {root / "include" / "conisim", root / "src"})
+  for (const char* exempt : {"cli", "deps"}) known.insert(exempt);  // the top: the program and its self-test
+  for (const fs::path& dir : {root / "include" / "conisim", root / "src"})
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_directory()) EXPECT_TRUE(known.count(e.path().filename().string())) << e.path() << " is not in kLayers";
+      if (e.is_directory()) {
+        EXPECT_TRUE(known.count(e.path().filename().string())) << e.path() << " is not in kLayers";
+      }
 }
 
 TEST(Wall, TheCheckCatchesEachKindOfBreach) {

@@ -69,7 +69,9 @@ TEST(Primitives, BoundsContainTheShape) {
     const Aabb b = bounds(s);
     for (int i = 0; i < 5000; ++i) {
       const Eigen::Vector3d p = rng.normal3(2.0) + Eigen::Vector3d(0, 0, 1.5);
-      if (signed_distance(s, p) < 0.0) EXPECT_TRUE((p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all());
+      if (signed_distance(s, p) < 0.0) {
+        EXPECT_TRUE((p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all());
+      }
     }
   }
 }
