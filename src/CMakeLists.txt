@@ -31,18 +31,22 @@ conisim_component(planning SOURCES planning/coni_oa.cpp planning/task.cpp planni
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::planning conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
-conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/campaign.cpp ${GEN}/embedded_files.cpp
+conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
-conisim_component(sim SOURCES sim/simulation.cpp sim/run.cpp sim/ugv_driver.cpp sim/campaign.cpp sim/campaign_table.cpp
-                          sim/regression.cpp
+conisim_component(sim SOURCES sim/simulation.cpp sim/trial_metrics.cpp sim/run.cpp sim/ugv_driver.cpp
                   DEPENDS conisim::config conisim::control conisim::dynamics conisim::io conisim::world
-                          conisim::sensors conisim::perception conisim::mpc conisim::planning
-                  PRIVATE_DEPENDS yaml-cpp)
+                          conisim::sensors conisim::perception conisim::mpc conisim::planning)
+# Campaigns: the campaign file and its expansion, the journal, campaign.h5, the worker pool, the
+# runner, merge, replay, the table and the regression floors. It runs trials (sim); sim never sees it.
+conisim_component(campaign SOURCES campaign/spec.cpp campaign/records.cpp campaign/journal.cpp campaign/campaign_file.cpp
+                          campaign/worker_pool.cpp campaign/runner.cpp campaign/merge.cpp campaign/replay.cpp
+                          campaign/table.cpp campaign/regression.cpp
+                  DEPENDS conisim::sim conisim::io conisim::config conisim::math)
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11
                                   Eigen3::Eigen)
@@ -52,7 +56,7 @@ target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
 add_library(conisim_cli_lib STATIC cli/commands.cpp cli/bench.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps conisim::planning CLI11::CLI11)
+target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
 add_executable(conisim cli/main.cpp)
 target_link_libraries(conisim PRIVATE conisim_cli_lib)

@@ -9,7 +9,7 @@
 
 #include "conisim/cli/commands.hpp"
 #include "conisim/config/loader.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/simulation.hpp"
 #include "conisim/math/rng.hpp"
@@ -537,11 +537,7 @@ int bench_campaign(const std::string& file, const std::string& shard, const std:
   }
   // Every field but the wall and compute times must agree between worker counts.
   auto same = [](const TrialRecord& a, const TrialRecord& b) {
-    return a.index == b.index && a.key == b.key && a.seed == b.seed && a.ran == b.ran && a.outcome == b.outcome &&
-           a.outcome_time_s == b.outcome_time_s && a.min_clearance_m == b.min_clearance_m && a.tracking_rmse_m == b.tracking_rmse_m &&
-           a.uav_path_m == b.uav_path_m && a.ugv_path_m == b.ugv_path_m && a.controller_failures == b.controller_failures &&
-           a.faults_injected == b.faults_injected && a.inputs_rejected == b.inputs_rejected &&
-           a.message == b.message;
+    return journal_line(without_wall_clock(a)) == journal_line(without_wall_clock(b));
   };
   bool identical = true;
   for (std::size_t k = 1; k < records.size(); ++k) {

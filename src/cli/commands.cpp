@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,9 +16,9 @@
 #include "conisim/io/h5.hpp"
 #include "conisim/io/pointcloud.hpp"
 #include "conisim/sim/run.hpp"
-#include "conisim/sim/campaign.hpp"
-#include "conisim/sim/regression.hpp"
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/campaign.hpp"
+#include "conisim/campaign/regression.hpp"
+#include "conisim/campaign/table.hpp"
 #include "conisim/world/world.hpp"
 
 #include <octomap/OcTree.h>
@@ -96,6 +98,10 @@ LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
   return load_scenario(path, opts);
 }
 
+// SIGINT/SIGTERM during `conisim campaign`: the runner polls this flag and stops its workers.
+std::atomic<bool> g_campaign_stop{false};
+void on_campaign_stop(int) { g_campaign_stop = true; }
+
 int cmd_campaign(const std::string& file, const std::string& out, int jobs, const std::string& shard, const std::string& time_series) {
   const CampaignSpec spec = load_campaign(file);
   CampaignRunOptions o;
@@ -106,7 +112,10 @@ int cmd_campaign(const std::string& file, const std::string& out, int jobs, cons
   if (!time_series.empty())
     for (const auto& e : enum_labels(TimeSeriesMode{}))
       if (time_series == e.label) o.time_series_override = static_cast<int>(e.value);
+  o.stop_requested = [] { return g_campaign_stop.load(); };
+  const auto old_int = std::signal(SIGINT, on_campaign_stop), old_term = std::signal(SIGTERM, on_campaign_stop);
   const CampaignRunSummary s = run_campaign(spec, o, std::cerr);
+  std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
   std::cout << "{\"campaign\":\"" << spec.name << "\",\"selected\":" << s.selected << ",\"already_done\":" << s.already_done
             << ",\"finished\":" << s.finished << ",\"interrupted\":" << (s.interrupted ? "true" : "false") << ",\"wall_time_s\":"
             << s.wall_time_s << ",\"time_series\":" << s.series << ",\"output\":\"" << s.h5.string() << "\"}\n";
@@ -623,7 +632,7 @@ int cli_main(int argc, char** argv) {
         // The trial's own scenario: the base and its overrides, then any --set given here.
         const ReplaySpec r = replay_spec(replay_file, replay_trial);
         std::cerr << "conisim run: replaying " << r.record.key << " (seed " << r.record.seed << "; recorded outcome "
-                  << to_string(r.record.outcome) << ", minimum clearance " << r.record.min_clearance_m << " m)\n";
+                  << to_string(r.record.outcome) << ", minimum clearance " << r.record.metric("min_clearance_m") << " m)\n";
         CommonOptions replay = common;
         replay.overrides = r.overrides;
         replay.overrides.insert(replay.overrides.end(), common.overrides.begin(), common.overrides.end());

@@ -3,6 +3,8 @@
 // and overrides are merged on that tree, and a visitor walks the Scenario's field lists to read it.
 #include "conisim/config/loader.hpp"
 
+#include "conisim/config/document.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -51,49 +53,33 @@ std::string Check::describe() const {
   return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
 }
 
+const ConfigNode* ConfigNode::find(const std::string& key) const {
+  for (const auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
+}
+ConfigNode* ConfigNode::find(const std::string& key) {
+  for (auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
+}
+const char* ConfigNode::type_name() const {
+  switch (type) {
+    case Type::null: return "nothing (null)";
+    case Type::scalar: return "a scalar";
+    case Type::sequence: return "a list";
+    case Type::map: return "a mapping";
+  }
+  return "?";
+}
+
 namespace {
 
 using Kind = ConfigError::Kind;
 
 // ---------------------------------------------------------------------------------------------
-// The tree.
-struct Entry;  // a map entry: key and value (a pair<string, Node> would need Node complete here)
-struct Node {
-  enum class Type { null, scalar, sequence, map };
-  Type type = Type::null;
-  std::string scalar;
-  std::vector<Node> items;
-  std::vector<Entry> entries;
-  SourceMark mark;      // where the value starts
-  SourceMark key_mark;  // where its key is, for map values
-
-  const Node* find(const std::string& key) const;
-  Node* find(const std::string& key);
-  const char* type_name() const {
-    switch (type) {
-      case Type::null: return "nothing (null)";
-      case Type::scalar: return "a scalar";
-      case Type::sequence: return "a list";
-      case Type::map: return "a mapping";
-    }
-    return "?";
-  }
-};
-struct Entry {
-  Entry(std::string k, Node v) : first(std::move(k)), second(std::move(v)) {}
-  std::string first;
-  Node second;
-};
-const Node* Node::find(const std::string& key) const {
-  for (const auto& [k, v] : entries)
-    if (k == key) return &v;
-  return nullptr;
-}
-Node* Node::find(const std::string& key) {
-  for (auto& [k, v] : entries)
-    if (k == key) return &v;
-  return nullptr;
-}
+// The tree (include/conisim/config/document.hpp): files are parsed into ConfigNodes.
+using Node = ConfigNode;
 
 SourceMark mark_of(const YAML::Mark& m, const std::string& file, int line_offset = 0, int col_offset = 0) {
   if (m.is_null()) return {file, 0, 0};
@@ -217,6 +203,13 @@ double read_number(const Node& n, const std::string& path, const char* unit, con
   return x;
 }
 
+std::size_t label_index(const Node& n, const std::string& path, const std::vector<std::string>& labels) {
+  if (n.type != Node::Type::scalar) type_error(n, path, "one of: " + did_you_mean("", labels));
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (n.scalar == labels[i]) return i;
+  throw ConfigError(Kind::out_of_range, n.mark, path, "unknown value '" + n.scalar + "': " + did_you_mean(n.scalar, labels));
+}
+
 template <class T> struct is_eigen_fixed_vector : std::false_type {};
 template <int R> struct is_eigen_fixed_vector<Eigen::Matrix<double, R, 1>> : std::bool_constant<(R > 0)> {};
 
@@ -244,13 +237,7 @@ template <class T> void read_value(const Node& n, const std::string& path, T& fi
   } else if constexpr (std::is_enum_v<T>) {
     std::vector<std::string> labels;
     for (const auto& item : enum_labels(T{})) labels.emplace_back(item.label);
-    if (n.type != Node::Type::scalar) type_error(n, path, "one of: " + did_you_mean("", labels));
-    for (const auto& item : enum_labels(T{}))
-      if (n.scalar == item.label) {
-        field = item.value;
-        return;
-      }
-    throw ConfigError(Kind::out_of_range, n.mark, path, "unknown value '" + n.scalar + "': " + did_you_mean(n.scalar, labels));
+    field = enum_labels(T{})[label_index(n, path, labels)].value;
   } else if constexpr (is_eigen_fixed_vector<T>::value) {
     const int size = static_cast<int>(T::RowsAtCompileTime);
     const std::string expected = with_unit("a list of " + std::to_string(size) + " numbers", unit);
@@ -553,6 +540,66 @@ LoadedScenario load(const Source& src, const LoadOptions& options) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The checked-document API (document.hpp): the same parser, readers and key check as scenarios.
+ConfigNode parse_config_yaml(const std::string& text, const std::string& file) { return parse_yaml(text, file); }
+
+ConfigNode read_config_file(const fs::path& file, const std::string& what) {
+  std::string text;
+  if (!read_file(file, &text)) throw ConfigError(Kind::missing_file, {file.string(), 0, 0}, "", "cannot read the " + what);
+  return parse_yaml(text, file.string());
+}
+
+namespace {
+YAML::Node to_yaml(const ConfigNode& n) {
+  switch (n.type) {
+    case ConfigNode::Type::null: return YAML::Node(YAML::NodeType::Null);
+    case ConfigNode::Type::scalar: return YAML::Node(n.scalar);
+    case ConfigNode::Type::sequence: {
+      YAML::Node y(YAML::NodeType::Sequence);
+      for (const auto& item : n.items) y.push_back(to_yaml(item));
+      return y;
+    }
+    case ConfigNode::Type::map: {
+      YAML::Node y(YAML::NodeType::Map);
+      for (const auto& [k, v] : n.entries) y[k] = to_yaml(v);
+      return y;
+    }
+  }
+  return {};
+}
+}  // namespace
+
+std::string flow_yaml(const ConfigNode& n) {
+  // yaml-cpp's emitter writes a value from its content alone (a quoted scalar's style is not kept
+  // by its parser either), so this is the text campaign files always gave their level overrides.
+  YAML::Emitter e;
+  e << YAML::Flow << to_yaml(n);
+  return e.c_str();
+}
+
+template <class T> void read_config_value(const ConfigNode& n, const std::string& path, T& field, const char* unit, const Check& check) {
+  read_value(n, path, field, unit, check);
+}
+template void read_config_value<double>(const ConfigNode&, const std::string&, double&, const char*, const Check&);
+template void read_config_value<bool>(const ConfigNode&, const std::string&, bool&, const char*, const Check&);
+template void read_config_value<std::string>(const ConfigNode&, const std::string&, std::string&, const char*, const Check&);
+template void read_config_value<int>(const ConfigNode&, const std::string&, int&, const char*, const Check&);
+template void read_config_value<std::int64_t>(const ConfigNode&, const std::string&, std::int64_t&, const char*, const Check&);
+template void read_config_value<std::uint64_t>(const ConfigNode&, const std::string&, std::uint64_t&, const char*, const Check&);
+
+std::size_t read_config_label(const ConfigNode& n, const std::string& path, const std::vector<std::string>& labels) {
+  return label_index(n, path, labels);
+}
+
+void check_config_keys(const ConfigNode& map, const std::string& prefix, const std::vector<std::string>& allowed) {
+  for (const auto& [k, v] : map.entries)
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      throw ConfigError(Kind::unknown_key, v.key_mark, prefix + k, "unknown key; " + did_you_mean(k, allowed));
+}
+
+void config_type_error(const ConfigNode& n, const std::string& path, const std::string& expected) { type_error(n, path, expected); }
 
 std::string dump_yaml(const Scenario& scenario) {
   Scenario copy = scenario;

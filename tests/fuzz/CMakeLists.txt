@@ -1,13 +1,13 @@
 # name -> the components its reader lives in.
 set(CONISIM_FUZZ_HARNESSES scenario_yaml campaign_yaml point_cloud scan_pattern octomap campaign_h5 campaign_h5_bytes journal)
 set(fuzz_libs_scenario_yaml conisim::config)
-set(fuzz_libs_campaign_yaml conisim::config)
+set(fuzz_libs_campaign_yaml conisim::campaign)
 set(fuzz_libs_point_cloud conisim::io conisim::config)
 set(fuzz_libs_scan_pattern conisim::sensors)
 set(fuzz_libs_octomap conisim::world)
-set(fuzz_libs_campaign_h5 conisim::sim conisim::io)
-set(fuzz_libs_campaign_h5_bytes conisim::sim)
-set(fuzz_libs_journal conisim::sim)
+set(fuzz_libs_campaign_h5 conisim::campaign conisim::io)
+set(fuzz_libs_campaign_h5_bytes conisim::campaign)
+set(fuzz_libs_journal conisim::campaign)
 
 foreach(h IN LISTS CONISIM_FUZZ_HARNESSES)
   set(target fuzz_${h})

@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign.hpp"
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/campaign.hpp"
+#include "conisim/campaign/table.hpp"
 
 namespace conisim::fuzz {
 

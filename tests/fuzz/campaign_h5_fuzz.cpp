@@ -15,7 +15,7 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/io/h5.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
 #include "campaign_file_reads.hpp"
 #include "fuzz_input.hpp"

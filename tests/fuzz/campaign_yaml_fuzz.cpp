@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "conisim/config/campaign.hpp"
+#include "conisim/campaign/spec.hpp"
 #include "conisim/config/loader.hpp"
 #include "fuzz_input.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,4 @@
-#include "conisim/sim/regression.hpp"
-
-#include <yaml-cpp/yaml.h>
+#include "conisim/campaign/regression.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "conisim/config/document.hpp"
 #include "conisim/config/error.hpp"
 #include "conisim/config/fields.hpp"
 
@@ -15,60 +14,45 @@ namespace conisim {
 
 namespace {
 using Kind = ConfigError::Kind;
-SourceMark mark_of(const std::string& file, const YAML::Node& n) { return {file, n.Mark().line + 1, n.Mark().column + 1}; }
 
-std::int64_t integer(const std::string& file, const YAML::Node& n, const std::string& key) {
-  try {
-    const auto v = n.as<std::int64_t>();
-    if (v < 0) throw ConfigError(Kind::out_of_range, mark_of(file, n), key, "must be >= 0");
-    return v;
-  } catch (const YAML::Exception&) {
-    throw ConfigError(Kind::wrong_type, mark_of(file, n), key, "expected a non-negative integer");
-  }
+std::int64_t count(const ConfigNode& n, const std::string& key) {
+  std::int64_t v = 0;
+  read_config_value(n, key, v, "-", Check::non_negative());
+  return v;
 }
 }  // namespace
 
 FloorsFile load_floors(const std::filesystem::path& path) {
+  // The scenario loader's parser: located errors, duplicate keys refused, unknown keys suggested.
   const std::string file = path.string();
-  std::ifstream in(path);
-  if (!in) throw ConfigError(Kind::missing_file, {file, 0, 0}, "", "cannot read the floors file");
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(Kind::malformed_yaml, {file, e.mark.line + 1, e.mark.column + 1}, "", "malformed YAML: " + e.msg);
-  }
-  if (!root.IsMap()) throw ConfigError(Kind::invalid, {file, 1, 1}, "", "expected a mapping with `campaign`, `slack` and `floors`");
-  for (const auto& kv : root) {
-    const std::string k = kv.first.Scalar();
-    if (k != "campaign" && k != "slack" && k != "floors")
-      throw ConfigError(Kind::unknown_key, mark_of(file, kv.first), k, "unknown key (expected one of: campaign, slack, floors)");
-  }
+  const ConfigNode root = read_config_file(path, "floors file");
+  if (root.type != ConfigNode::Type::map)
+    throw ConfigError(Kind::invalid, {file, 1, 1}, "", "expected a mapping with `campaign`, `slack` and `floors`");
+  check_config_keys(root, "", {"campaign", "slack", "floors"});
   FloorsFile f;
-  if (!root["campaign"] || !root["campaign"].IsScalar())
-    throw ConfigError(Kind::invalid, {file, 1, 1}, "campaign", "required: the campaign's name and expansion hash (\"name hash\")");
-  f.campaign = root["campaign"].Scalar();
-  if (root["slack"]) f.slack = integer(file, root["slack"], "slack");
-  const YAML::Node fl = root["floors"];
-  if (!fl || !fl.IsMap()) throw ConfigError(Kind::invalid, {file, 1, 1}, "floors", "required: a mapping planner -> {floor, measured, trials}");
-  for (const auto& kv : fl) {
-    const std::string name = kv.first.Scalar();
+  const ConfigNode* campaign = root.find("campaign");
+  if (!campaign || campaign->type != ConfigNode::Type::scalar)
+    throw ConfigError(Kind::invalid, campaign ? campaign->mark : SourceMark{file, 1, 1}, "campaign",
+                      "required: the campaign's name and expansion hash (\"name hash\")");
+  f.campaign = campaign->scalar;
+  if (const ConfigNode* slack = root.find("slack")) f.slack = count(*slack, "slack");
+  const ConfigNode* fl = root.find("floors");
+  if (!fl || fl->type != ConfigNode::Type::map)
+    throw ConfigError(Kind::invalid, fl ? fl->mark : SourceMark{file, 1, 1}, "floors",
+                      "required: a mapping planner -> {floor, measured, trials}");
+  for (const auto& [name, entry] : fl->entries) {
     const std::string key = "floors." + name;
-    if (!kv.second.IsMap()) throw ConfigError(Kind::wrong_type, mark_of(file, kv.second), key, "expected {floor, measured, trials}");
+    if (entry.type != ConfigNode::Type::map) config_type_error(entry, key, "{floor, measured, trials}");
+    check_config_keys(entry, key + ".", {"floor", "measured", "trials"});
     PlannerFloor p;
     p.planner = name;
-    for (const auto& e : kv.second) {
-      const std::string k = e.first.Scalar();
-      if (k == "floor") p.floor = integer(file, e.second, key + ".floor");
-      else if (k == "measured") p.measured = integer(file, e.second, key + ".measured");
-      else if (k == "trials") p.trials = integer(file, e.second, key + ".trials");
-      else throw ConfigError(Kind::unknown_key, mark_of(file, e.first), key + "." + k, "unknown key (expected floor, measured, trials)");
-    }
-    if (!kv.second["floor"]) throw ConfigError(Kind::invalid, mark_of(file, kv.second), key + ".floor", "required");
+    const ConfigNode* floor = entry.find("floor");
+    if (!floor) throw ConfigError(Kind::invalid, entry.mark, key + ".floor", "required");
+    p.floor = count(*floor, key + ".floor");
+    if (const ConfigNode* n = entry.find("measured")) p.measured = count(*n, key + ".measured");
+    if (const ConfigNode* n = entry.find("trials")) p.trials = count(*n, key + ".trials");
     if (p.trials > 0 && p.floor > p.trials)
-      throw ConfigError(Kind::out_of_range, mark_of(file, kv.second["floor"]), key + ".floor", "exceeds the planner's trials");
+      throw ConfigError(Kind::out_of_range, floor->mark, key + ".floor", "exceeds the planner's trials");
     f.floors.push_back(p);
   }
   return f;

@@ -64,9 +64,11 @@ inline constexpr std::int64_t kMaxCampaignTrials = 10'000'000;
 inline constexpr std::int64_t kMaxCheckedCells = 1024;
 
 /// Reads a campaign file (`campaign:` section; docs/campaign.md) and loads the base scenario with
-/// every cell's overrides, so a bad key or value anywhere fails here, before any trial runs.
-/// Throws ConfigError with file, line, column and key for anything malformed; an error in an
-/// override names the line of the campaign file where that override is written.
+/// every cell's overrides, so a bad key or value anywhere fails here, before any trial runs. The
+/// file is read as scenarios are (config/document.hpp): duplicate keys are refused, unknown keys
+/// get a suggestion, values are read by the loader's typed readers. Throws ConfigError with file,
+/// line, column and key for anything malformed; an error in an override names the line of the
+/// campaign file where that override is written.
 CampaignSpec load_campaign(const std::filesystem::path& file);
 
 /// Every trial of the campaign, in a fixed order (cells row-major, trials inner).

@@ -1,4 +1,4 @@
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/table.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 
 #include "conisim/config/fields.hpp"
 #include "conisim/io/h5.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
 
 namespace conisim {

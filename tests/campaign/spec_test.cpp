@@ -1,4 +1,4 @@
-#include "conisim/config/campaign.hpp"
+#include "conisim/campaign/spec.hpp"
 
 #include <gtest/gtest.h>
 
@@ -125,6 +125,29 @@ TEST(Campaign, BadCampaignFilesFailWithFileLineAndKey) {
     }
     fs::remove(p);
   }
+}
+
+// Read as scenarios are: a key given twice is refused (yaml-cpp alone keeps one silently), and an
+// unknown key gets the loader's suggestion.
+TEST(Campaign, DuplicateKeysAreRefusedAndUnknownKeysGetASuggestion) {
+  const fs::path dup = write_campaign("duplicate_key", "campaign:\n  name: x\n" + kBase + "  trials: 2\n  trials: 3\n");
+  try {
+    load_campaign(dup);
+    ADD_FAILURE() << "loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.mark().line, 5) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
+  }
+  fs::remove(dup);
+  const fs::path typo = write_campaign("typo", "campaign:\n  name: x\n" + kBase + "  trails: 3\n");
+  try {
+    load_campaign(typo);
+    ADD_FAILURE() << "loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.kind(), ConfigError::Kind::unknown_key);
+    EXPECT_NE(std::string(e.what()).find("did you mean 'trials'?"), std::string::npos) << e.what();
+  }
+  fs::remove(typo);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <tuple>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign.hpp"
-#include "conisim/sim/simulation.hpp"
+#include "conisim/campaign/campaign_file.hpp"
+#include "conisim/sim/trial_metrics.hpp"
 
 namespace conisim {
 

@@ -12,7 +12,7 @@
 #include <span>
 
 #include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/table.hpp"
 
 namespace conisim {
 
@@ -29,7 +29,8 @@ struct FloorsFile {
   std::vector<PlannerFloor> floors;
 };
 
-/// Reads floors.yaml; throws ConfigError with file, line and key.
+/// Reads floors.yaml as scenarios are read (config/document.hpp); throws ConfigError with file,
+/// line and key.
 FloorsFile load_floors(const std::filesystem::path& file);
 /// Writes floors.yaml (atomically) with a comment saying how it was made.
 void save_floors(const FloorsFile& f, const std::filesystem::path& file, const std::string& provenance);

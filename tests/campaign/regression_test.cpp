@@ -1,6 +1,6 @@
 // Success-rate floors (conisim regress): pooling per planner, missing trials as failures, the
 // floors file's errors and its round trip, and refusal of another campaign's floors.
-#include "conisim/sim/regression.hpp"
+#include "conisim/campaign/regression.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -122,6 +122,10 @@ TEST_F(FloorsFileTest, BadFloorsFilesNameTheLineAndKey) {
   EXPECT_NE(error_of("floors:\n  vo: {floor: 3}\n").find("campaign"), std::string::npos);
   EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {measured: 3}\n").find("floors.vo.floor"), std::string::npos);
   EXPECT_NE(error_of("campaign: [\n").find("malformed"), std::string::npos);
+  // Read as scenarios are: a duplicate key is refused at its line, a misspelt one gets a suggestion.
+  EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {floor: 3, floor: 4}\n").find(":3:"), std::string::npos);
+  EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {floor: 3, floor: 4}\n").find("duplicate key"), std::string::npos);
+  EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {flor: 3}\n").find("did you mean 'floor'?"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,57 @@
+#pragma once
+// `conisim campaign`: every trial of a campaign file, in worker processes (worker_pool.hpp), each
+// finished trial appended durably to the journal (journal.hpp) so that a killed run resumes
+// without losing or repeating one; at the end the records go to campaign.h5 (campaign_file.hpp).
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include "conisim/campaign/journal.hpp"
+#include "conisim/campaign/records.hpp"
+#include "conisim/campaign/spec.hpp"
+
+namespace conisim {
+
+struct CampaignRunOptions {
+  std::filesystem::path out_dir;  // journal.tsv and campaign.h5 go here
+  int jobs = 1;                   // worker processes
+  int shard = 1, shards = 1;      // run trials whose index % shards == shard - 1
+  double progress_period_s = 5.0; // a progress line on the log this often
+  bool progress_bar = false;      // a terminal: one bar redrawn in place (twice a second) instead
+  int time_series_override = -1;  // >= 0: a TimeSeriesMode replacing the campaign file's
+  /// Polled while the trials run (the CLI's SIGINT/SIGTERM flag): true stops the workers, and the
+  /// file holds the trials finished so far. Empty: never.
+  std::function<bool()> stop_requested;
+};
+
+struct CampaignRunSummary {
+  std::int64_t selected = 0;      // trials of this shard
+  std::int64_t already_done = 0;  // found in the journal at the start
+  std::int64_t finished = 0;      // in the journal at the end
+  bool interrupted = false;       // stop requested: the file holds the trials finished so far
+  double wall_time_s = 0.0;       // of this invocation
+  std::int64_t series = 0;        // trials with their time series in the file
+  std::filesystem::path h5;
+};
+
+/// Parses "K/N" (--shard) into options.shard and options.shards; InputError when malformed.
+void parse_shard(const std::string& text, CampaignRunOptions& options);
+
+/// The journal's identity line for the campaign and the options' shard.
+inline std::string campaign_fingerprint(const CampaignSpec& spec, const CampaignRunOptions& options) {
+  return campaign_fingerprint(spec, options.shard, options.shards);
+}
+
+/// Runs (or resumes) the campaign. Throws InputError for an unusable output directory or a
+/// journal of a different campaign.
+CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& options, std::ostream& log);
+
+/// One trial in this process (what each worker does). With a non-empty `series_h5` and a
+/// `mode` other than none, the trial's full time series go there (`conisim run`'s layout) when
+/// the mode keeps the trial (failures: every outcome but success).
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5 = {},
+                               TimeSeriesMode mode = TimeSeriesMode::none);
+
+}  // namespace conisim

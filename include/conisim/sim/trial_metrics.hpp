@@ -1,0 +1,136 @@
+#pragma once
+// How a trial ended and what it measured. The metrics are declared once, in TrialMetrics::visit:
+// name (with its unit suffix), unit, description, where it goes and how it is measured. Everything
+// that lists metrics is generated from that list: metric_values() (`conisim run --json`, run files'
+// /metrics/values), the campaign records (campaign.h5 /trials/NAME, the journal's fields, merge,
+// `conisim table` and `regress`). Adding a metric: a field here, its computation in
+// Simulation::metrics(), and one line in visit() (docs/architecture.md).
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "conisim/config/fields.hpp"
+#include "conisim/sensors/faults.hpp"
+
+namespace conisim {
+
+/// How a run ended. success: the UGV reached its goal (random_goal driver) with the UAV never
+/// nearer than sim.collision_clearance_m to anything; completed: the full duration ran and there
+/// was no goal to reach; timeout: the goal was not reached in time; collision / ugv_collision: the
+/// UAV sphere came within the clearance of an obstacle / the UGV body; ground_contact: the sphere
+/// touched z = 0; diverged: non-finite state or the UAV too far from the UGV; no_ugv_goal: the
+/// map had no free, reachable goal for the UGV; landing_failed: touched the deck off the pad, too
+/// fast or tilted. The landing and navigation tasks succeed by completing (touchdown on the pad,
+/// the goal reached) rather than by the UGV's arrival.
+enum class TrialOutcome { completed, diverged, success, timeout, collision, ugv_collision, ground_contact, no_ugv_goal,
+                          landing_failed };
+inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {
+    {TrialOutcome::completed, "completed"},        {TrialOutcome::diverged, "diverged"},
+    {TrialOutcome::success, "success"},            {TrialOutcome::timeout, "timeout"},
+    {TrialOutcome::collision, "collision"},        {TrialOutcome::ugv_collision, "ugv_collision"},
+    {TrialOutcome::ground_contact, "ground_contact"}, {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
+    {TrialOutcome::landing_failed, "landing_failed"}};
+inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
+
+/// Where a declared metric goes. run: metric_values() only (`conisim run --json`, run files);
+/// record: campaign records only (campaign.h5 /trials/NAME and the journal); both: both.
+enum class MetricUse { run, record, both };
+/// How a metric is measured: deterministic for a seed, or a wall-clock time (the only values
+/// that differ between two runs of one trial, with the record's wall_time_s).
+enum class MetricClock { simulated, wall };
+/// A count (an integer; the journal reads it strictly as one) or a real number.
+enum class MetricType { real, count };
+
+/// One declared metric.
+struct MetricInfo {
+  const char* name;         // with its unit suffix, as files and JSON name it: min_clearance_m
+  const char* unit;         // "m", "s", "ms", "-"
+  const char* description;  // campaign.h5 stores it with the column
+  MetricUse use = MetricUse::both;
+  MetricType type = MetricType::real;
+  MetricClock clock = MetricClock::simulated;
+  bool in_run() const { return use != MetricUse::record; }
+  bool in_record() const { return use != MetricUse::run; }
+};
+
+/// Per-trial metrics. Times are wall clock, everything else is deterministic for a seed.
+struct TrialMetrics {
+  double min_clearance_m = std::numeric_limits<double>::infinity();  // UAV sphere to obstacles (m)
+  double min_clearance_time_s = 0.0;
+  Eigen::Vector3d min_clearance_p_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // where (m)
+  int min_clearance_obstacle = -1;
+  double min_ugv_clearance_m = std::numeric_limits<double>::infinity();  // UAV sphere to the UGV body (m)
+  double tracking_rmse_m = 0.0;        // true relative position vs the task's goal, at control ticks (m)
+  double uav_path_m = 0.0, ugv_path_m = 0.0;  // distance travelled in W (m)
+  double planner_median_ms = 0.0, planner_p99_ms = 0.0;  // planner wall time per control tick (0: none ran)
+  double control_median_ms = 0.0, control_p99_ms = 0.0;  // controller wall time per control tick
+  std::int64_t control_ticks = 0;
+  std::int64_t controller_failures = 0;  // control ticks answered by a fallback
+  double lidar_points_per_frame = 0.0;   // mean points the stack received per frame (after its filters)
+  std::int64_t lidar_frames = 0;
+  double ugv_goal_distance_m = std::numeric_limits<double>::quiet_NaN();  // start to goal (random_goal)
+  double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
+  FaultCounts faults;                    // what the `faults` section injected
+  std::int64_t rejected_points = 0;      // non-finite LiDAR points the perception dropped
+  std::int64_t rejected_imu = 0;         // non-finite IMU samples replaced by the last good one
+
+  /// The declaration: a(info, value) for every metric, in a fixed order. metric_values() keeps the
+  /// order of the run metrics, campaign records the order of the record metrics. A new metric is
+  /// appended at the end: run files keep their order, and old journals and campaign files read a
+  /// new record metric as zero.
+  template <class A> void visit(A&& a) const {
+    using U = MetricUse;
+    constexpr auto count = MetricType::count, real = MetricType::real;
+    constexpr auto wall = MetricClock::wall;
+    const auto n = [](std::int64_t v) { return static_cast<double>(v); };
+    a({"min_clearance_m", "m", "minimum clearance of the UAV sphere"}, min_clearance_m);
+    a({"min_clearance_time_s", "s", "when the minimum clearance was reached", U::run}, min_clearance_time_s);
+    a({"min_clearance_x_m", "m", "where the minimum clearance was reached (W, x)", U::run}, min_clearance_p_W.x());
+    a({"min_clearance_y_m", "m", "where the minimum clearance was reached (W, y)", U::run}, min_clearance_p_W.y());
+    a({"min_clearance_z_m", "m", "where the minimum clearance was reached (W, z)", U::run}, min_clearance_p_W.z());
+    a({"min_clearance_obstacle", "-", "obstacle of the minimum clearance (-1: none)", U::run, count},
+      static_cast<double>(min_clearance_obstacle));
+    a({"min_ugv_clearance_m", "m", "minimum clearance of the UAV sphere to the UGV body", U::run}, min_ugv_clearance_m);
+    a({"tracking_rmse_m", "m", "RMSE to the task goal"}, tracking_rmse_m);
+    a({"uav_path_m", "m", "UAV path length in W"}, uav_path_m);
+    a({"ugv_path_m", "m", "UGV path length in W"}, ugv_path_m);
+    a({"ugv_goal_distance_m", "m", "UGV start to goal (random_goal; NaN: none)", U::run}, ugv_goal_distance_m);
+    a({"ugv_planned_path_m", "m", "UGV A* path length (random_goal; NaN: none)", U::run}, ugv_planned_path_m);
+    a({"planner_median_ms", "ms", "planner wall time per tick, median", U::both, real, wall}, planner_median_ms);
+    a({"planner_p99_ms", "ms", "planner wall time per tick, p99", U::both, real, wall}, planner_p99_ms);
+    a({"control_median_ms", "ms", "NMPC wall time per tick, median", U::both, real, wall}, control_median_ms);
+    a({"control_p99_ms", "ms", "NMPC wall time per tick, p99", U::both, real, wall}, control_p99_ms);
+    a({"control_ticks", "-", "control ticks", U::run, count}, n(control_ticks));
+    a({"controller_failures", "-", "ticks answered by a fallback", U::both, count}, n(controller_failures));
+    a({"lidar_frames", "-", "LiDAR frames the stack received", U::run, count}, n(lidar_frames));
+    a({"lidar_points_per_frame", "-", "mean points per frame the stack received", U::run}, lidar_points_per_frame);
+    a({"faults_injected", "-", "faults injected by the scenario's `faults` section", U::both, count}, n(faults.total()));
+    a({"faults_nonfinite_points", "-", "non-finite LiDAR points injected", U::run, count}, n(faults.nonfinite_points));
+    a({"faults_empty_frames", "-", "empty or blacked-out LiDAR frames injected", U::run, count},
+      n(faults.empty_frames + faults.blackout_frames));
+    a({"faults_nonfinite_imu", "-", "non-finite IMU samples injected", U::run, count}, n(faults.nonfinite_imu));
+    a({"faults_imu_spikes", "-", "IMU spikes injected", U::run, count}, n(faults.imu_spikes));
+    a({"rejected_points", "-", "non-finite LiDAR points the perception dropped", U::run, count}, n(rejected_points));
+    a({"rejected_imu", "-", "non-finite IMU samples replaced by the last good one", U::run, count}, n(rejected_imu));
+    a({"inputs_rejected", "-", "non-finite LiDAR points and IMU samples the stack's guards caught", U::record, count},
+      n(rejected_points + rejected_imu));
+  }
+};
+
+/// Every declared metric, in declaration order (TrialMetrics::visit).
+const std::vector<MetricInfo>& metric_infos();
+/// The record metrics (use record or both), in declaration order: campaign records keep these.
+const std::vector<MetricInfo>& record_metric_infos();
+/// The record metrics' values of `m`, in record_metric_infos() order.
+std::vector<double> record_metric_values(const TrialMetrics& m);
+
+/// The run metrics as (name with unit suffix, value) pairs, in a fixed order: what `conisim run
+/// --json` prints and run files store (/metrics/values).
+std::vector<std::pair<std::string, double>> metric_values(const TrialMetrics& m);
+
+}  // namespace conisim

@@ -1,0 +1,176 @@
+#include "conisim/campaign/runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "conisim/campaign/campaign_file.hpp"
+#include "conisim/campaign/worker_pool.hpp"
+#include "conisim/config/fields.hpp"
+#include "conisim/config/loader.hpp"
+#include "conisim/io/build_info.hpp"
+#include "conisim/sim/run.hpp"
+#include "conisim/sim/simulation.hpp"
+
+namespace conisim {
+
+void parse_shard(const std::string& text, CampaignRunOptions& options) {
+  int k = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+  options.shard = k, options.shards = n;
+}
+
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5,
+                               TimeSeriesMode mode) {
+  TrialRecord r;
+  r.index = trial.index;
+  r.key = trial.key;
+  r.seed = trial.seed;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    LoadOptions o;
+    o.overrides = trial_overrides(spec, trial);
+    const LoadedScenario loaded = load_scenario(spec.base, o);
+    TrialMetrics m;
+    if (mode == TimeSeriesMode::none || series_h5.empty()) {
+      Simulation sim(loaded.scenario);
+      while (sim.advance()) {
+      }
+      m = sim.metrics();
+      r.outcome = sim.outcome();
+      r.message = sim.outcome_message();
+      r.outcome_time_s = sim.outcome_time();
+    } else {
+      // The recorded run (conisim run's loop) gives the same trajectory as the bare loop above
+      // (CampaignRun.AReplayedTrialReproducesItsCampaignRecord).
+      const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, series_h5, [&](const RunSummary& done) {
+        return mode == TimeSeriesMode::all || done.outcome != TrialOutcome::success;
+      });
+      m = s.metrics;
+      r.outcome = s.outcome;
+      r.message = s.message;
+      r.outcome_time_s = s.outcome_time_s;
+    }
+    r.metrics = record_metric_values(m);
+  } catch (const std::exception& e) {
+    // Trouble inside one trial is that trial's record, never the campaign's end.
+    r.ran = false;
+    r.message = e.what();
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+std::string clock_text(double seconds) {
+  const auto t = static_cast<long long>(seconds + 0.5);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+  else std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  return buf;
+}
+
+/// A bar redrawn in place on a terminal; a plain line otherwise (logs, CI).
+void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_t total, std::int64_t new_done, double elapsed_s,
+                     std::int64_t to_run) {
+  const double rate = static_cast<double>(new_done) / std::max(elapsed_s, 1e-9);
+  const double eta = rate > 0.0 ? static_cast<double>(to_run - new_done) / rate : 0.0;
+  char buf[160];
+  if (bar) {
+    constexpr int kWidth = 30;
+    const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    std::string b(kWidth, ' ');
+    for (int i = 0; i < static_cast<int>(f * kWidth); ++i) b[static_cast<std::size_t>(i)] = '#';
+    std::snprintf(buf, sizeof buf, "\r[%s] %lld/%lld %5.1f%%  %.2f trials/s  ETA %s   ", b.c_str(), static_cast<long long>(done),
+                  static_cast<long long>(total), 100.0 * f, rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    log << buf;
+  } else {
+    std::snprintf(buf, sizeof buf, "campaign: %lld of %lld trials done, %.3f trials/s, ETA %s\n", static_cast<long long>(done),
+                  static_cast<long long>(total), rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    log << buf;
+  }
+  log.flush();
+}
+
+}  // namespace
+
+CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
+  if (opt.jobs < 1) throw InputError("-j must be at least 1");
+  if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw InputError("--shard K/N needs 1 <= K <= N");
+  CampaignRunFacts facts;
+  facts.start_utc = utc_now_iso8601();
+  facts.jobs = opt.jobs;
+  facts.time_series = opt.time_series_override >= 0 ? static_cast<TimeSeriesMode>(opt.time_series_override) : spec.time_series;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(opt.out_dir);
+  if (facts.time_series != TimeSeriesMode::none) {
+    facts.series_dir = opt.out_dir / "series";
+    std::filesystem::create_directories(facts.series_dir);
+  }
+  const std::filesystem::path journal = opt.out_dir / "journal.tsv";
+  const std::string fp = campaign_fingerprint(spec, opt);
+  const auto trials = expand_campaign(spec);
+  std::vector<TrialRecord> done = read_journal(journal, fp);  // throws for another campaign's journal
+  std::vector<bool> have(trials.size(), false);
+  for (const auto& r : done)
+    if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size()) have[static_cast<std::size_t>(r.index)] = true;
+  std::vector<std::int64_t> pending;
+  CampaignRunSummary s;
+  for (const auto& t : trials) {
+    if (t.index % opt.shards != opt.shard - 1) continue;
+    ++s.selected;
+    if (have[static_cast<std::size_t>(t.index)]) ++s.already_done;
+    else pending.push_back(t.index);
+  }
+  open_journal(journal, fp);
+  log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done << " already done, "
+      << pending.size() << " to run with " << opt.jobs << " worker process(es)\n";
+  log.flush();
+  const auto to_run = static_cast<std::int64_t>(pending.size());
+  WorkerPoolOptions pool;
+  pool.jobs = opt.jobs;
+  pool.stop_requested = [&] {
+    // The pool polls until the first true: this logs once.
+    const bool stop = opt.stop_requested && opt.stop_requested();
+    if (stop) log << "campaign: stopping; the trials finished so far are kept\n";
+    return stop;
+  };
+  pool.progress_period_s = opt.progress_bar ? 0.5 : opt.progress_period_s;
+  pool.progress = [&](std::int64_t finished, double elapsed_s) {
+    report_progress(log, opt.progress_bar, s.already_done + finished, s.selected, finished, elapsed_s, to_run);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const WorkerPoolSummary ran = run_worker_pool(to_run, [&](std::int64_t i) {
+    const auto index = pending[static_cast<std::size_t>(i)];
+    // A series file is complete before its journal line: a resumed trial is never without it.
+    const auto series = facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
+    const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
+    return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
+  }, pool);
+  if (opt.progress_bar) {
+    report_progress(log, true, s.already_done + ran.finished, s.selected, ran.finished,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), to_run);
+    log << "\n";
+  }
+  std::vector<TrialRecord> records = read_journal(journal, fp);
+  // Keep one record per trial (a resumed trial cannot repeat, but be strict) and only this shard's.
+  std::map<std::int64_t, TrialRecord> unique;
+  for (auto& r : records)
+    if (r.index % opt.shards == opt.shard - 1) unique.emplace(r.index, std::move(r));
+  records.clear();
+  for (auto& [i, r] : unique) records.push_back(std::move(r));
+  s.finished = static_cast<std::int64_t>(records.size());
+  s.interrupted = ran.stopped;
+  s.h5 = opt.out_dir / "campaign.h5";
+  facts.end_utc = utc_now_iso8601();
+  facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.wall_time_s = facts.wall_time_s;
+  s.series = write_campaign_file(s.h5, spec, trials, records, fp, s.finished == s.selected, facts);
+  log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in " << s.h5.string() << "\n";
+  return s;
+}
+
+}  // namespace conisim

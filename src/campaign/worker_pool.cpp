@@ -1,0 +1,77 @@
+#include "conisim/campaign/worker_pool.hpp"
+
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <new>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "conisim/config/fields.hpp"
+
+namespace conisim {
+
+WorkerPoolSummary run_worker_pool(std::int64_t tasks, const std::function<bool(std::int64_t)>& task,
+                                  const WorkerPoolOptions& opt) {
+  // `next` is the next task to take; `finished` counts the tasks done in this invocation.
+  struct Shared {
+    std::atomic<std::int64_t> next{0}, finished{0};
+  };
+  static_assert(std::atomic<std::int64_t>::is_always_lock_free, "a process-shared counter must be lock-free");
+  void* shared = ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
+  auto* counters = new (shared) Shared();
+  const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, tasks)));
+  std::vector<pid_t> workers;
+  for (int w = 0; w < jobs && tasks > 0; ++w) {
+    const pid_t pid = fork();
+    if (pid < 0) throw InputError(std::string("fork failed: ") + std::strerror(errno));
+    if (pid == 0) {
+      // A worker dies of SIGINT and SIGTERM (the parent's stop sends SIGTERM): whatever handler
+      // the parent process installed is not the worker's.
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      for (std::int64_t i = counters->next.fetch_add(1); i < tasks; i = counters->next.fetch_add(1)) {
+        if (!task(i)) _exit(4);
+        counters->finished.fetch_add(1);
+      }
+      _exit(0);
+    }
+    workers.push_back(pid);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_report = t0;
+  std::size_t running = workers.size();
+  WorkerPoolSummary s;
+  while (running > 0) {
+    int status = 0;
+    const pid_t p = ::waitpid(-1, &status, WNOHANG);
+    if (p > 0) {
+      --running;
+      continue;
+    }
+    if (!s.stopped && opt.stop_requested && opt.stop_requested()) {
+      s.stopped = true;
+      for (pid_t w : workers) ::kill(w, SIGTERM);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto now = std::chrono::steady_clock::now();
+    if (opt.progress && std::chrono::duration<double>(now - last_report).count() >= opt.progress_period_s) {
+      last_report = now;
+      opt.progress(counters->finished.load(), std::chrono::duration<double>(now - t0).count());
+    }
+  }
+  s.finished = counters->finished.load();
+  ::munmap(shared, sizeof(Shared));
+  return s;
+}
+
+}  // namespace conisim
