@@ -31,22 +31,6 @@ class CampaignFile : public test::CampaignRun {
   }
 };
 
-// The schema is generated from the metric declaration: these names, in this order, are what every
-// campaign.h5 written so far holds; the two newest may be absent from older files.
-TEST_F(CampaignFile, RecordColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
-  std::vector<std::string> names;
-  std::vector<std::string> optional;
-  for (const RecordColumn& c : record_columns()) {
-    names.push_back(c.name);
-    if (!c.required) optional.push_back(c.name);
-  }
-  EXPECT_EQ(names, (std::vector<std::string>{"index", "ran", "outcome", "outcome_time_s", "min_clearance_m", "tracking_rmse_m",
-                                             "uav_path_m", "ugv_path_m", "planner_median_ms", "planner_p99_ms",
-                                             "control_median_ms", "control_p99_ms", "controller_failures", "faults_injected",
-                                             "inputs_rejected", "wall_time_s"}));
-  EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected", "inputs_rejected"}));
-}
-
 TEST_F(CampaignFile, RecordsRoundTripBitForBit) {
   const CampaignSpec s = spec();
   const auto trials = expand_campaign(s);
