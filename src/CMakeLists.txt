@@ -18,7 +18,9 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
 # Layers, bottom up (docs/architecture.md). The UAV side (msgs, perception, planning, control, mpc,
 # stack) never links the truth side (world, sensors, ugv, sim) or the YAML loader (config):
 # conisim_check_truth_wall below and the Wall.* ctest enforce it.
-conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS Eigen3::Eigen)
+# The shared vocabulary: field visitors, enum label tables, error types.
+conisim_component(core SOURCES core/fields.cpp core/error.cpp)
+conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS conisim::core Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
 # UAV side.
@@ -41,18 +43,22 @@ conisim_component(sensors SOURCES sensors/scan_pattern.cpp sensors/raycaster.cpp
                   DEPENDS conisim::world conisim::dynamics)
 conisim_component(ugv SOURCES ugv/driver.cpp DEPENDS conisim::world conisim::dynamics conisim::control)
 # Configuration, output, the trial and campaigns.
-conisim_component(config SOURCES config/loader.cpp config/scenario.cpp config/campaign.cpp ${GEN}/embedded_files.cpp
+conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/embedded_files.cpp
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc conisim::ugv
                   PRIVATE_DEPENDS yaml-cpp)
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
-                  DEPENDS Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
+                  DEPENDS conisim::core Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
-conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp sim/campaign.cpp
-                          sim/campaign_table.cpp sim/regression.cpp
+conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp
                   DEPENDS conisim::config conisim::stack conisim::ugv conisim::dynamics conisim::io conisim::world
-                          conisim::sensors
-                  PRIVATE_DEPENDS yaml-cpp)
+                          conisim::sensors)
+# Campaigns: the campaign file and its expansion, the journal, campaign.h5, the worker pool, the
+# runner, merge, replay, the table and the regression floors. It runs trials (sim); sim never sees it.
+conisim_component(campaign SOURCES campaign/spec.cpp campaign/records.cpp campaign/journal.cpp campaign/campaign_file.cpp
+                          campaign/worker_pool.cpp campaign/runner.cpp campaign/merge.cpp campaign/replay.cpp
+                          campaign/table.cpp campaign/regression.cpp
+                  DEPENDS conisim::sim conisim::io conisim::config conisim::math)
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11
                                   Eigen3::Eigen)
@@ -67,7 +73,7 @@ add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_versi
             cli/bench/planner.cpp cli/bench/gridmap.cpp cli/bench/mpc.cpp cli/bench/trial.cpp cli/bench/campaign.cpp
             cli/bench/scale.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(conisim_cli_lib PUBLIC conisim::sim conisim::deps conisim::planning CLI11::CLI11)
+target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
 add_executable(conisim cli/main.cpp)
 target_link_libraries(conisim PRIVATE conisim_cli_lib)

@@ -1,8 +1,10 @@
 // `conisim campaign`: run (or resume) every trial of a campaign file.
+#include <atomic>
+#include <csignal>
 #include <unistd.h>
 
-#include "conisim/config/campaign.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/spec.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "subcommands.hpp"
 
 namespace conisim::cli {
@@ -12,6 +14,10 @@ struct CampaignArgs {
   std::string file, out, shard = "1/1", time_series;
   int jobs = 1;
 };
+
+// SIGINT/SIGTERM during `conisim campaign`: the runner polls this flag and stops its workers.
+std::atomic<bool> g_campaign_stop{false};
+void on_campaign_stop(int) { g_campaign_stop = true; }
 
 int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
   const CampaignSpec spec = load_campaign(a.file);
@@ -23,7 +29,10 @@ int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
   if (!a.time_series.empty())
     for (const auto& e : enum_labels(TimeSeriesMode{}))
       if (a.time_series == e.label) o.time_series_override = static_cast<int>(e.value);
+  o.stop_requested = [] { return g_campaign_stop.load(); };
+  const auto old_int = std::signal(SIGINT, on_campaign_stop), old_term = std::signal(SIGTERM, on_campaign_stop);
   const CampaignRunSummary s = run_campaign(spec, o, ctx.log);
+  std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
   io::JsonWriter w(ctx.out, kStreamNumbers);
   w.begin_object().field("campaign", spec.name).field("selected", s.selected).field("already_done", s.already_done);
   w.field("finished", s.finished).field("interrupted", s.interrupted).field("wall_time_s", s.wall_time_s);

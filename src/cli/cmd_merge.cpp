@@ -1,5 +1,5 @@
 // `conisim merge`: join the campaign.h5 files of `campaign --shard K/N` runs into one.
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "subcommands.hpp"
 
 namespace conisim::cli {

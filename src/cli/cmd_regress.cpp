@@ -1,7 +1,7 @@
 // `conisim regress`: a campaign's success counts per planner against stored floors.
 #include "conisim/io/build_info.hpp"
-#include "conisim/sim/campaign_table.hpp"
-#include "conisim/sim/regression.hpp"
+#include "conisim/campaign/table.hpp"
+#include "conisim/campaign/regression.hpp"
 #include "subcommands.hpp"
 
 namespace conisim::cli {

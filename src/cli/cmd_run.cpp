@@ -1,5 +1,5 @@
 // `conisim run`: simulate one scenario (or replay one trial of a campaign) into an HDF5 file.
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/run.hpp"
 #include "subcommands.hpp"
 
@@ -55,7 +55,7 @@ int run_or_replay(const RunArgs& a, CliContext& ctx) {
   // The trial's own scenario: the base and its overrides, then any --set given here.
   const ReplaySpec r = replay_spec(a.replay_file, a.replay_trial);
   ctx.log << "conisim run: replaying " << r.record.key << " (seed " << r.record.seed << "; recorded outcome "
-          << to_string(r.record.outcome) << ", minimum clearance " << r.record.min_clearance_m << " m)\n";
+          << to_string(r.record.outcome) << ", minimum clearance " << r.record.metric("min_clearance_m") << " m)\n";
   CommonOptions replay = a.common;
   replay.overrides = r.overrides;
   replay.overrides.insert(replay.overrides.end(), a.common.overrides.begin(), a.common.overrides.end());

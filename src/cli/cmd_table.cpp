@@ -1,5 +1,5 @@
 // `conisim table`: the success-rate table of a campaign.h5.
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/campaign/table.hpp"
 #include "subcommands.hpp"
 
 namespace conisim::cli {

@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "conisim/config/error.hpp"
-#include "conisim/config/fields.hpp"
+#include "conisim/core/error.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/io/build_info.hpp"
 #include "subcommands.hpp"
 

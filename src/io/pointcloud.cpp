@@ -2,7 +2,7 @@
 
 #include "conisim/io/csv.hpp"
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -195,7 +195,8 @@ TEST(ConfigFiles, RestateTheStructDefaults) {
   o.overrides = {"name=\"unnamed\""};
   const LoadedScenario l =
       load_scenario_text("include: [sim, uav, ugv, estimate, world, lidar, perception, planners, task, mpc, ugv_driver, faults]\n", CONISIM_SOURCE_DIR "/scenarios/defaults_check.yaml", o);
-  EXPECT_EQ(l.resolved_yaml, dump_yaml(Scenario{}));
+  const Scenario defaults;  // a named object: GCC 12 warns (maybe-uninitialized) on the temporary's destructor
+  EXPECT_EQ(l.resolved_yaml, dump_yaml(defaults));
 }
 
 }  // namespace

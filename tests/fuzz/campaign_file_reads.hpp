@@ -2,9 +2,9 @@
 // What both campaign.h5 harnesses do with a file: every reader conisim has for it.
 #include <filesystem>
 
-#include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign.hpp"
-#include "conisim/sim/campaign_table.hpp"
+#include "conisim/core/fields.hpp"
+#include "conisim/campaign/campaign.hpp"
+#include "conisim/campaign/table.hpp"
 
 namespace conisim::fuzz {
 

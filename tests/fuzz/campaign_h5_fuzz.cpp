@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/io/h5.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
 #include "campaign_file_reads.hpp"
 #include "fuzz_input.hpp"

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <string>
 
-#include "conisim/config/fields.hpp"
-#include "conisim/sim/campaign.hpp"
+#include "conisim/core/fields.hpp"
+#include "conisim/campaign/campaign.hpp"
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

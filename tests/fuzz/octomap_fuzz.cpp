@@ -1,7 +1,7 @@
 // Fuzzes the OctoMap world loader: the bytes as a binary (.bt) and as a full (.ot) OcTree file.
 #include <cstdint>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/world/world.hpp"
 #include "fuzz_input.hpp"

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/io/pointcloud.hpp"
 #include "fuzz_input.hpp"
 

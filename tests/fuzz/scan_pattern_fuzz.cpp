@@ -1,7 +1,7 @@
 // Fuzzes the Livox scan-mode CSV reader (time, azimuth, zenith rows).
 #include <cstdint>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/sensors/scan_pattern.hpp"
 #include "fuzz_input.hpp"
 

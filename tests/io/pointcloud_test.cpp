@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim::io {
 namespace {

@@ -40,7 +40,7 @@ TEST(Raycaster, GridEqualsBruteForceSoRaysNeverCrossObstacles) {
   const GridRayTracer tracer(w, 1.0);
   const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
   int hits = 0;
-  for (const Eigen::Vector3d o : {Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(6.3, -2.1, 0.4), Eigen::Vector3d(1.0, 1.0, 4.0)}) {
+  for (const Eigen::Vector3d& o : {Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(6.3, -2.1, 0.4), Eigen::Vector3d(1.0, 1.0, 4.0)}) {
     for (int i = 0; i < 20000; ++i) {
       Eigen::Vector3d d = pattern.direction(i * 7);
       if (o.z() > 3.5) d.z() = -std::abs(d.z()) - 0.3, d.normalize();  // look down from above

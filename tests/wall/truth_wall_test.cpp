@@ -42,8 +42,9 @@ const std::vector<std::pair<std::string, std::set<std::string>>> kLayers = {
 const std::set<std::string> kUavSide = {"msgs", "control", "perception", "planning", "mpc", "stack"};
 // Third-party headers of the truth side and of the loader: the UAV side never sees a map or YAML.
 const std::vector<std::string> kTruthLibraries = {"yaml-cpp/", "fcl/", "octomap/", "H5Cpp", "hdf5"};
-// The config vocabulary (field visitors, error types) the UAV side may use until it has its own room.
-const std::set<std::string> kSharedVocabulary = {"config/fields.hpp", "config/error.hpp"};
+// Headers of a component above that a component may still use: none (the shared vocabulary,
+// field visitors and error types, lives in core).
+const std::set<std::string> kSharedVocabulary = {};
 
 struct Violation {
   std::string file;
@@ -141,6 +142,7 @@ TEST(Wall, TheCheckCatchesEachKindOfBreach) {
   EXPECT_EQ(violations("stack", "s.cpp", "  #  include \"conisim/sim/plant.hpp\"\n").size(), 1u);
   EXPECT_EQ(violations("perception", "f.hpp", "#include \"conisim/sensors/lidar.hpp\"\n").size(), 1u);
   EXPECT_EQ(violations("mpc", "m.cpp", "#include \"conisim/config/loader.hpp\"\n").size(), 1u);
+  EXPECT_EQ(violations("dynamics", "d.hpp", "#include \"conisim/config/scenario.hpp\"\n").size(), 1u);
   EXPECT_EQ(violations("control", "c.cpp", "#include <yaml-cpp/yaml.h>\n#include <octomap/OcTree.h>\n").size(), 2u);
   EXPECT_EQ(violations("world", "w.cpp", "#include \"conisim/sim/simulation.hpp\"\n").size(), 1u);  // upward
   const auto v = violations("planning", "p.cpp", "#include <vector>\n\n#include \"conisim/ugv/driver.hpp\"\n");
@@ -149,7 +151,7 @@ TEST(Wall, TheCheckCatchesEachKindOfBreach) {
   // What is allowed passes.
   EXPECT_TRUE(violations("planning", "p.cpp",
                          "#include <Eigen/Core>\n#include \"conisim/msgs/observation.hpp\"\n"
-                         "#include \"conisim/config/fields.hpp\"\n// #include \"conisim/world/world.hpp\"\n")
+                         "#include \"conisim/core/fields.hpp\"\n// #include \"conisim/world/world.hpp\"\n")
                   .empty());
   EXPECT_TRUE(violations("sim", "s.cpp", "#include \"conisim/world/world.hpp\"\n#include <yaml-cpp/yaml.h>\n").empty());
 }

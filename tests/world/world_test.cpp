@@ -110,7 +110,9 @@ TEST(World, VoxelizedMapRoundTripsThroughABtFile) {
   const auto tree = voxelize(w, 0.1);
   // Every occupied voxel centre is inside the pillar.
   for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it)
-    if (tree->isNodeOccupied(*it)) EXPECT_LE(w.brute_force_distance({it.getX(), it.getY(), it.getZ()}, nullptr), 1e-9);
+    if (tree->isNodeOccupied(*it)) {
+      EXPECT_LE(w.brute_force_distance({it.getX(), it.getY(), it.getZ()}, nullptr), 1e-9);
+    }
   const fs::path f = fs::temp_directory_path() / "conisim_world.bt";
   ASSERT_TRUE(tree->writeBinary(f.string()));
   WorldParams from_file;

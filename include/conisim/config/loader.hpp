@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/error.hpp"
+#include "conisim/core/error.hpp"
 #include "conisim/config/scenario.hpp"
 
 namespace conisim {

@@ -6,7 +6,7 @@
 #include <span>
 #include <string>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/control/command_schedule.hpp"
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/relative.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim {
 

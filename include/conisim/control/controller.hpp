@@ -6,7 +6,7 @@
 #include <span>
 #include <string>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/control/command_schedule.hpp"
 #include "conisim/msgs/observation.hpp"
 #include "conisim/msgs/reference.hpp"

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/dynamics/noninertial_model.hpp"
 #include "conisim/dynamics/quadrotor.hpp"
 #include "conisim/dynamics/ugv.hpp"

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <span>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/math/rng.hpp"
 
 namespace conisim {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim::io {
 

@@ -2,7 +2,7 @@
 // The `uav_controller` section: which controller the UAV stack runs (make_controller).
 #include <span>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/control/command_schedule.hpp"
 #include "conisim/mpc/nmpc.hpp"
 

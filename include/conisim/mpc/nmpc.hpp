@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/dynamics/noninertial_model.hpp"
 #include "conisim/msgs/reference.hpp"
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/math/pose.hpp"
 #include "conisim/msgs/lidar_scan.hpp"

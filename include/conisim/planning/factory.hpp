@@ -3,7 +3,7 @@
 #include <memory>
 #include <span>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/planning/coni_oa.hpp"
 #include "conisim/planning/ego_planner.hpp"
 #include "conisim/planning/grid_map.hpp"

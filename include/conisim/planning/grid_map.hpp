@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/msgs/observation.hpp"
 #include "conisim/msgs/reference.hpp"
 

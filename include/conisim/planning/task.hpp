@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <span>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/planning/planner.hpp"
 
 namespace conisim {

@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/sensors/lidar.hpp"
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/math/pose.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/msgs/lidar_scan.hpp"

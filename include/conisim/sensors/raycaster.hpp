@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/world/world.hpp"
 
 namespace conisim {

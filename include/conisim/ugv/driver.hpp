@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/control/command_schedule.hpp"
 #include "conisim/dynamics/ugv.hpp"
 #include "conisim/math/rng.hpp"

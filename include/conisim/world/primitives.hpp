@@ -7,7 +7,7 @@
 #include <limits>
 #include <span>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 
 namespace conisim {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "conisim/config/fields.hpp"
+#include "conisim/core/fields.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/world/primitives.hpp"
 
