@@ -34,7 +34,8 @@ CampaignFileData read_campaign_file(const std::filesystem::path& path) {
     if (h5.exists("/header/campaign_file")) d.campaign_file = h5.text("/header/campaign_file");
     const double per_cell = h5.number_attribute("/", "trials_per_cell");
     if (!(per_cell >= 1 && per_cell <= static_cast<double>(kMaxCampaignTrials) && per_cell == std::floor(per_cell)))
-      throw InputError(p + ": attribute trials_per_cell is not an integer in [1, " + std::to_string(kMaxCampaignTrials) + "]");
+      throw InputError(p + ": attribute trials_per_cell is not an integer in [1, " +
+                       std::to_string(kMaxCampaignTrials) + "]");
     d.trials_per_cell = static_cast<std::int64_t>(per_cell);
     d.complete = h5.number_attribute("/", "complete") == 1.0;
     d.axes = h5.strings("/header/axis_order");
@@ -50,7 +51,8 @@ CampaignFileData read_campaign_file(const std::filesystem::path& path) {
     for (const char* c : kStringColumns) {
       d.strings[c] = h5.strings(std::string("/trials/") + c);
       if (d.strings[c].size() != d.rows)
-        throw InputError(p + ": /trials/" + c + " has " + std::to_string(d.strings[c].size()) + " rows, /trials/key " + std::to_string(d.rows));
+        throw InputError(p + ": /trials/" + c + " has " + std::to_string(d.strings[c].size()) + " rows, /trials/key " +
+                         std::to_string(d.rows));
     }
     // Integer columns must index what they name: a bad value is an error here, not an
     // out-of-range read in the table or a replay.
@@ -61,25 +63,29 @@ CampaignFileData read_campaign_file(const std::filesystem::path& path) {
         std::size_t rows = 0, cols = 0;
         v = h5.matrix(ds, &rows, &cols);
         if (rows != d.rows || cols != 1)
-          throw InputError(p + ": " + ds + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", expected " +
-                           std::to_string(d.rows) + " x 1");
+          throw InputError(p + ": " + ds + " is " + std::to_string(rows) + " x " + std::to_string(cols) +
+                           ", expected " + std::to_string(d.rows) + " x 1");
       } else if (required) {
         throw InputError(p + ": not a campaign file (no " + ds + ")");
       }
       if (end > 0)
         for (std::size_t i = 0; i < v.size(); ++i)
           if (!(v[i] >= 0 && v[i] < end && v[i] == std::floor(v[i])))
-            throw InputError(p + ": " + ds + "[" + std::to_string(i) + "] = " + shortest(v[i]) + " is not an integer in [0, " +
-                             std::to_string(static_cast<std::int64_t>(end)) + ")");
+            throw InputError(p + ": " + ds + "[" + std::to_string(i) + "] = " + shortest(v[i]) +
+                             " is not an integer in [0, " + std::to_string(static_cast<std::int64_t>(end)) + ")");
       d.numeric[name] = std::move(v);
     };
     const double trials = cells * static_cast<double>(d.trials_per_cell);
     if (trials > static_cast<double>(kMaxCampaignTrials))
-      throw InputError(p + ": the header's axes and trials_per_cell make more than " + std::to_string(kMaxCampaignTrials) +
-                       " trials (the campaign loader's limit)");
+      throw InputError(p + ": the header's axes and trials_per_cell make more than " +
+                       std::to_string(kMaxCampaignTrials) + " trials (the campaign loader's limit)");
     for (const RecordColumn& c : record_columns()) {
       const std::string& n = c.name;
-      read(n, c.required, n == "index" ? trials : n == "outcome" ? static_cast<double>(d.outcome_labels.size()) : n == "ran" ? 2.0 : 0.0);
+      read(n, c.required,
+           n == "index"     ? trials
+           : n == "outcome" ? static_cast<double>(d.outcome_labels.size())
+           : n == "ran"     ? 2.0
+                            : 0.0);
     }
     read("cell", true, cells);
     read("trial", true, static_cast<double>(d.trials_per_cell));
@@ -108,7 +114,8 @@ TrialRecord CampaignFileData::record(std::size_t row) const {
   const std::string& seed = strings.at("seed")[row];
   const auto [end, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), r.seed);
   if (ec != std::errc() || end != seed.data() + seed.size() || seed.empty())
-    throw InputError(path.string() + ": /trials/seed[" + std::to_string(row) + "] = '" + seed + "' is not a decimal uint64");
+    throw InputError(path.string() + ": /trials/seed[" + std::to_string(row) + "] = '" + seed +
+                     "' is not a decimal uint64");
   return r;
 }
 
@@ -131,7 +138,8 @@ std::string read_text_file(const std::filesystem::path& p) {
 std::int64_t write_campaign_file(const std::filesystem::path& path, const CampaignSpec& spec,
                                  const std::vector<CampaignTrial>& trials, std::vector<TrialRecord> records,
                                  const std::string& fingerprint, bool complete, const CampaignRunFacts& facts) {
-  std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+  std::sort(records.begin(), records.end(),
+            [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
   io::H5Writer w(path);
   const BuildInfo& b = build_info();
   w.attribute("/", "format", std::string("conisim-campaign"));
@@ -150,7 +158,8 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
     w.text("/header/base_resolved_yaml", "", std::string("the base scenario no longer loads: ") + e.what());
   }
   w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
-  w.text("/header/campaign_file", std::filesystem::absolute(spec.file).string(), "replays (conisim run --replay) load it");
+  w.text("/header/campaign_file", std::filesystem::absolute(spec.file).string(),
+         "replays (conisim run --replay) load it");
   w.text("/header/base_scenario", spec.base.string());
   w.attribute("/", "conisim_version", b.version);
   w.attribute("/", "git_commit", std::string(b.git_commit) + (b.git_dirty ? "-dirty" : ""));
@@ -177,16 +186,25 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
   };
   const auto& columns = record_columns();
   for (std::size_t c = 0; c < columns.size(); ++c)
-    column(columns[c].name, [&](const TrialRecord& r) { return record_column_value(r, c); }, columns[c].unit,
-           columns[c].description);
-  column("cell", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].cell; }, "-", "cell, row-major over /header/axis_order");
-  column("trial", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].trial; }, "-", "trial within its cell");
+    column(
+        columns[c].name, [&](const TrialRecord& r) { return record_column_value(r, c); }, columns[c].unit,
+        columns[c].description);
+  column(
+      "cell", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].cell; }, "-",
+      "cell, row-major over /header/axis_order");
+  column(
+      "trial", [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].trial; }, "-",
+      "trial within its cell");
   for (std::size_t a = 0; a < spec.axes.size(); ++a)
-    column("level_" + spec.axes[a].name, [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].levels[a]; },
-           "-", "level index on this axis (/header/axes/NAME)");
-  for (std::size_t i = 0; i < n; ++i) keys[i] = records[i].key, seeds[i] = std::to_string(records[i].seed), messages[i] = records[i].message;
+    column(
+        "level_" + spec.axes[a].name,
+        [&](const TrialRecord& r) { return trials[static_cast<std::size_t>(r.index)].levels[a]; }, "-",
+        "level index on this axis (/header/axes/NAME)");
+  for (std::size_t i = 0; i < n; ++i)
+    keys[i] = records[i].key, seeds[i] = std::to_string(records[i].seed), messages[i] = records[i].message;
   w.strings("/trials/key", keys, "trial key: axis=level/.../trial=k");
-  w.strings("/trials/seed", seeds, "sim.seed of the trial (decimal uint64): conisim run BASE --set sim.seed=... replays it");
+  w.strings("/trials/seed", seeds,
+            "sim.seed of the trial (decimal uint64): conisim run BASE --set sim.seed=... replays it");
   w.strings("/trials/message", messages, "outcome message");
   std::int64_t series = 0;
   if (facts.time_series != TimeSeriesMode::none && !facts.series_dir.empty()) {

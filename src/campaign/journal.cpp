@@ -86,8 +86,8 @@ std::string campaign_fingerprint(const CampaignSpec& spec, int shard, int shards
 
 std::string journal_line(const TrialRecord& r) {
   std::ostringstream o;
-  o << "R\t" << r.index << '\t' << clean(r.key) << '\t' << r.seed << '\t' << (r.ran ? 1 : 0) << '\t' << to_string(r.outcome)
-    << '\t' << num(r.outcome_time_s);
+  o << "R\t" << r.index << '\t' << clean(r.key) << '\t' << r.seed << '\t' << (r.ran ? 1 : 0) << '\t'
+    << to_string(r.outcome) << '\t' << num(r.outcome_time_s);
   for (std::size_t i = 0; i < kOriginalRecordMetrics; ++i) o << '\t' << num(r.metrics[i]);
   o << '\t' << num(r.wall_time_s) << '\t' << clean(r.message);
   for (std::size_t i = kOriginalRecordMetrics; i < r.metrics.size(); ++i) o << '\t' << num(r.metrics[i]);
@@ -102,8 +102,8 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
   std::string line;
   if (!std::getline(in, line)) return out;
   if (line != fingerprint)
-    throw InputError(journal.string() + ": journal of another campaign or shard (\"" + line + "\"); expected \"" + fingerprint +
-                     "\". Use a new --out directory.");
+    throw InputError(journal.string() + ": journal of another campaign or shard (\"" + line + "\"); expected \"" +
+                     fingerprint + "\". Use a new --out directory.");
   const auto& infos = record_metric_infos();
   while (std::getline(in, line)) {
     if (in.eof()) break;  // no newline: torn by a kill mid-write, the trial did not finish
@@ -114,14 +114,16 @@ std::vector<TrialRecord> read_journal(const std::filesystem::path& journal, cons
     // A line that ends in END but does not parse (a damaged disk, a hand edit) is treated like
     // a torn one: its trial runs again, and records are deterministic, so nothing is lost.
     TrialRecord r;
-    bool ok = parse_number(f[1], &r.index) && r.index >= 0 && parse_number(f[3], &r.seed) && (f[4] == "0" || f[4] == "1");
+    bool ok =
+        parse_number(f[1], &r.index) && r.index >= 0 && parse_number(f[3], &r.seed) && (f[4] == "0" || f[4] == "1");
     r.key = f[2];
     r.ran = f[4] == "1";
     bool known = false;
     for (const auto& e : enum_labels(TrialOutcome{}))
       if (f[5] == e.label) r.outcome = e.value, known = true;
     ok = ok && known && parse_number(f[6], &r.outcome_time_s);
-    for (std::size_t k = 0; k < kOriginalRecordMetrics; ++k) ok = ok && parse_metric(f[kHead + k], infos[k], &r.metrics[k]);
+    for (std::size_t k = 0; k < kOriginalRecordMetrics; ++k)
+      ok = ok && parse_metric(f[kHead + k], infos[k], &r.metrics[k]);
     std::size_t at = kHead + kOriginalRecordMetrics;
     ok = ok && parse_number(f[at], &r.wall_time_s);
     r.message = f[at + 1];

@@ -44,11 +44,16 @@ const std::vector<RecordColumn>& record_columns() {
 
 double record_column_value(const TrialRecord& r, std::size_t c) {
   switch (c) {
-    case 0: return static_cast<double>(r.index);
-    case 1: return r.ran ? 1.0 : 0.0;
-    case 2: return static_cast<double>(static_cast<int>(r.outcome));
-    case 3: return r.outcome_time_s;
-    default: break;
+    case 0:
+      return static_cast<double>(r.index);
+    case 1:
+      return r.ran ? 1.0 : 0.0;
+    case 2:
+      return static_cast<double>(static_cast<int>(r.outcome));
+    case 3:
+      return r.outcome_time_s;
+    default:
+      break;
   }
   const std::size_t m = c - kLeading;
   return m < r.metrics.size() ? r.metrics[m] : r.wall_time_s;
@@ -56,15 +61,26 @@ double record_column_value(const TrialRecord& r, std::size_t c) {
 
 void set_record_column(TrialRecord& r, std::size_t c, double value) {
   switch (c) {
-    case 0: r.index = static_cast<std::int64_t>(value); return;
-    case 1: r.ran = value != 0.0; return;
-    case 2: r.outcome = static_cast<TrialOutcome>(static_cast<int>(value)); return;
-    case 3: r.outcome_time_s = value; return;
-    default: break;
+    case 0:
+      r.index = static_cast<std::int64_t>(value);
+      return;
+    case 1:
+      r.ran = value != 0.0;
+      return;
+    case 2:
+      r.outcome = static_cast<TrialOutcome>(static_cast<int>(value));
+      return;
+    case 3:
+      r.outcome_time_s = value;
+      return;
+    default:
+      break;
   }
   const std::size_t m = c - kLeading;
-  if (m < r.metrics.size()) r.metrics[m] = value;
-  else r.wall_time_s = value;
+  if (m < r.metrics.size())
+    r.metrics[m] = value;
+  else
+    r.wall_time_s = value;
 }
 
 }  // namespace conisim

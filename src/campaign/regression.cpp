@@ -68,7 +68,8 @@ void save_floors(const FloorsFile& f, const std::filesystem::path& file, const s
     << "slack: " << f.slack << "\n"
     << "floors:\n";
   for (const auto& p : f.floors)
-    o << "  " << p.planner << ": {floor: " << p.floor << ", measured: " << p.measured << ", trials: " << p.trials << "}\n";
+    o << "  " << p.planner << ": {floor: " << p.floor << ", measured: " << p.measured << ", trials: " << p.trials
+      << "}\n";
   const auto tmp = std::filesystem::path(file.string() + ".tmp");
   {
     std::ofstream out(tmp);
@@ -122,7 +123,8 @@ RegressionReport check_floors(const CampaignTable& t, const FloorsFile& floors) 
     FloorCheck c;
     c.planner = f.planner;
     c.floor = f.floor;
-    const auto it = std::find_if(totals.begin(), totals.end(), [&](const FloorCheck& x) { return x.planner == f.planner; });
+    const auto it =
+        std::find_if(totals.begin(), totals.end(), [&](const FloorCheck& x) { return x.planner == f.planner; });
     if (it == totals.end()) {
       c.status = FloorStatus::missing_planner;
     } else {
@@ -148,14 +150,16 @@ void print_regression(const RegressionReport& r, std::ostream& out) {
       << "| --- | --- | --- | --- | --- | --- |\n";
   char buf[256];
   for (const auto& c : r.checks) {
-    const double rate = c.expected_trials > 0 ? 100.0 * static_cast<double>(c.successes) / static_cast<double>(c.expected_trials) : 0.0;
+    const double rate =
+        c.expected_trials > 0 ? 100.0 * static_cast<double>(c.successes) / static_cast<double>(c.expected_trials) : 0.0;
     std::snprintf(buf, sizeof buf, "| %s | %lld | %lld (%lld) | %.1f [%.1f, %.1f] | %lld | %s |\n", c.planner.c_str(),
                   static_cast<long long>(c.successes), static_cast<long long>(c.expected_trials),
                   static_cast<long long>(c.expected_trials - c.trials), rate, 100.0 * c.ci.low, 100.0 * c.ci.high,
                   static_cast<long long>(c.floor), to_string(c.status));
     out << buf;
   }
-  out << (r.passed() ? "regression: every planner at or above its floor\n" : "regression: FAILED (a planner below its floor)\n");
+  out << (r.passed() ? "regression: every planner at or above its floor\n"
+                     : "regression: FAILED (a planner below its floor)\n");
 }
 
 }  // namespace conisim

@@ -17,12 +17,14 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   }
   const std::filesystem::path file = d.campaign_file;
   if (file.empty() || !std::filesystem::exists(file))
-    throw InputError("--replay: the campaign file '" + file.string() + "' named in " + campaign_h5.string() + " is gone");
+    throw InputError("--replay: the campaign file '" + file.string() + "' named in " + campaign_h5.string() +
+                     " is gone");
   const CampaignSpec spec = load_campaign(file);
   const auto stored = split_tabs(d.fingerprint);
   const auto now = split_tabs(campaign_fingerprint(spec, 1, 1));
   if (stored.size() < 3 || stored[0] != now[0] || stored[1] != now[1] || stored[2] != now[2])
-    throw InputError("--replay: " + file.string() + " no longer expands to the trials of " + campaign_h5.string() + " (fingerprint differs)");
+    throw InputError("--replay: " + file.string() + " no longer expands to the trials of " + campaign_h5.string() +
+                     " (fingerprint differs)");
   const auto& keys = d.strings.at("key");
   const auto& index = d.column("index");
   std::int64_t wanted = -1;
@@ -31,16 +33,20 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   std::size_t row = d.rows;
   for (std::size_t i = 0; i < d.rows; ++i)
     if (numeric ? static_cast<std::int64_t>(index[i]) == wanted : keys[i] == id) row = i;
-  if (row == d.rows) throw InputError("--trial: no trial '" + id + "' in " + campaign_h5.string() + " (give its index or key)");
+  if (row == d.rows)
+    throw InputError("--trial: no trial '" + id + "' in " + campaign_h5.string() + " (give its index or key)");
   const auto trials = expand_campaign(spec);
-  const auto at = static_cast<std::size_t>(index[row]);  // < cells x trials of the file's header, which matches the spec
-  if (at >= trials.size()) throw InputError("--replay: trial index " + std::to_string(at) + " is outside the campaign's expansion");
+  const auto at =
+      static_cast<std::size_t>(index[row]);  // < cells x trials of the file's header, which matches the spec
+  if (at >= trials.size())
+    throw InputError("--replay: trial index " + std::to_string(at) + " is outside the campaign's expansion");
   const CampaignTrial& t = trials[at];
   ReplaySpec r;
   r.base = spec.base;
   r.overrides = trial_overrides(spec, t);
   r.record = d.record(row);
-  if (r.record.seed != t.seed) throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
+  if (r.record.seed != t.seed)
+    throw InputError("--replay: trial " + id + "'s seed in the file differs from the campaign's expansion");
   return r;
 }
 

@@ -23,8 +23,8 @@ void parse_shard(const std::string& text, CampaignRunOptions& options) {
   options.shard = k, options.shards = n;
 }
 
-TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5,
-                               TimeSeriesMode mode) {
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial,
+                               const std::filesystem::path& series_h5, TimeSeriesMode mode) {
   TrialRecord r;
   r.index = trial.index;
   r.key = trial.key;
@@ -68,14 +68,16 @@ namespace {
 std::string clock_text(double seconds) {
   const auto t = static_cast<long long>(seconds + 0.5);
   char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
-  else std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
   return buf;
 }
 
 /// A bar redrawn in place on a terminal; a plain line otherwise (logs, CI).
-void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_t total, std::int64_t new_done, double elapsed_s,
-                     std::int64_t to_run) {
+void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_t total, std::int64_t new_done,
+                     double elapsed_s, std::int64_t to_run) {
   const double rate = static_cast<double>(new_done) / std::max(elapsed_s, 1e-9);
   const double eta = rate > 0.0 ? static_cast<double>(to_run - new_done) / rate : 0.0;
   char buf[160];
@@ -84,12 +86,14 @@ void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_
     const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
     std::string b(kWidth, ' ');
     for (int i = 0; i < static_cast<int>(f * kWidth); ++i) b[static_cast<std::size_t>(i)] = '#';
-    std::snprintf(buf, sizeof buf, "\r[%s] %lld/%lld %5.1f%%  %.2f trials/s  ETA %s   ", b.c_str(), static_cast<long long>(done),
-                  static_cast<long long>(total), 100.0 * f, rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    std::snprintf(buf, sizeof buf, "\r[%s] %lld/%lld %5.1f%%  %.2f trials/s  ETA %s   ", b.c_str(),
+                  static_cast<long long>(done), static_cast<long long>(total), 100.0 * f, rate,
+                  rate > 0.0 ? clock_text(eta).c_str() : "-");
     log << buf;
   } else {
-    std::snprintf(buf, sizeof buf, "campaign: %lld of %lld trials done, %.3f trials/s, ETA %s\n", static_cast<long long>(done),
-                  static_cast<long long>(total), rate, rate > 0.0 ? clock_text(eta).c_str() : "-");
+    std::snprintf(buf, sizeof buf, "campaign: %lld of %lld trials done, %.3f trials/s, ETA %s\n",
+                  static_cast<long long>(done), static_cast<long long>(total), rate,
+                  rate > 0.0 ? clock_text(eta).c_str() : "-");
     log << buf;
   }
   log.flush();
@@ -103,7 +107,8 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   CampaignRunFacts facts;
   facts.start_utc = utc_now_iso8601();
   facts.jobs = opt.jobs;
-  facts.time_series = opt.time_series_override >= 0 ? static_cast<TimeSeriesMode>(opt.time_series_override) : spec.time_series;
+  facts.time_series =
+      opt.time_series_override >= 0 ? static_cast<TimeSeriesMode>(opt.time_series_override) : spec.time_series;
   const auto wall0 = std::chrono::steady_clock::now();
   std::filesystem::create_directories(opt.out_dir);
   if (facts.time_series != TimeSeriesMode::none) {
@@ -116,18 +121,21 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   std::vector<TrialRecord> done = read_journal(journal, fp);  // throws for another campaign's journal
   std::vector<bool> have(trials.size(), false);
   for (const auto& r : done)
-    if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size()) have[static_cast<std::size_t>(r.index)] = true;
+    if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size())
+      have[static_cast<std::size_t>(r.index)] = true;
   std::vector<std::int64_t> pending;
   CampaignRunSummary s;
   for (const auto& t : trials) {
     if (t.index % opt.shards != opt.shard - 1) continue;
     ++s.selected;
-    if (have[static_cast<std::size_t>(t.index)]) ++s.already_done;
-    else pending.push_back(t.index);
+    if (have[static_cast<std::size_t>(t.index)])
+      ++s.already_done;
+    else
+      pending.push_back(t.index);
   }
   open_journal(journal, fp);
-  log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done << " already done, "
-      << pending.size() << " to run with " << opt.jobs << " worker process(es)\n";
+  log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done
+      << " already done, " << pending.size() << " to run with " << opt.jobs << " worker process(es)\n";
   log.flush();
   const auto to_run = static_cast<std::int64_t>(pending.size());
   WorkerPoolOptions pool;
@@ -143,13 +151,18 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
     report_progress(log, opt.progress_bar, s.already_done + finished, s.selected, finished, elapsed_s, to_run);
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const WorkerPoolSummary ran = run_worker_pool(to_run, [&](std::int64_t i) {
-    const auto index = pending[static_cast<std::size_t>(i)];
-    // A series file is complete before its journal line: a resumed trial is never without it.
-    const auto series = facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
-    const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
-    return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
-  }, pool);
+  const WorkerPoolSummary ran = run_worker_pool(
+      to_run,
+      [&](std::int64_t i) {
+        const auto index = pending[static_cast<std::size_t>(i)];
+        // A series file is complete before its journal line: a resumed trial is never without it.
+        const auto series =
+            facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
+        const TrialRecord r =
+            run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
+        return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
+      },
+      pool);
   if (opt.progress_bar) {
     report_progress(log, true, s.already_done + ran.finished, s.selected, ran.finished,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), to_run);
@@ -169,7 +182,8 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   s.wall_time_s = facts.wall_time_s;
   s.series = write_campaign_file(s.h5, spec, trials, records, fp, s.finished == s.selected, facts);
-  log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in " << s.h5.string() << "\n";
+  log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in "
+      << s.h5.string() << "\n";
   return s;
 }
 

@@ -39,7 +39,8 @@ std::vector<std::string> overrides(const ConfigNode& n, const std::string& key, 
   std::vector<std::string> out;
   for (const ConfigNode& item : n.items) {
     const std::string s = scalar(item, key);
-    if (s.find('=') == std::string::npos) fail(Kind::invalid, item, key, "expected \"key.path=value\", got \"" + s + "\"");
+    if (s.find('=') == std::string::npos)
+      fail(Kind::invalid, item, key, "expected \"key.path=value\", got \"" + s + "\"");
     out.push_back(s);
     marks->push_back(item.mark);
   }
@@ -60,7 +61,8 @@ CampaignAxis read_axis(const ConfigNode& a, const std::string& path) {
   const bool by_key = key || values, by_levels = levels != nullptr;
   if (by_key == by_levels) fail(Kind::invalid, a, path, "give either `key` with `values`, or `levels`");
   if (by_key) {
-    if (!key || !values || values->type != ConfigNode::Type::sequence) fail(Kind::invalid, a, path, "`key` needs `values`, a list");
+    if (!key || !values || values->type != ConfigNode::Type::sequence)
+      fail(Kind::invalid, a, path, "`key` needs `values`, a list");
     const std::string k = scalar(*key, path + ".key");
     for (const ConfigNode& v : values->items) {
       const std::string text = flow_yaml(v);
@@ -90,8 +92,8 @@ CampaignAxis read_axis(const ConfigNode& a, const std::string& path) {
 namespace {
 /// Loads the base with `overrides` (marks[k] is where overrides[k] is written); an error in an
 /// override is re-raised at its line in the campaign file, naming the cell.
-void check_overrides(const CampaignSpec& spec, const std::vector<std::string>& overrides, const std::vector<SourceMark>& marks,
-                     const std::string& cell) {
+void check_overrides(const CampaignSpec& spec, const std::vector<std::string>& overrides,
+                     const std::vector<SourceMark>& marks, const std::string& cell) {
   LoadOptions o;
   o.overrides = overrides;
   try {
@@ -118,8 +120,8 @@ std::vector<int> cell_levels(const CampaignSpec& spec, std::int64_t cell) {
 }
 
 void check_cells(const CampaignSpec& spec, std::int64_t cells) {
-  const auto add_level = [&](std::vector<std::string>* o, std::vector<SourceMark>* m, std::string* cell, const CampaignAxis& a,
-                             const CampaignLevel& l) {
+  const auto add_level = [&](std::vector<std::string>* o, std::vector<SourceMark>* m, std::string* cell,
+                             const CampaignAxis& a, const CampaignLevel& l) {
     o->insert(o->end(), l.overrides.begin(), l.overrides.end());
     m->insert(m->end(), l.marks.begin(), l.marks.end());
     *cell += (cell->empty() ? "" : "/") + a.name + "=" + l.name;
@@ -142,7 +144,9 @@ void check_cells(const CampaignSpec& spec, std::int64_t cells) {
       std::vector<SourceMark> m = spec.override_marks;
       std::string cell;
       add_level(&o, &m, &cell, a, l);
-      check_overrides(spec, o, m, cell + " (levels checked one at a time: more than " + std::to_string(kMaxCheckedCells) + " cells)");
+      check_overrides(
+          spec, o, m,
+          cell + " (levels checked one at a time: more than " + std::to_string(kMaxCheckedCells) + " cells)");
     }
 }
 }  // namespace
@@ -151,7 +155,8 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
   // The scenario loader's parser: located errors, duplicate keys refused, unknown keys suggested.
   const ConfigNode root = read_config_file(file, "campaign file");
   const ConfigNode* c = root.type == ConfigNode::Type::map ? root.find("campaign") : nullptr;
-  if (!c) throw ConfigError(Kind::invalid, {file.string(), 1, 1}, "campaign", "a campaign file has one `campaign:` section");
+  if (!c)
+    throw ConfigError(Kind::invalid, {file.string(), 1, 1}, "campaign", "a campaign file has one `campaign:` section");
   check_config_keys(root, "", {"campaign"});
   if (c->type != ConfigNode::Type::map) config_type_error(*c, "campaign", "a mapping");
   check_config_keys(*c, "campaign.", {"name", "base", "seed", "trials", "set", "time_series", "matrix"});
@@ -169,7 +174,8 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
   const ConfigNode* trials = c->find("trials");
   if (trials) read_config_value(*trials, "campaign.trials", spec.trials, "-", Check::at_least(1));
   if (const ConfigNode* n = c->find("set")) spec.overrides = overrides(*n, "campaign.set", &spec.override_marks);
-  if (const ConfigNode* n = c->find("time_series")) spec.time_series = read_config_enum<TimeSeriesMode>(*n, "campaign.time_series");
+  if (const ConfigNode* n = c->find("time_series"))
+    spec.time_series = read_config_enum<TimeSeriesMode>(*n, "campaign.time_series");
   if (const ConfigNode* m = c->find("matrix")) {
     if (m->type != ConfigNode::Type::sequence) config_type_error(*m, "campaign.matrix", "a list of axes");
     std::set<std::string> names;
@@ -202,7 +208,8 @@ std::vector<CampaignTrial> expand_campaign(const CampaignSpec& spec) {
     const std::vector<int> levels = cell_levels(spec, cell);
     std::string cell_key, group_key;
     for (std::size_t i = 0; i < spec.axes.size(); ++i) {
-      const std::string part = spec.axes[i].name + "=" + spec.axes[i].levels[static_cast<std::size_t>(levels[i])].name + "/";
+      const std::string part =
+          spec.axes[i].name + "=" + spec.axes[i].levels[static_cast<std::size_t>(levels[i])].name + "/";
       cell_key += part;
       if (!spec.axes[i].paired) group_key += part;
     }

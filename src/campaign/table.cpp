@@ -15,12 +15,10 @@ namespace conisim {
 double paper_success_percent(const std::string& task, const std::string& obstacles, const std::string& speed,
                              const std::string& planner) {
   // Table I of the paper: [task][density][speed][planner], planners coni_oa, ego_planner, vo, avo.
-  static const double lf[3][2][4] = {{{94, 66, 62, 61}, {78, 48, 51, 38}},
-                                     {{82, 58, 19, 32}, {57, 28, 38, 23}},
-                                     {{58, 39, 9, 28}, {24, 14, 20, 12}}};
-  static const double of[3][2][4] = {{{72, 31, 56, 49}, {53, 25, 45, 47}},
-                                     {{58, 13, 25, 42}, {32, 11, 24, 14}},
-                                     {{36, 11, 6, 18}, {21, 8, 15, 9}}};
+  static const double lf[3][2][4] = {
+      {{94, 66, 62, 61}, {78, 48, 51, 38}}, {{82, 58, 19, 32}, {57, 28, 38, 23}}, {{58, 39, 9, 28}, {24, 14, 20, 12}}};
+  static const double of[3][2][4] = {
+      {{72, 31, 56, 49}, {53, 25, 45, 47}}, {{58, 13, 25, 42}, {32, 11, 24, 14}}, {{36, 11, 6, 18}, {21, 8, 15, 9}}};
   const int t = task == "leader_following" ? 0 : task == "orbit" ? 1 : -1;
   const int d = obstacles == "100" ? 0 : obstacles == "150" ? 1 : obstacles == "200" ? 2 : -1;
   const int s = speed == "slow" ? 0 : speed == "fast" ? 1 : -1;
@@ -59,12 +57,14 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
   for (std::size_t r = 0; r < n_rows; ++r) {
     std::vector<std::string> row(t.row_axes.size());
     std::size_t rest = r;
-    for (std::size_t i = t.row_axes.size(); i-- > 0;) row[i] = names[t.row_axes[i]][rest % counts[i]], rest /= counts[i];
+    for (std::size_t i = t.row_axes.size(); i-- > 0;)
+      row[i] = names[t.row_axes[i]][rest % counts[i]], rest /= counts[i];
     t.rows.push_back(row);
   }
   auto row_of = [&](std::size_t k) {
     std::size_t r = 0;
-    for (std::size_t i = 0; i < t.row_axes.size(); ++i) r = r * counts[i] + static_cast<std::size_t>(level[t.row_axes[i]][k]);
+    for (std::size_t i = 0; i < t.row_axes.size(); ++i)
+      r = r * counts[i] + static_cast<std::size_t>(level[t.row_axes[i]][k]);
     return r;
   };
   t.cells.resize(n_rows * t.speeds.size() * t.planners.size());
@@ -76,8 +76,9 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
         const auto task_it = std::find(t.row_axes.begin(), t.row_axes.end(), "task");
         const auto obs_it = std::find(t.row_axes.begin(), t.row_axes.end(), "obstacles");
         if (task_it != t.row_axes.end() && obs_it != t.row_axes.end())
-          c.paper_percent = paper_success_percent(c.row[static_cast<std::size_t>(task_it - t.row_axes.begin())],
-                                                  c.row[static_cast<std::size_t>(obs_it - t.row_axes.begin())], c.speed, c.planner);
+          c.paper_percent =
+              paper_success_percent(c.row[static_cast<std::size_t>(task_it - t.row_axes.begin())],
+                                    c.row[static_cast<std::size_t>(obs_it - t.row_axes.begin())], c.speed, c.planner);
       }
   // Successes per (row, speed, planner, trial) for the pairing.
   std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::int64_t>, bool> success_of;
@@ -115,7 +116,9 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
           // CoNi-OA's trials of this row and speed, in trial order (the map is sorted), each with
           // the baseline's trial of the same index: only complete pairs count.
           for (auto a = success_of.lower_bound({r, s, pc, std::numeric_limits<std::int64_t>::min()});
-               a != success_of.end() && std::get<0>(a->first) == r && std::get<1>(a->first) == s && std::get<2>(a->first) == pc; ++a) {
+               a != success_of.end() && std::get<0>(a->first) == r && std::get<1>(a->first) == s &&
+               std::get<2>(a->first) == pc;
+               ++a) {
             const auto o = success_of.find({r, s, p, std::get<3>(a->first)});
             if (o == success_of.end()) continue;
             ++pairs;
@@ -144,7 +147,8 @@ std::string speed_label(const std::string& s) { return s.empty() ? "" : s + ": "
 }  // namespace
 
 void print_table_markdown(const CampaignTable& t, std::ostream& out) {
-  out << "Success rate (%) [Wilson 95 % interval], n trials; (paper: Table I; p: exact McNemar, coni_oa against the cell's planner, paired by trial)\n\n";
+  out << "Success rate (%) [Wilson 95 % interval], n trials; (paper: Table I; p: exact McNemar, coni_oa against the "
+         "cell's planner, paired by trial)\n\n";
   out << "|";
   for (const auto& a : t.row_axes) out << " " << a << " |";
   for (const auto& s : t.speeds)
@@ -158,8 +162,8 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
     for (std::size_t s = 0; s < t.speeds.size(); ++s)
       for (std::size_t p = 0; p < t.planners.size(); ++p) {
         const TableCell& c = t.at(r, s, p);
-        out << " " << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "-") << " ["
-            << pct(100.0 * c.ci.low) << ", " << pct(100.0 * c.ci.high) << "] n=" << c.trials;
+        out << " " << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "-")
+            << " [" << pct(100.0 * c.ci.low) << ", " << pct(100.0 * c.ci.high) << "] n=" << c.trials;
         if (c.missing) out << " (" << c.missing << " missing)";
         if (c.excluded) out << " (" << c.excluded << " without a UGV goal)";
         std::string extra;
@@ -182,7 +186,8 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
   out << " planner |";
   for (const auto& l : labels) out << " " << l << " |";
   out << " missing |\n|";
-  for (std::size_t i = 0; i < t.row_axes.size() + (t.speeds[0].empty() ? 0 : 1) + 1 + labels.size() + 1; ++i) out << " --- |";
+  for (std::size_t i = 0; i < t.row_axes.size() + (t.speeds[0].empty() ? 0 : 1) + 1 + labels.size() + 1; ++i)
+    out << " --- |";
   out << "\n";
   for (const auto& c : t.cells) {
     out << "|";
@@ -203,8 +208,9 @@ void print_table_csv(const CampaignTable& t, std::ostream& out) {
   for (const auto& c : t.cells) {
     for (const auto& v : c.row) out << v << ",";
     out << c.speed << "," << c.planner << "," << c.successes << "," << c.trials << ","
-        << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "") << "," << pct(100.0 * c.ci.low)
-        << "," << pct(100.0 * c.ci.high) << "," << (c.paper_percent >= 0.0 ? pct(c.paper_percent) : "") << "\n";
+        << (c.trials ? pct(100.0 * static_cast<double>(c.successes) / static_cast<double>(c.trials)) : "") << ","
+        << pct(100.0 * c.ci.low) << "," << pct(100.0 * c.ci.high) << ","
+        << (c.paper_percent >= 0.0 ? pct(c.paper_percent) : "") << "\n";
   }
 }
 
@@ -217,10 +223,12 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
     out << (i ? "," : "") << "{";
     for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << "\"" << t.row_axes[a] << "\":\"" << c.row[a] << "\",";
     out << "\"speed\":\"" << c.speed << "\",\"planner\":\"" << c.planner << "\",\"successes\":" << c.successes
-        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"excluded\":" << c.excluded << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
+        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"excluded\":" << c.excluded
+        << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
     if (c.paper_percent >= 0.0) out << ",\"paper_percent\":" << c.paper_percent;
     if (c.mcnemar_p >= 0.0)
-      out << ",\"mcnemar_p\":" << c.mcnemar_p << ",\"coni_oa_only\":" << c.discordant_coni_only << ",\"other_only\":" << c.discordant_other_only;
+      out << ",\"mcnemar_p\":" << c.mcnemar_p << ",\"coni_oa_only\":" << c.discordant_coni_only
+          << ",\"other_only\":" << c.discordant_other_only;
     out << ",\"outcomes\":{";
     bool first = true;
     for (const auto& [k, v] : c.outcomes) out << (first ? "" : ",") << "\"" << k << "\":" << v, first = false;

@@ -45,7 +45,8 @@ int cmd_lidar(const LidarArgs& a, CliContext& ctx) {
   sc.lidar.record_truth = sc.lidar.record_truth || frame_name == "W";
   Simulation sim(sc);
   const auto target = static_cast<std::int64_t>(std::floor(time / period + 1e-9));
-  while (!sim.ended() && (sim.plant().lidar()->frames_completed() < target || sim.stack().observation().frame_seq < target))
+  while (!sim.ended() &&
+         (sim.plant().lidar()->frames_completed() < target || sim.stack().observation().frame_seq < target))
     sim.advance();
   if (sim.stack().observation().frame_seq < target)
     throw InputError("the run ended (" + sim.outcome_message() + ") before t = " + format_number(time) + " s");

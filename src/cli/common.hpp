@@ -36,8 +36,7 @@ class CliContext {
 
   /// A default-constructed T owned by this context for the whole parse and callback: the
   /// storage CLI11 writes a subcommand's options into (its address stays fixed).
-  template <class T>
-  T& hold() {
+  template <class T> T& hold() {
     auto h = std::make_unique<Held<T>>();
     T& v = h->value;
     held_.push_back(std::move(h));
@@ -52,10 +51,7 @@ class CliContext {
   struct HeldBase {
     virtual ~HeldBase() = default;
   };
-  template <class T>
-  struct Held : HeldBase {
-    T value{};
-  };
+  template <class T> struct Held : HeldBase { T value{}; };
   std::vector<std::unique_ptr<HeldBase>> held_;
 };
 

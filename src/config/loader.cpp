@@ -30,10 +30,14 @@ ConfigNode* ConfigNode::find(const std::string& key) {
 }
 const char* ConfigNode::type_name() const {
   switch (type) {
-    case Type::null: return "nothing (null)";
-    case Type::scalar: return "a scalar";
-    case Type::sequence: return "a list";
-    case Type::map: return "a mapping";
+    case Type::null:
+      return "nothing (null)";
+    case Type::scalar:
+      return "a scalar";
+    case Type::sequence:
+      return "a list";
+    case Type::map:
+      return "a mapping";
   }
   return "?";
 }
@@ -56,7 +60,9 @@ Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
   n.mark = mark_of(y.Mark(), file, 0, col_offset);
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null: n.type = Node::Type::null; break;
+    case YAML::NodeType::Null:
+      n.type = Node::Type::null;
+      break;
     case YAML::NodeType::Scalar:
       n.type = Node::Type::scalar;
       n.scalar = y.Scalar();
@@ -95,8 +101,10 @@ Node parse_yaml(const std::string& text, const std::string& file) {
 void merge(Node& base, Node over) {
   if (base.type == Node::Type::map && over.type == Node::Type::map) {
     for (auto& [k, v] : over.entries) {
-      if (Node* b = base.find(k)) merge(*b, std::move(v));
-      else base.entries.emplace_back(k, std::move(v));
+      if (Node* b = base.find(k))
+        merge(*b, std::move(v));
+      else
+        base.entries.emplace_back(k, std::move(v));
     }
     return;
   }
@@ -160,9 +168,11 @@ bool parse_number(const std::string& s0, double* out) {
 
 double read_number(const Node& n, const std::string& path, const char* unit, const Check& check) {
   double x = 0.0;
-  const std::string expected = with_unit("a number" + (check.unbounded() ? std::string() : " " + check.describe()), unit);
+  const std::string expected =
+      with_unit("a number" + (check.unbounded() ? std::string() : " " + check.describe()), unit);
   if (n.type != Node::Type::scalar || !parse_number(n.scalar, &x)) type_error(n, path, expected);
-  if (!std::isfinite(x)) throw ConfigError(Kind::out_of_range, n.mark, path, "expected a finite number, got " + n.scalar);
+  if (!std::isfinite(x))
+    throw ConfigError(Kind::out_of_range, n.mark, path, "expected a finite number, got " + n.scalar);
   if (!check.ok(x))
     throw ConfigError(Kind::out_of_range, n.mark, path, "value " + n.scalar + " is out of range: expected " + expected);
   return x;
@@ -172,20 +182,25 @@ std::size_t label_index(const Node& n, const std::string& path, const std::vecto
   if (n.type != Node::Type::scalar) type_error(n, path, "one of: " + did_you_mean("", labels));
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (n.scalar == labels[i]) return i;
-  throw ConfigError(Kind::out_of_range, n.mark, path, "unknown value '" + n.scalar + "': " + did_you_mean(n.scalar, labels));
+  throw ConfigError(Kind::out_of_range, n.mark, path,
+                    "unknown value '" + n.scalar + "': " + did_you_mean(n.scalar, labels));
 }
 
 template <class T> struct is_eigen_fixed_vector : std::false_type {};
 template <int R> struct is_eigen_fixed_vector<Eigen::Matrix<double, R, 1>> : std::bool_constant<(R > 0)> {};
 
-template <class T> void read_value(const Node& n, const std::string& path, T& field, const char* unit, const Check& check) {
+template <class T>
+void read_value(const Node& n, const std::string& path, T& field, const char* unit, const Check& check) {
   if constexpr (std::is_same_v<T, double>) {
     field = read_number(n, path, unit, check);
   } else if constexpr (std::is_same_v<T, bool>) {
     static const std::set<std::string> yes{"true", "True", "TRUE"}, no{"false", "False", "FALSE"};
-    if (n.type == Node::Type::scalar && yes.count(n.scalar)) field = true;
-    else if (n.type == Node::Type::scalar && no.count(n.scalar)) field = false;
-    else type_error(n, path, "true or false");
+    if (n.type == Node::Type::scalar && yes.count(n.scalar))
+      field = true;
+    else if (n.type == Node::Type::scalar && no.count(n.scalar))
+      field = false;
+    else
+      type_error(n, path, "true or false");
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (n.type != Node::Type::scalar) type_error(n, path, "a string");
     field = n.scalar;
@@ -197,7 +212,8 @@ template <class T> void read_value(const Node& n, const std::string& path, T& fi
     if (n.type != Node::Type::scalar || s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size())
       type_error(n, path, std::is_signed_v<T> ? "an integer" : "a non-negative integer");
     if (!check.ok(static_cast<double>(x)))
-      throw ConfigError(Kind::out_of_range, n.mark, path, "value " + n.scalar + " is out of range: expected " + check.describe());
+      throw ConfigError(Kind::out_of_range, n.mark, path,
+                        "value " + n.scalar + " is out of range: expected " + check.describe());
     field = x;
   } else if constexpr (std::is_enum_v<T>) {
     std::vector<std::string> labels;
@@ -207,7 +223,8 @@ template <class T> void read_value(const Node& n, const std::string& path, T& fi
     const int size = static_cast<int>(T::RowsAtCompileTime);
     const std::string expected = with_unit("a list of " + std::to_string(size) + " numbers", unit);
     if (n.type != Node::Type::sequence || static_cast<int>(n.items.size()) != size) type_error(n, path, expected);
-    for (int i = 0; i < size; ++i) field[i] = read_number(n.items[i], path + "[" + std::to_string(i) + "]", unit, check);
+    for (int i = 0; i < size; ++i)
+      field[i] = read_number(n.items[i], path + "[" + std::to_string(i) + "]", unit, check);
   } else if constexpr (std::is_same_v<T, std::vector<double>>) {
     if (n.type != Node::Type::sequence) type_error(n, path, with_unit("a list of numbers", unit));
     field.clear();
@@ -244,8 +261,10 @@ class Reader {
     const Node* n = lookup(key);
     if (n) {
       ctx_.marks[path(key)] = n->mark;
-      if (n->type == Node::Type::null) n = nullptr;  // "section:" with nothing below = defaults
-      else if (n->type != Node::Type::map) type_error(*n, path(key), "a mapping of keys (a section)");
+      if (n->type == Node::Type::null)
+        n = nullptr;  // "section:" with nothing below = defaults
+      else if (n->type != Node::Type::map)
+        type_error(*n, path(key), "a mapping of keys (a section)");
     }
     Reader sub(n, path(key), ctx_);
     section.visit(sub);
@@ -318,12 +337,18 @@ class Writer {
  private:
   std::string pad() const { return std::string(indent_, ' '); }
   template <class T> static std::string value(const T& field) {
-    if constexpr (std::is_same_v<T, double>) return format_double(field);
-    else if constexpr (std::is_same_v<T, bool>) return field ? "true" : "false";
-    else if constexpr (std::is_same_v<T, std::string>) return quote(field);
-    else if constexpr (std::is_integral_v<T>) return std::to_string(field);
-    else if constexpr (std::is_enum_v<T>) return to_string(field);
-    else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) return field.empty() ? "[]" : "";
+    if constexpr (std::is_same_v<T, double>)
+      return format_double(field);
+    else if constexpr (std::is_same_v<T, bool>)
+      return field ? "true" : "false";
+    else if constexpr (std::is_same_v<T, std::string>)
+      return quote(field);
+    else if constexpr (std::is_integral_v<T>)
+      return std::to_string(field);
+    else if constexpr (std::is_enum_v<T>)
+      return to_string(field);
+    else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>)
+      return field.empty() ? "[]" : "";
     else {
       std::string s = "[";
       for (int i = 0; i < static_cast<int>(field.size()); ++i) s += (i ? ", " : "") + format_double(field[i]);
@@ -338,7 +363,7 @@ class Writer {
 struct Source {
   std::string display;  // name used in messages
   std::string text;
-  fs::path dir;         // base for relative includes
+  fs::path dir;  // base for relative includes
   bool embedded = false;
 };
 
@@ -359,12 +384,14 @@ bool read_file(const fs::path& path, std::string* text) {
   return true;
 }
 
-Source resolve_include(const std::string& name, const Source& from, const SourceMark& mark, const LoadOptions& options) {
+Source resolve_include(const std::string& name, const Source& from, const SourceMark& mark,
+                       const LoadOptions& options) {
   const bool is_path = name.find('/') != std::string::npos || name.ends_with(".yaml") || name.ends_with(".yml");
   std::vector<std::string> tried;
   if (from.embedded) {
     const std::string key = is_path ? (from.dir / name).lexically_normal().string() : "configs/" + name + ".yaml";
-    if (const std::string* t = find_embedded(key)) return {kEmbeddedPrefix + key, *t, fs::path(key).parent_path(), true};
+    if (const std::string* t = find_embedded(key))
+      return {kEmbeddedPrefix + key, *t, fs::path(key).parent_path(), true};
     tried.push_back(kEmbeddedPrefix + key);
   } else {
     std::vector<fs::path> candidates;
@@ -390,7 +417,8 @@ Source resolve_include(const std::string& name, const Source& from, const Source
   }
   std::string list;
   for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
-  throw ConfigError(Kind::missing_file, mark, "include", "parameter set '" + name + "' not found (looked for: " + list + ")");
+  throw ConfigError(Kind::missing_file, mark, "include",
+                    "parameter set '" + name + "' not found (looked for: " + list + ")");
 }
 
 Node load_tree(const Source& src, const LoadOptions& options, std::vector<std::string>& stack,
@@ -431,8 +459,7 @@ Node load_tree(const Source& src, const LoadOptions& options, std::vector<std::s
 void apply_override(Node& root, const std::string& spec, int index) {
   const std::string where = "--set #" + std::to_string(index + 1) + " '" + spec + "'";
   const auto eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError(Kind::invalid, {where}, "", "expected key.path=value");
+  if (eq == std::string::npos || eq == 0) throw ConfigError(Kind::invalid, {where}, "", "expected key.path=value");
   const std::string key = spec.substr(0, eq);
   Node value = parse_yaml(spec.substr(eq + 1), where);
   std::vector<std::string> parts;
@@ -466,15 +493,18 @@ void apply_override(Node& root, const std::string& spec, int index) {
     for (auto& [k, v] : n.entries) self(self, v);
   };
   set_marks(set_marks, value);
-  if (Node* existing = cur->find(parts.back())) *existing = std::move(value);
-  else cur->entries.emplace_back(parts.back(), std::move(value));
+  if (Node* existing = cur->find(parts.back()))
+    *existing = std::move(value);
+  else
+    cur->entries.emplace_back(parts.back(), std::move(value));
 }
 
 LoadedScenario load(const Source& src, const LoadOptions& options) {
   LoadedScenario out;
   std::vector<std::string> stack{src.display};
   Node root = load_tree(src, options, stack, out.sources);
-  for (std::size_t i = 0; i < options.overrides.size(); ++i) apply_override(root, options.overrides[i], static_cast<int>(i));
+  for (std::size_t i = 0; i < options.overrides.size(); ++i)
+    apply_override(root, options.overrides[i], static_cast<int>(i));
 
   ReadContext ctx;
   Reader reader(&root, "", ctx);
@@ -512,15 +542,18 @@ ConfigNode parse_config_yaml(const std::string& text, const std::string& file) {
 
 ConfigNode read_config_file(const fs::path& file, const std::string& what) {
   std::string text;
-  if (!read_file(file, &text)) throw ConfigError(Kind::missing_file, {file.string(), 0, 0}, "", "cannot read the " + what);
+  if (!read_file(file, &text))
+    throw ConfigError(Kind::missing_file, {file.string(), 0, 0}, "", "cannot read the " + what);
   return parse_yaml(text, file.string());
 }
 
 namespace {
 YAML::Node to_yaml(const ConfigNode& n) {
   switch (n.type) {
-    case ConfigNode::Type::null: return YAML::Node(YAML::NodeType::Null);
-    case ConfigNode::Type::scalar: return YAML::Node(n.scalar);
+    case ConfigNode::Type::null:
+      return YAML::Node(YAML::NodeType::Null);
+    case ConfigNode::Type::scalar:
+      return YAML::Node(n.scalar);
     case ConfigNode::Type::sequence: {
       YAML::Node y(YAML::NodeType::Sequence);
       for (const auto& item : n.items) y.push_back(to_yaml(item));
@@ -544,15 +577,19 @@ std::string flow_yaml(const ConfigNode& n) {
   return e.c_str();
 }
 
-template <class T> void read_config_value(const ConfigNode& n, const std::string& path, T& field, const char* unit, const Check& check) {
+template <class T>
+void read_config_value(const ConfigNode& n, const std::string& path, T& field, const char* unit, const Check& check) {
   read_value(n, path, field, unit, check);
 }
 template void read_config_value<double>(const ConfigNode&, const std::string&, double&, const char*, const Check&);
 template void read_config_value<bool>(const ConfigNode&, const std::string&, bool&, const char*, const Check&);
-template void read_config_value<std::string>(const ConfigNode&, const std::string&, std::string&, const char*, const Check&);
+template void read_config_value<std::string>(const ConfigNode&, const std::string&, std::string&, const char*,
+                                             const Check&);
 template void read_config_value<int>(const ConfigNode&, const std::string&, int&, const char*, const Check&);
-template void read_config_value<std::int64_t>(const ConfigNode&, const std::string&, std::int64_t&, const char*, const Check&);
-template void read_config_value<std::uint64_t>(const ConfigNode&, const std::string&, std::uint64_t&, const char*, const Check&);
+template void read_config_value<std::int64_t>(const ConfigNode&, const std::string&, std::int64_t&, const char*,
+                                              const Check&);
+template void read_config_value<std::uint64_t>(const ConfigNode&, const std::string&, std::uint64_t&, const char*,
+                                               const Check&);
 
 std::size_t read_config_label(const ConfigNode& n, const std::string& path, const std::vector<std::string>& labels) {
   return label_index(n, path, labels);
@@ -564,7 +601,9 @@ void check_config_keys(const ConfigNode& map, const std::string& prefix, const s
       throw ConfigError(Kind::unknown_key, v.key_mark, prefix + k, "unknown key; " + did_you_mean(k, allowed));
 }
 
-void config_type_error(const ConfigNode& n, const std::string& path, const std::string& expected) { type_error(n, path, expected); }
+void config_type_error(const ConfigNode& n, const std::string& path, const std::string& expected) {
+  type_error(n, path, expected);
+}
 
 std::string dump_yaml(const Scenario& scenario) {
   Scenario copy = scenario;

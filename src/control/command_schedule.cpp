@@ -6,7 +6,8 @@
 namespace conisim {
 
 void CommandSchedule::validate(int width) const {
-  if (commands.empty()) throw ValidationError("commands", "needs at least one row [t, " + std::to_string(width) + " values]");
+  if (commands.empty())
+    throw ValidationError("commands", "needs at least one row [t, " + std::to_string(width) + " values]");
   for (std::size_t i = 0; i < commands.size(); ++i) {
     const auto& row = commands[i];
     const std::string where = "commands[" + std::to_string(i) + "]";
@@ -17,8 +18,8 @@ void CommandSchedule::validate(int width) const {
       if (!std::isfinite(x)) throw ValidationError(where, "values must be finite");
     if (i == 0 && row[0] < 0.0) throw ValidationError(where, "time must be >= 0");
     if (i > 0 && !(row[0] > commands[i - 1][0]))
-      throw ValidationError(where, "times must increase strictly (" + format_number(row[0]) +
-                                       " after " + format_number(commands[i - 1][0]) + ")");
+      throw ValidationError(where, "times must increase strictly (" + format_number(row[0]) + " after " +
+                                       format_number(commands[i - 1][0]) + ")");
   }
 }
 

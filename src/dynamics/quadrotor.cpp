@@ -15,7 +15,8 @@ void QuadrotorParams::validate(double gravity) const {
     throw ValidationError("min_rotor_thrust_N", "idle thrust of four rotors (" + format_number(4 * min_rotor_thrust_N) +
                                                     " N) must stay below the weight (" +
                                                     format_number(mass_kg * gravity) + " N)");
-  if (min_rotor_thrust_N >= f_max) throw ValidationError("min_rotor_thrust_N", "must be below the maximum rotor thrust");
+  if (min_rotor_thrust_N >= f_max)
+    throw ValidationError("min_rotor_thrust_N", "must be below the maximum rotor thrust");
 }
 
 QuadrotorState::Packed QuadrotorState::pack() const {
@@ -67,7 +68,7 @@ QuadrotorState::Packed QuadrotorModel::derivative(const QuadrotorState::Packed& 
   const Eigen::Vector4d w = x.segment<4>(13);
 
   const Eigen::Vector4d f = params_.rotor_thrust_coeff * w.cwiseProduct(w);  // rotor thrusts (N)
-  const Eigen::Vector4d wrench = A_ * f;                                      // [F, tau_B]
+  const Eigen::Vector4d wrench = A_ * f;                                     // [F, tau_B]
   const Eigen::Matrix3d R_WB = quat_to_matrix(q);
   const Eigen::Vector3d drag_W = -R_WB * params_.rotor_drag_per_mass.cwiseProduct(R_WB.transpose() * v);
 
@@ -81,7 +82,8 @@ QuadrotorState::Packed QuadrotorModel::derivative(const QuadrotorState::Packed& 
 }
 
 void QuadrotorModel::step(QuadrotorState& s, const Eigen::Vector4d& w_cmd, double h) const {
-  QuadrotorState::Packed x = rk4_step(s.pack(), h, [&](const QuadrotorState::Packed& y) { return derivative(y, w_cmd); });
+  QuadrotorState::Packed x =
+      rk4_step(s.pack(), h, [&](const QuadrotorState::Packed& y) { return derivative(y, w_cmd); });
   x.segment<4>(6).normalize();
   s = QuadrotorState::unpack(x);
 }
@@ -92,7 +94,8 @@ Eigen::Vector4d QuadrotorModel::mix(double force_N, const Eigen::Vector3d& tau_B
   // If the torque demand alone spans more than the thrust range, scale it down.
   const double mean = f.mean();
   const double spread = f.maxCoeff() - f.minCoeff();
-  if (spread > f_hi - f_lo) f = Eigen::Vector4d::Constant(mean) + (f.array() - mean).matrix() * ((f_hi - f_lo) / spread);
+  if (spread > f_hi - f_lo)
+    f = Eigen::Vector4d::Constant(mean) + (f.array() - mean).matrix() * ((f_hi - f_lo) / spread);
   // Then shift all rotors together (changing only the collective) to fit the range.
   if (f.maxCoeff() > f_hi) f.array() -= f.maxCoeff() - f_hi;
   if (f.minCoeff() < f_lo) f.array() += f_lo - f.minCoeff();

@@ -10,7 +10,8 @@ namespace conisim {
 Eigen::Vector2d UgvModel::accelerations(const UgvState::Packed& x, const UgvCommand& cmd) const {
   const double v_cmd = std::clamp(cmd.v_mps, -params_.v_max_mps, params_.v_max_mps);
   const double w_cmd = std::clamp(cmd.omega_radps, -params_.omega_max_radps, params_.omega_max_radps);
-  const double a = std::clamp((v_cmd - x[3]) / params_.velocity_time_constant_s, -params_.a_max_mps2, params_.a_max_mps2);
+  const double a =
+      std::clamp((v_cmd - x[3]) / params_.velocity_time_constant_s, -params_.a_max_mps2, params_.a_max_mps2);
   const double alpha = std::clamp((w_cmd - x[4]) / params_.yaw_rate_time_constant_s, -params_.alpha_max_radps2,
                                   params_.alpha_max_radps2);
   return {a, alpha};

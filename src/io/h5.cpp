@@ -124,7 +124,8 @@ void H5Writer::text(const std::string& path, const std::string& value, const std
   if (!description.empty()) write_string_attr(ds, "description", description);
 }
 
-void H5Writer::strings(const std::string& path, const std::vector<std::string>& values, const std::string& description) {
+void H5Writer::strings(const std::string& path, const std::vector<std::string>& values,
+                       const std::string& description) {
   const std::string full = impl_->parent_groups(path);
   const H5::StrType t = variable_string();
   const hsize_t dims[1] = {values.size()};
@@ -136,7 +137,8 @@ void H5Writer::strings(const std::string& path, const std::vector<std::string>& 
 }
 
 namespace {
-template <class T> void write_scalar_attr(H5::H5Object& obj, const std::string& key, const H5::PredType& type, T value) {
+template <class T>
+void write_scalar_attr(H5::H5Object& obj, const std::string& key, const H5::PredType& type, T value) {
   if (obj.attrExists(key)) obj.removeAttr(key);
   obj.createAttribute(key, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
 }
@@ -180,17 +182,19 @@ struct H5Reader::Impl {
   /// The extent of a dataset of rank <= max_rank, refusing more elements than the file could
   /// hold: a hostile header claiming 2^40 rows is an error, not a huge allocation. Deflate
   /// compresses at most about 1032:1, so a real dataset's bytes fit in 1100 x the file's.
-  std::vector<hsize_t> extent(const H5::DataSet& ds, const std::string& path, int max_rank, std::size_t element_bytes) const {
+  std::vector<hsize_t> extent(const H5::DataSet& ds, const std::string& path, int max_rank,
+                              std::size_t element_bytes) const {
     const H5::DataSpace space = ds.getSpace();
     const int rank = space.getSimpleExtentNdims();
     if (rank < 0 || rank > max_rank)
-      throw std::runtime_error(name + ": dataset " + path + " has rank " + std::to_string(rank) + ", expected at most " +
-                               std::to_string(max_rank));
+      throw std::runtime_error(name + ": dataset " + path + " has rank " + std::to_string(rank) +
+                               ", expected at most " + std::to_string(max_rank));
     std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)), 1);
     if (rank > 0) space.getSimpleExtentDims(dims.data());
     long double elements = 1;
     for (hsize_t d : dims) elements *= static_cast<long double>(d);
-    if (elements * static_cast<long double>(element_bytes) > 1100.0L * static_cast<long double>(file_bytes) + 1048576.0L)
+    if (elements * static_cast<long double>(element_bytes) >
+        1100.0L * static_cast<long double>(file_bytes) + 1048576.0L)
       throw std::runtime_error(name + ": dataset " + path + " claims " + std::to_string(static_cast<double>(elements)) +
                                " elements, more than the file's " + std::to_string(file_bytes) + " bytes hold");
     return dims;
@@ -251,7 +255,8 @@ std::string H5Reader::text(const std::string& path) const {
   try {
     H5::DataSet ds = impl_->file.openDataSet(path);
     if (ds.getTypeClass() != H5T_STRING) throw std::runtime_error(impl_->name + ": dataset " + path + " is not text");
-    if (impl_->extent(ds, path, 0, 1).front() != 1) throw std::runtime_error(impl_->name + ": dataset " + path + " is not one text");
+    if (impl_->extent(ds, path, 0, 1).front() != 1)
+      throw std::runtime_error(impl_->name + ": dataset " + path + " is not one text");
     std::string s;
     ds.read(s, ds.getStrType());
     return s;

@@ -91,7 +91,8 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
     } else if (key == "DATA") {
       ls >> data;
       if (data != "ascii" && data != "binary")
-        fail(file, where, "DATA '" + data + "' is not supported (expected ascii or binary; binary_compressed is not read)");
+        fail(file, where,
+             "DATA '" + data + "' is not supported (expected ascii or binary; binary_compressed is not read)");
     } else {
       fail(file, where, "unknown PCD header line '" + line.substr(0, 60) + "'");
     }
@@ -140,7 +141,9 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
   out.reserve(static_cast<std::size_t>(std::max(0LL, fits)));
   if (data == "ascii") {
     for (long long n = 0; n < points; ++n) {
-      if (!std::getline(in, line)) fail(file, std::to_string(lineno + 1), "expected " + std::to_string(points) + " points, file ends after " + std::to_string(n));
+      if (!std::getline(in, line))
+        fail(file, std::to_string(lineno + 1),
+             "expected " + std::to_string(points) + " points, file ends after " + std::to_string(n));
       ++lineno;
       const char* p = line.data();
       const char* end = p + line.size();
@@ -172,16 +175,48 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
       const char t = types[f.first];
       switch (sizes[f.first]) {
         case 4:
-          if (t == 'F') { float v; std::memcpy(&v, p, 4); return v; }
-          if (t == 'I') { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-          { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
+          if (t == 'F') {
+            float v;
+            std::memcpy(&v, p, 4);
+            return v;
+          }
+          if (t == 'I') {
+            std::int32_t v;
+            std::memcpy(&v, p, 4);
+            return v;
+          }
+          {
+            std::uint32_t v;
+            std::memcpy(&v, p, 4);
+            return v;
+          }
         case 8:
-          if (t == 'F') { double v; std::memcpy(&v, p, 8); return v; }
-          if (t == 'I') { std::int64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
-          { std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
+          if (t == 'F') {
+            double v;
+            std::memcpy(&v, p, 8);
+            return v;
+          }
+          if (t == 'I') {
+            std::int64_t v;
+            std::memcpy(&v, p, 8);
+            return static_cast<double>(v);
+          }
+          {
+            std::uint64_t v;
+            std::memcpy(&v, p, 8);
+            return static_cast<double>(v);
+          }
         case 2:
-          if (t == 'I') { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-          { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
+          if (t == 'I') {
+            std::int16_t v;
+            std::memcpy(&v, p, 2);
+            return v;
+          }
+          {
+            std::uint16_t v;
+            std::memcpy(&v, p, 2);
+            return v;
+          }
         default:
           if (t == 'I') return static_cast<std::int8_t>(*p);
           return static_cast<std::uint8_t>(*p);
@@ -191,7 +226,8 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
       if (!in.read(buf.data(), stride))
         fail(file, "byte " + std::to_string(start + n * stride),
              "binary data ends after " + std::to_string(n) + " of " + std::to_string(points) + " points");
-      out.emplace_back(static_cast<float>(read_value(fx)), static_cast<float>(read_value(fy)), static_cast<float>(read_value(fz)));
+      out.emplace_back(static_cast<float>(read_value(fx)), static_cast<float>(read_value(fy)),
+                       static_cast<float>(read_value(fz)));
     }
   }
   for (std::size_t i = 0; i < out.size(); ++i)
@@ -201,7 +237,7 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
 
 std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
   std::vector<Eigen::Vector3f> out;
-  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double (&v)[3], int line) {
+  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double(&v)[3], int line) {
     // Points are floats: a finite double beyond float's range would become Inf (found by tests/fuzz).
     for (const double x : v)
       if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max()))

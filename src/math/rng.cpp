@@ -63,7 +63,8 @@ double Rng::normal_slow(std::int32_t hz, int iz) {
     const std::uint64_t bits = next_u64();
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(bits));
     iz = static_cast<int>((bits >> 32) & 127);
-    const std::uint32_t mag = hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
+    const std::uint32_t mag =
+        hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
     if (mag < kZiggurat.kn[iz]) return hz * kZiggurat.wn[iz];
   }
 }

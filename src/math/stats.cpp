@@ -13,7 +13,8 @@ Interval wilson_interval(std::int64_t successes, std::int64_t trials, double z) 
   const double centre = (p + z2 / (2.0 * n)) / denom;
   const double half = z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denom;
   // At p = 0 (1) the bound is exactly 0 (1); clamp the rounding of centre - half.
-  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == trials ? 1.0 : std::min(1.0, centre + half)};
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == trials ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double mcnemar_exact_p(std::int64_t b, std::int64_t c) {

@@ -10,9 +10,9 @@ void NmpcParams::validate() const {
   if (ipopt.acceptable_tol < ipopt.tol) throw ValidationError("ipopt.acceptable_tol", "must be at least ipopt.tol");
 }
 
-template <class S>
-void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n, double h, StateVec<S>* x_next,
-                       Eigen::Matrix<S, kStateDim, kStateDim + kInputDim>* J) {
+template <class S> void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n,
+                                          double h, StateVec<S>* x_next,
+                                          Eigen::Matrix<S, kStateDim, kStateDim + kInputDim>* J) {
   using M = Eigen::Matrix<S, kStateDim, kStateDim + kInputDim>;
   Eigen::Matrix<S, kStateDim, kStateDim> Fx;
   Eigen::Matrix<S, kStateDim, kInputDim> Fu;
@@ -36,15 +36,17 @@ void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S>& u, const NonIner
   *J = I0 + sixth * (K1 + two * K2 + two * K3 + K4);
 }
 
-template void rk4_step_jacobian<double>(const StateVec<double>&, const InputVec<double>&, const NonInertialVec<double>&, double,
-                                        StateVec<double>*, Eigen::Matrix<double, kStateDim, kStateDim + kInputDim>*);
+template void rk4_step_jacobian<double>(const StateVec<double>&, const InputVec<double>&, const NonInertialVec<double>&,
+                                        double, StateVec<double>*,
+                                        Eigen::Matrix<double, kStateDim, kStateDim + kInputDim>*);
 
 namespace {
 constexpr int kZ = kStateDim + kInputDim;
 using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
 constexpr int kVz = StateIdx::v + 2;
 
-StateVec<double> rk4_step_only(const StateVec<double>& x, const InputVec<double>& u, const NonInertialVec<double>& n, double h) {
+StateVec<double> rk4_step_only(const StateVec<double>& x, const InputVec<double>& u, const NonInertialVec<double>& n,
+                               double h) {
   const StateVec<double> k1 = f_noninertial<double>(x, u, n);
   const StateVec<double> k2 = f_noninertial<double>(StateVec<double>(x + 0.5 * h * k1), u, n);
   const StateVec<double> k3 = f_noninertial<double>(StateVec<double>(x + 0.5 * h * k2), u, n);
@@ -54,7 +56,8 @@ StateVec<double> rk4_step_only(const StateVec<double>& x, const InputVec<double>
 
 /// sum_i lambda_i d2 Phi_i / dz2 (14 x 14) at z = (x, u): forward-mode AD of J(z)^T lambda.
 Eigen::Matrix<double, kZ, kZ> step_second_order(const StateVec<double>& x, const InputVec<double>& u,
-                                                const NonInertialVec<double>& n, double h, const StateVec<double>& lambda) {
+                                                const NonInertialVec<double>& n, double h,
+                                                const StateVec<double>& lambda) {
   StateVec<AD> xa;
   InputVec<AD> ua;
   NonInertialVec<AD> na;
@@ -86,7 +89,8 @@ CondensedProblem::CondensedProblem(const NmpcParams& params, double gravity_mps2
   u_cache_.assign(static_cast<std::size_t>(nu), std::numeric_limits<double>::quiet_NaN());
   x_.assign(static_cast<std::size_t>(horizon_) + 1, StateVec<double>::Zero());
   J_.assign(static_cast<std::size_t>(horizon_), Eigen::Matrix<double, kStateDim, kZ>::Zero());
-  S_.assign(static_cast<std::size_t>(horizon_) + 1, Eigen::Matrix<double, kStateDim, Eigen::Dynamic>::Zero(kStateDim, nu));
+  S_.assign(static_cast<std::size_t>(horizon_) + 1,
+            Eigen::Matrix<double, kStateDim, Eigen::Dynamic>::Zero(kStateDim, nu));
   H_.setZero(nu, nu);
   WS_.setZero(kStateDim, nu);
   Sbar_.setZero(kZ, nu);
@@ -162,7 +166,8 @@ void CondensedProblem::gradient(const double* u, double* grad) {
     const auto A = J_[k].leftCols<kStateDim>();
     const auto B = J_[k].rightCols<kInputDim>();
     const InputVec<double> gk = B.transpose() * lam;
-    for (int i = 0; i < kInputDim; ++i) grad[kInputDim * k + i] = 2.0 * r_[i] * (u[kInputDim * k + i] - u_hover(i)) + gk[i];
+    for (int i = 0; i < kInputDim; ++i)
+      grad[kInputDim * k + i] = 2.0 * r_[i] * (u[kInputDim * k + i] - u_hover(i)) + gk[i];
     if (k >= 1) lam = dJ_dx(k) + A.transpose() * lam;
   }
 }
@@ -203,7 +208,8 @@ void CondensedProblem::hessian_structure(int* rows, int* cols) const {
     for (int j = 0; j <= i; ++j) rows[idx] = i, cols[idx] = j, ++idx;
 }
 
-void CondensedProblem::hessian(const double* u, double obj_factor, const double* lambda, HessianKind kind, double* values) {
+void CondensedProblem::hessian(const double* u, double obj_factor, const double* lambda, HessianKind kind,
+                               double* values) {
   forward(u, true);
   sensitivities();
   H_.setZero();
@@ -214,8 +220,8 @@ void CondensedProblem::hessian(const double* u, double obj_factor, const double*
     WS_.leftCols(m) = sqrt_w.asDiagonal() * S_[k].leftCols(m);
     H_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>().rankUpdate(WS_.leftCols(m).transpose(), 2.0 * obj_factor);
     if (vz_excess(k) != 0.0)  // the soft bound's residual is active: its Jacobian is row v_z of S_k
-      H_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>().rankUpdate(
-          S_[k].row(kVz).head(m).transpose(), 2.0 * obj_factor * params_.vz_soft_weight);
+      H_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>().rankUpdate(S_[k].row(kVz).head(m).transpose(),
+                                                                        2.0 * obj_factor * params_.vz_soft_weight);
   }
   for (int k = 0; k < horizon_; ++k)
     for (int i = 0; i < kInputDim; ++i) H_(kInputDim * k + i, kInputDim * k + i) += 2.0 * obj_factor * r_[i];
@@ -223,7 +229,8 @@ void CondensedProblem::hessian(const double* u, double obj_factor, const double*
     // Second-order term of the dynamics, with the adjoint of the Lagrangian sigma J + mu^T g:
     // sum_k Sbar_k^T (sum_i lam_{k+1,i} d2 Phi_k,i) Sbar_k, Sbar_k = d(x_k, u_k)/du.
     auto seed = [&](int k) {  // d(sigma J + mu^T g)/dx_k, explicit part
-      StateVec<double> s = 2.0 * obj_factor * (k == horizon_ ? w_final_ : w_stage_).cwiseProduct(x_[k] - ref_.col(k - 1));
+      StateVec<double> s =
+          2.0 * obj_factor * (k == horizon_ ? w_final_ : w_stage_).cwiseProduct(x_[k] - ref_.col(k - 1));
       s[kVz] += 2.0 * obj_factor * params_.vz_soft_weight * vz_excess(k);
       if (lambda && num_constraints() > 0) s[kVz] += lambda[k - 1];
       return s;

@@ -8,7 +8,8 @@ namespace conisim {
 MpcController::MpcController(const NmpcParams& params, double gravity_mps2)
     : params_(params), gravity_(gravity_mps2), solver_(params, gravity_mps2) {}
 
-ControlStatus MpcController::compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) {
+ControlStatus MpcController::compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s,
+                                     ControlInput* u) {
   const auto t0 = std::chrono::steady_clock::now();
   StateVec<double> x0;
   x0 << obs.x_hat.p_NB_N, obs.x_hat.v_NB_N, to_wxyz(obs.x_hat.q_NB);
@@ -45,8 +46,10 @@ ControlStatus MpcController::compute(const Observation& obs, const ReferenceTraj
 
 std::unique_ptr<UavController> make_controller(const ControllerConfig& config, double gravity_mps2) {
   switch (config.type) {
-    case ControllerType::open_loop: return std::make_unique<OpenLoopController>(config.open_loop);
-    case ControllerType::mpc: return std::make_unique<MpcController>(config.mpc, gravity_mps2);
+    case ControllerType::open_loop:
+      return std::make_unique<OpenLoopController>(config.open_loop);
+    case ControllerType::mpc:
+      return std::make_unique<MpcController>(config.mpc, gravity_mps2);
   }
   return nullptr;
 }

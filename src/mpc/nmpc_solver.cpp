@@ -77,8 +77,8 @@ class CondensedTnlp final : public Ipopt::TNLP {
     for (Index k = 0; k < m; ++k) g_l[k] = -params_.vz_max_mps, g_u[k] = params_.vz_max_mps;
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index m, bool init_lambda,
-                          Number* lambda) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index m,
+                          bool init_lambda, Number* lambda) override {
     if (init_x) std::copy(u_.begin(), u_.end(), x);
     if (init_z) std::copy(z_l_.begin(), z_l_.end(), z_L), std::copy(z_u_.begin(), z_u_.end(), z_U);
     if (init_lambda) std::copy(lambda_.begin(), lambda_.end(), lambda);
@@ -103,16 +103,16 @@ class CondensedTnlp final : public Ipopt::TNLP {
       problem_.jacobian(x, values);
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows, Index* cols,
-              Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
     if (values == nullptr)
       problem_.hessian_structure(rows, cols);
     else
       problem_.hessian(x, obj_factor, lambda, params_.hessian, values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L, const Number* z_U, Index m,
-                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L, const Number* z_U,
+                         Index m, const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     status_ = status;
     cost_ = obj;
@@ -139,39 +139,65 @@ class CondensedTnlp final : public Ipopt::TNLP {
 
 NmpcStatus map_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return NmpcStatus::converged;
-    case Ipopt::Solved_To_Acceptable_Level: return NmpcStatus::acceptable;
-    case Ipopt::Maximum_Iterations_Exceeded: return NmpcStatus::max_iterations;
-    case Ipopt::Maximum_CpuTime_Exceeded: return NmpcStatus::time_limit;
-    case Ipopt::Infeasible_Problem_Detected: return NmpcStatus::infeasible;
+    case Ipopt::Solve_Succeeded:
+      return NmpcStatus::converged;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return NmpcStatus::acceptable;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return NmpcStatus::max_iterations;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return NmpcStatus::time_limit;
+    case Ipopt::Infeasible_Problem_Detected:
+      return NmpcStatus::infeasible;
     case Ipopt::Restoration_Failed:
     case Ipopt::Error_In_Step_Computation:
-    case Ipopt::Search_Direction_Becomes_Too_Small: return NmpcStatus::restoration_failed;
-    default: return NmpcStatus::numerical_error;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return NmpcStatus::restoration_failed;
+    default:
+      return NmpcStatus::numerical_error;
   }
 }
 
 const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown";
 }
@@ -187,7 +213,7 @@ struct NmpcSolver::Impl {
   Eigen::Matrix<double, kStateDim, Eigen::Dynamic> ref;
   std::vector<InputVec<double>> inputs;
   double solution_time = std::numeric_limits<double>::quiet_NaN();
-  NmpcSummary summary;         // the latest solve's; reused so its message keeps its storage
+  NmpcSummary summary;  // the latest solve's; reused so its message keeps its storage
   std::string injected_message;
   bool initialised = false;  // OptimizeTNLP has run once (later solves re-optimise)
   bool warm = false;         // the stored solution is a valid warm start
@@ -234,7 +260,8 @@ NmpcSolver::NmpcSolver(const NmpcParams& params, double gravity_mps2) : impl_(st
   s.app->Options()->SetIntegerValue("print_level", 0);
   if (s.app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");
   s.tnlp = new CondensedTnlp(params, gravity_mps2);
-  s.injected_message = "failure injected (mpc.inject_failure_every = " + std::to_string(params.inject_failure_every) + ")";
+  s.injected_message =
+      "failure injected (mpc.inject_failure_every = " + std::to_string(params.inject_failure_every) + ")";
   s.ref.setZero(kStateDim, params.horizon);
   s.inputs.assign(static_cast<std::size_t>(params.horizon), InputVec<double>(gravity_mps2, 0.0, 0.0, 0.0));
 }
@@ -255,7 +282,7 @@ void NmpcSolver::reset() {
 const NmpcSummary& NmpcSolver::last_summary() const { return impl_->summary; }
 
 const NmpcSummary& NmpcSolver::solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n,
-                              const ReferenceTrajectory& ref, double budget_s) {
+                                     const ReferenceTrajectory& ref, double budget_s) {
   Impl& s = *impl_;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -310,7 +337,8 @@ const NmpcSummary& NmpcSolver::solve(double t_s, const StateVec<double>& x0, con
   sum.cost = nlp.last_cost();
   if (sum.usable() && nlp.finalized()) {
     const std::vector<double>& u = nlp.u();
-    for (int k = 0; k < H; ++k) s.inputs[static_cast<std::size_t>(k)] = Eigen::Map<const InputVec<double>>(u.data() + 4 * k);
+    for (int k = 0; k < H; ++k)
+      s.inputs[static_cast<std::size_t>(k)] = Eigen::Map<const InputVec<double>>(u.data() + 4 * k);
     s.solution_time = t_s;
     s.warm = true;
   } else if (sum.usable()) {

@@ -15,7 +15,9 @@ void VoxelGrid::filter(std::vector<Eigen::Vector3f>& points, double voxel) {
   const double inv = 1.0 / voxel;
   for (const Eigen::Vector3f& p : points) {
     // 21 bits per axis around an offset: +-104 km at 0.1 m voxels.
-    const auto q = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF; };
+    const auto q = [&](float v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF;
+    };
     const std::uint64_t key = q(p.x()) | (q(p.y()) << 21) | (q(p.z()) << 42);
     std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
     while (table_[h].index >= 0 && table_[h].key != key) h = (h + 1) & mask;
@@ -58,7 +60,8 @@ Pose FrameAssembler::estimate_at(double t) const {
 void FrameAssembler::assemble(const LidarScan& frame, std::vector<Eigen::Vector3f>* out) {
   out->clear();
   if (history_size_ == 0) return;
-  const Eigen::Vector3d lo = box_min_.array() - params_.ugv_filter_margin_m, hi = box_max_.array() + params_.ugv_filter_margin_m;
+  const Eigen::Vector3d lo = box_min_.array() - params_.ugv_filter_margin_m,
+                        hi = box_max_.array() + params_.ugv_filter_margin_m;
   const double r2 = params_.self_filter_radius_m * params_.self_filter_radius_m;
   Pose pose = estimate_at(frame.t_end);
   for (std::size_t i = 0; i < frame.points_S.size(); ++i) {

@@ -66,8 +66,8 @@ struct Sums {
 /// weighted unit directions, the least D and the count of near points (left out). Float lanes
 /// over blocks of 512 points, block sums added in double. With `near_blocks`, the blocks holding
 /// near points are listed there, so the exact near pass visits only them.
-Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz, float near_d,
-              std::vector<int>* near_blocks = nullptr) {
+Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz,
+              float near_d, std::vector<int>* near_blocks = nullptr) {
   Sums s;
   const int n = static_cast<int>(pts.size());
   for (int b0 = 0; b0 < n; b0 += 512) {

@@ -60,11 +60,12 @@ double ego_penalty(double c, double s_f, double* derivative) {
 
 // ---- A* ----
 
-bool GridAstar::search(const LocalGridMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& to, int max_expansions,
-                       std::vector<Eigen::Vector3d>* path) {
+bool GridAstar::search(const LocalGridMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                       int max_expansions, std::vector<Eigen::Vector3d>* path) {
   path->clear();
   const std::size_t cells = static_cast<std::size_t>(map.cell_count());
-  if (stamp_.size() != cells) stamp_.assign(cells, 0), g_.assign(cells, 0.0f), parent_.assign(cells, -1), generation_ = 0;
+  if (stamp_.size() != cells)
+    stamp_.assign(cells, 0), g_.assign(cells, 0.0f), parent_.assign(cells, -1), generation_ = 0;
   if (++generation_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), generation_ = 1;
   // A planar map is the same at every height: search in the start's layer, then let the height
   // change linearly along the path (no detours in z that the map cannot justify).
@@ -93,7 +94,8 @@ bool GridAstar::search(const LocalGridMap& map, const Eigen::Vector3d& from, con
   auto h = [&](const Eigen::Vector3i& c) { return 1.001f * static_cast<float>((c - goal).cast<double>().norm()); };
   const std::int64_t si = map.index(s), gi = map.index(goal);
   open_.clear();
-  stamp_[static_cast<std::size_t>(si)] = generation_, g_[static_cast<std::size_t>(si)] = 0.0f, parent_[static_cast<std::size_t>(si)] = -1;
+  stamp_[static_cast<std::size_t>(si)] = generation_, g_[static_cast<std::size_t>(si)] = 0.0f,
+  parent_[static_cast<std::size_t>(si)] = -1;
   open_.emplace_back(h(s), si);
   const auto greater = [](const auto& a, const auto& b) { return a.first > b.first; };
   int expansions = 0;
@@ -128,7 +130,8 @@ bool GridAstar::search(const LocalGridMap& map, const Eigen::Vector3d& from, con
         }
   }
   if (!found) return false;
-  for (std::int64_t i = gi; i != -1; i = parent_[static_cast<std::size_t>(i)]) path->push_back(map.centre_of(cell_at(i)));
+  for (std::int64_t i = gi; i != -1; i = parent_[static_cast<std::size_t>(i)])
+    path->push_back(map.centre_of(cell_at(i)));
   std::reverse(path->begin(), path->end());
   path->front() = from_free, path->back() = to_free;
   if (from_free != from) path->insert(path->begin(), from);
@@ -155,8 +158,9 @@ double EgoPlanner::initial_duration(double dist) const {
   return std::max({1.875 * dist / params_.max_vel_mps, std::sqrt(5.77 * dist / params_.max_acc_mps2), 1.0});
 }
 
-UniformBspline EgoPlanner::initial_trajectory(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0, const Eigen::Vector3d& a0,
-                                              const Eigen::Vector3d& goal, const Eigen::Vector3d& v1) const {
+UniformBspline EgoPlanner::initial_trajectory(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
+                                              const Eigen::Vector3d& a0, const Eigen::Vector3d& goal,
+                                              const Eigen::Vector3d& v1) const {
   const EgoPlannerParams& c = params_;
   const double dist = (goal - p0).norm();
   const double T = initial_duration(dist);
@@ -174,7 +178,8 @@ UniformBspline EgoPlanner::initial_trajectory(const Eigen::Vector3d& p0, const E
   std::vector<Eigen::Vector3d> samples(static_cast<std::size_t>(K + 1));
   for (int k = 0; k <= K; ++k) {
     const double t = k * ts;
-    samples[static_cast<std::size_t>(k)] = p0 + v0 * t + 0.5 * a0 * t * t + c3 * t * t * t + c4 * t * t * t * t + c5 * t * t * t * t * t;
+    samples[static_cast<std::size_t>(k)] =
+        p0 + v0 * t + 0.5 * a0 * t * t + c3 * t * t * t + c4 * t * t * t * t + c5 * t * t * t * t * t;
   }
   // The fit is least squares; the start state is then imposed exactly (no jump at a replan).
   UniformBspline spline = UniformBspline::fit(samples, ts, v0, a0, v1, Eigen::Vector3d::Zero());
@@ -182,7 +187,8 @@ UniformBspline EgoPlanner::initial_trajectory(const Eigen::Vector3d& p0, const E
   return spline;
 }
 
-double EgoPlanner::cost(const Eigen::Matrix3Xd& Q, double dt, std::span<const EgoAnchor> anchors, Eigen::Matrix3Xd* grad) const {
+double EgoPlanner::cost(const Eigen::Matrix3Xd& Q, double dt, std::span<const EgoAnchor> anchors,
+                        Eigen::Matrix3Xd* grad) const {
   const EgoPlannerParams& c = params_;
   const int n = static_cast<int>(Q.cols());
   if (grad) grad->setZero(3, n);
@@ -239,7 +245,8 @@ struct LbfgsProblem {
   Eigen::Matrix3Xd grad;
 };
 
-lbfgsfloatval_t lbfgs_evaluate(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g, const int n, const lbfgsfloatval_t) {
+lbfgsfloatval_t lbfgs_evaluate(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g, const int n,
+                               const lbfgsfloatval_t) {
   auto* pr = static_cast<LbfgsProblem*>(instance);
   Eigen::Matrix3Xd& Q = *pr->Q;
   const int m = n / 3;
@@ -360,9 +367,11 @@ EgoReport EgoPlanner::optimize(const LocalGridMap& map, UniformBspline* traj) {
   // Time re-allocation: stretch the knot interval until the limits hold, keep the start state.
   for (int r = 0; r < 3; ++r) {
     double v_max = 0.0, a_max = 0.0;
-    for (int i = 0; i + 1 < n; ++i) v_max = std::max(v_max, ((Q.col(i + 1) - Q.col(i)) / traj->dt_s).cwiseAbs().maxCoeff());
+    for (int i = 0; i + 1 < n; ++i)
+      v_max = std::max(v_max, ((Q.col(i + 1) - Q.col(i)) / traj->dt_s).cwiseAbs().maxCoeff());
     for (int i = 0; i + 2 < n; ++i)
-      a_max = std::max(a_max, ((Q.col(i + 2) - 2.0 * Q.col(i + 1) + Q.col(i)) / (traj->dt_s * traj->dt_s)).cwiseAbs().maxCoeff());
+      a_max = std::max(
+          a_max, ((Q.col(i + 2) - 2.0 * Q.col(i + 1) + Q.col(i)) / (traj->dt_s * traj->dt_s)).cwiseAbs().maxCoeff());
     const double ratio = std::max(v_max / params_.max_vel_mps, std::sqrt(a_max / params_.max_acc_mps2));
     if (ratio <= 1.0 + params_.feasibility_tolerance) break;
     Eigen::Vector3d p0, v0, a0;
@@ -526,8 +535,10 @@ PlanSummary EgoPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
     rp = flat_reference_point(ref_.theta_low_deg, t, pr, vr, ar, obs.n_hat, q_prev);
     q_prev = rp.q_NB;
   }
-  if (stopped_) return {PlanStatus::emergency_stop, "no collision-free trajectory (" + report_.message + "): holding position"};
-  if (map_.occupied_voxels().empty()) return {PlanStatus::unmodulated, "no obstacle points: the goal-directed trajectory"};
+  if (stopped_)
+    return {PlanStatus::emergency_stop, "no collision-free trajectory (" + report_.message + "): holding position"};
+  if (map_.occupied_voxels().empty())
+    return {PlanStatus::unmodulated, "no obstacle points: the goal-directed trajectory"};
   return {PlanStatus::ok, need && report_.outcome != EgoOutcome::ok ? "replan failed: " + report_.message : ""};
 }
 

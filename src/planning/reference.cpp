@@ -4,9 +4,9 @@
 
 namespace conisim {
 
-ReferencePoint flat_reference_point(double theta_low_deg, double t_s, const Eigen::Vector3d& p_N, const Eigen::Vector3d& v_N,
-                                    const Eigen::Vector3d& a_N, const Eigen::Matrix<double, 9, 1>& n_hat,
-                                    const Eigen::Quaterniond& q_prev) {
+ReferencePoint flat_reference_point(double theta_low_deg, double t_s, const Eigen::Vector3d& p_N,
+                                    const Eigen::Vector3d& v_N, const Eigen::Vector3d& a_N,
+                                    const Eigen::Matrix<double, 9, 1>& n_hat, const Eigen::Quaterniond& q_prev) {
   ConiOaParams attitude;
   attitude.theta_low_deg = theta_low_deg;
   const Eigen::Vector3d a_imu = n_hat.segment<3>(0), omega = n_hat.segment<3>(3), beta = n_hat.segment<3>(6);

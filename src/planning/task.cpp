@@ -9,7 +9,8 @@ namespace conisim {
 
 TaskSample task_sample(const TaskParams& task, double t_s) {
   switch (task.type) {
-    case TaskType::leader_following: return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    case TaskType::leader_following:
+      return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     case TaskType::orbit: {
       const double w = task.omega_radps, r = task.radius_m, th = deg2rad(task.phase_deg) + w * t_s;
       const Eigen::Vector3d e(std::cos(th), std::sin(th), 0.0), e_t(-std::sin(th), std::cos(th), 0.0);
@@ -18,7 +19,8 @@ TaskSample task_sample(const TaskParams& task, double t_s) {
     case TaskType::directional_landing: {
       // Hold A, fly A -> B (over the pad) at approach speed, descend B -> C, hold C.
       const double az = deg2rad(task.approach_azimuth_deg);
-      const Eigen::Vector3d A(task.approach_distance_m * std::cos(az), task.approach_distance_m * std::sin(az), task.approach_height_m);
+      const Eigen::Vector3d A(task.approach_distance_m * std::cos(az), task.approach_distance_m * std::sin(az),
+                              task.approach_height_m);
       const Eigen::Vector3d B(0.0, 0.0, task.approach_height_m), C(0.0, 0.0, task.touchdown_target_z_m);
       const double t1 = task.approach_hold_s, t2 = t1 + (B - A).norm() / task.approach_speed_mps;
       const double t3 = t2 + (B - C).norm() / task.descent_speed_mps;
@@ -34,7 +36,8 @@ TaskSample task_sample(const TaskParams& task, double t_s) {
       }
       return {C, zero, zero};
     }
-    case TaskType::navigation: return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    case TaskType::navigation:
+      return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   }
   return {task.point_N, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 }

@@ -35,7 +35,8 @@ Eigen::Vector3d clamp_norm(const Eigen::Vector3d& x, double limit) {
 }
 }  // namespace
 
-void PointTracker::update(std::span<const Eigen::Vector3f> points, double t_s, const Eigen::Vector3d& centre, const Options& o) {
+void PointTracker::update(std::span<const Eigen::Vector3f> points, double t_s, const Eigen::Vector3d& centre,
+                          const Options& o) {
   const double range = o.range_m, radius = o.radius_m;
   std::swap(cur_, prev_);
   cur_.clear();
@@ -50,17 +51,21 @@ void PointTracker::update(std::span<const Eigen::Vector3f> points, double t_s, c
   Eigen::Vector3i dims = Eigen::Vector3i::Ones();
   if (buckets) dims = (((hi - lo) / radius).array().floor().cast<int>() + 1).matrix();
   auto cell = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3i(static_cast<int>(std::floor((p.x() - lo.x()) / radius)), static_cast<int>(std::floor((p.y() - lo.y()) / radius)),
+    return Eigen::Vector3i(static_cast<int>(std::floor((p.x() - lo.x()) / radius)),
+                           static_cast<int>(std::floor((p.y() - lo.y()) / radius)),
                            static_cast<int>(std::floor((p.z() - lo.z()) / radius)));
   };
-  auto slot = [&](const Eigen::Vector3i& c) { return (static_cast<std::size_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x(); };
+  auto slot = [&](const Eigen::Vector3i& c) {
+    return (static_cast<std::size_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x();
+  };
   if (buckets) {
     cell_start_.assign(static_cast<std::size_t>(dims.prod()) + 1, 0);
     for (const PointTrack& o2 : prev_) ++cell_start_[slot(cell(o2.p)) + 1];
     for (std::size_t i = 1; i < cell_start_.size(); ++i) cell_start_[i] += cell_start_[i - 1];
     cell_items_.resize(prev_.size());
     cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < prev_.size(); ++i) cell_items_[static_cast<std::size_t>(cell_fill_[slot(cell(prev_[i].p))]++)] = static_cast<int>(i);
+    for (std::size_t i = 0; i < prev_.size(); ++i)
+      cell_items_[static_cast<std::size_t>(cell_fill_[slot(cell(prev_[i].p))]++)] = static_cast<int>(i);
   }
   for (const Eigen::Vector3f& q : points) {
     if (!q.allFinite()) continue;
@@ -79,8 +84,15 @@ void PointTracker::update(std::span<const Eigen::Vector3f> points, double t_s, c
         const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
         if ((n.array() < 0).any() || (n.array() >= dims.array()).any()) continue;
         if (pass > 0) {
-          const Eigen::Vector3d gap(dx < 0 ? u.x() : dx > 0 ? 1.0 - u.x() : 0.0, dy < 0 ? u.y() : dy > 0 ? 1.0 - u.y() : 0.0,
-                                    dz < 0 ? u.z() : dz > 0 ? 1.0 - u.z() : 0.0);
+          const Eigen::Vector3d gap(dx < 0   ? u.x()
+                                    : dx > 0 ? 1.0 - u.x()
+                                             : 0.0,
+                                    dy < 0   ? u.y()
+                                    : dy > 0 ? 1.0 - u.y()
+                                             : 0.0,
+                                    dz < 0   ? u.z()
+                                    : dz > 0 ? 1.0 - u.z()
+                                             : 0.0);
           if ((gap * radius).squaredNorm() >= best) continue;
         }
         const std::size_t sl = slot(n);
@@ -135,8 +147,10 @@ PlanSummary VelocityObstaclePlanner::plan(const PlannerInput& in, ReferenceTraje
       columns_.clear();
       for (std::size_t i = 0; i < tracks.size(); ++i) {
         const Eigen::Vector3d& q = tracks[i].p;
-        const std::int64_t kx = static_cast<std::int64_t>(std::floor(q.x() / 0.1)), ky = static_cast<std::int64_t>(std::floor(q.y() / 0.1));
-        columns_.push_back({(kx + (1 << 24)) * (1 << 25) + (ky + (1 << 24)), (q - p0).head<2>().squaredNorm(), static_cast<int>(i)});
+        const std::int64_t kx = static_cast<std::int64_t>(std::floor(q.x() / 0.1)),
+                           ky = static_cast<std::int64_t>(std::floor(q.y() / 0.1));
+        columns_.push_back(
+            {(kx + (1 << 24)) * (1 << 25) + (ky + (1 << 24)), (q - p0).head<2>().squaredNorm(), static_cast<int>(i)});
       }
       std::sort(columns_.begin(), columns_.end(), [](const Column& a, const Column& b) {
         return a.key != b.key ? a.key < b.key : (a.d2 != b.d2 ? a.d2 < b.d2 : a.index < b.index);
@@ -205,7 +219,8 @@ void VoPlanner::load_neighbours(const Eigen::Vector3d& p, double t_s) {
     Eigen::Vector3d r = nb[j].p + nb[j].v * t_s - p;  // constant velocity: VO's model
     if (params_.planar) r.z() = 0.0;
     rx_[j] = static_cast<float>(r.x()), ry_[j] = static_cast<float>(r.y()), rz_[j] = static_cast<float>(r.z());
-    vx_[j] = static_cast<float>(nb[j].v.x()), vy_[j] = static_cast<float>(nb[j].v.y()), vz_[j] = static_cast<float>(nb[j].v.z());
+    vx_[j] = static_cast<float>(nb[j].v.x()), vy_[j] = static_cast<float>(nb[j].v.y()),
+    vz_[j] = static_cast<float>(nb[j].v.z());
   }
 }
 
@@ -231,7 +246,8 @@ float least_time_to_collision(const float* rx, const float* ry, const float* rz,
 }
 }  // namespace
 
-Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) {
+Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
+                                  double t_s) {
   load_neighbours(p, t_s);
   const VoParams& c = params_;
   const double reach = c.max_accel_mps2 * dt();  // velocities reachable within one step
@@ -280,8 +296,8 @@ double worst_violation(std::span<const VelocityHalfSpace> planes, const Eigen::V
 
 /// On the line p0 + t d (d unit) inside the ball of radius R about the origin and planes[0, count):
 /// the point closest to target. Coordinates relative to the ball's centre.
-bool lp_line(std::span<const VelocityHalfSpace> planes, std::size_t count, const Eigen::Vector3d& p0, const Eigen::Vector3d& d,
-             double R, const Eigen::Vector3d& target, Eigen::Vector3d* w) {
+bool lp_line(std::span<const VelocityHalfSpace> planes, std::size_t count, const Eigen::Vector3d& p0,
+             const Eigen::Vector3d& d, double R, const Eigen::Vector3d& target, Eigen::Vector3d* w) {
   const double along = p0.dot(d);
   const double disc = along * along + R * R - p0.squaredNorm();
   if (disc < 0.0) return false;
@@ -293,8 +309,10 @@ bool lp_line(std::span<const VelocityHalfSpace> planes, std::size_t count, const
       if (need > 1e-12) return false;
       continue;
     }
-    if (nd > 0.0) lo = std::max(lo, need / nd);
-    else hi = std::min(hi, need / nd);
+    if (nd > 0.0)
+      lo = std::max(lo, need / nd);
+    else
+      hi = std::min(hi, need / nd);
     if (lo > hi) return false;
   }
   *w = p0 + std::clamp((target - p0).dot(d), lo, hi) * d;
@@ -350,7 +368,8 @@ bool solve_velocity_lp(std::span<const VelocityHalfSpace> planes_abs, const Eige
   for (const auto& h : planes) vertical = vertical && std::abs(h.n.z()) < 1e-12;
   double best = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3d& s : ball) {
-    const Eigen::Vector3d cand = vertical ? Eigen::Vector3d(radius * s.x(), radius * s.y(), 0.0) : Eigen::Vector3d(radius * s);
+    const Eigen::Vector3d cand =
+        vertical ? Eigen::Vector3d(radius * s.x(), radius * s.y(), 0.0) : Eigen::Vector3d(radius * s);
     const double cost = worst_violation(planes, cand) + 1e-6 * (cand - target).norm();
     if (cost < best) best = cost, w = cand;
   }
@@ -358,7 +377,8 @@ bool solve_velocity_lp(std::span<const VelocityHalfSpace> planes_abs, const Eige
   return false;
 }
 
-AvoPlanner::AvoPlanner(const AvoParams& params, const ReferenceParams& ref) : VelocityObstaclePlanner(params, ref), params_(params) {
+AvoPlanner::AvoPlanner(const AvoParams& params, const ReferenceParams& ref)
+    : VelocityObstaclePlanner(params, ref), params_(params) {
   for (int k = 1; k <= params_.time_samples; ++k) {
     const double t = params_.time_horizon_s * k / params_.time_samples;
     const double e = 1.0 - std::exp(-t / params_.delta_s);
@@ -392,7 +412,8 @@ bool AvoPlanner::half_space(const Eigen::Vector3d& p_BA, const Eigen::Vector3d& 
   return true;
 }
 
-Eigen::Vector3d AvoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) {
+Eigen::Vector3d AvoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
+                                   double t_s) {
   planes_.clear();
   // Planar: the horizontal problem; the half-spaces' normals are then horizontal and leave v_z to
   // the preferred velocity.
@@ -400,7 +421,8 @@ Eigen::Vector3d AvoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector
   for (const Neighbour& nb : neighbours()) {
     const Eigen::Vector3d p_B = nb.p + nb.v * t_s + 0.5 * nb.a * t_s * t_s;
     VelocityHalfSpace h;
-    if (half_space((p_B - p).cwiseProduct(kz), (nb.v + nb.a * t_s).cwiseProduct(kz), nb.a.cwiseProduct(kz), v.cwiseProduct(kz), &h)) {
+    if (half_space((p_B - p).cwiseProduct(kz), (nb.v + nb.a * t_s).cwiseProduct(kz), nb.a.cwiseProduct(kz),
+                   v.cwiseProduct(kz), &h)) {
       if (params_.planar) h.q.z() = v.z();  // n_z = 0: q's height is immaterial
       planes_.push_back(h);
     }

@@ -24,8 +24,6 @@ Eigen::Isometry3d LidarParams::T_BS() const {
   return T;
 }
 
-
-
 LidarSensor::LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPattern> pattern, const RayTracer& tracer,
                          Rng rng)
     : params_(params), pattern_(std::move(pattern)), tracer_(tracer), rng_(rng) {
@@ -116,8 +114,8 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   const Eigen::Vector4d qa = S0_W.q.coeffs(), dq = sign * S1_W.q.coeffs() - qa;  // (x, y, z, w)
   const double dq2 = dq.squaredNorm();
   const Quat4 qa4 = quat4(qa), dq4 = quat4(dq);
-  alignas(64) double t_ray[RayBatch::kCapacity], s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity], sy[RayBatch::kCapacity],
-      sz[RayBatch::kCapacity], inv_ce[RayBatch::kCapacity];
+  alignas(64) double t_ray[RayBatch::kCapacity], s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity],
+      sy[RayBatch::kCapacity], sz[RayBatch::kCapacity], inv_ce[RayBatch::kCapacity];
   const std::size_t period = pattern_->size();
   for (int i = 0; i < b.n; ++i) {
     const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
@@ -143,8 +141,8 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   }
   tracer_.cast_batch(b, params_.max_range_m, hits_.data());
   for (int i = 0; i < b.n; ++i)
-    record(t_ray[i], {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, hits_[i],
-           box, s_ray[i]);
+    record(t_ray[i], {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
+           hits_[i], box, s_ray[i]);
   next_ray_ = end;
 }
 

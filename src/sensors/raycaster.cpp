@@ -23,8 +23,8 @@ void RayTracer::cast_batch(const RayBatch& rays, double t_max, RayHit* out) cons
 
 namespace {
 /// Entry and exit of o + t d through an axis-aligned box; false when it misses.
-bool clip_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                 double* t0, double* t1) {
+bool clip_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o,
+                 const Eigen::Vector3d& d, double* t0, double* t1) {
   for (int i = 0; i < 3; ++i) {
     if (std::abs(d[i]) < 1e-300) {
       if (o[i] < lo[i] || o[i] > hi[i]) return false;
@@ -76,8 +76,9 @@ GridRayTracer::GridRayTracer(const World& world, double cell_size_m)
     const Primitive& p = prims[k];
     for_cells(p, [&](std::size_t c) {
       if (p.type == ShapeType::cylinder)
-        cyl_items_[fill_cyl[c]++] = {p.centre.x(), p.centre.y(), p.radius * p.radius, p.centre.z() - p.half_height,
-                                     p.centre.z() + p.half_height, p.obstacle};
+        cyl_items_[fill_cyl[c]++] = {
+            p.centre.x(), p.centre.y(), p.radius * p.radius, p.centre.z() - p.half_height, p.centre.z() + p.half_height,
+            p.obstacle};
       else
         other_items_[fill_other[c]++] = static_cast<int>(k);
     });
@@ -120,7 +121,8 @@ RayHit GridRayTracer::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
     for (int k = cyl_start_[c]; k < cyl_start_[c + 1]; ++k) {
       const CylinderRecord& r = cyl_items_[k];
       double t;
-      if (ray_vertical_cylinder(r.cx, r.cy, r.r2, r.z_lo, r.z_hi, o, d, A, inv.z(), limit, &t)) limit = t, best = {t, r.obstacle};
+      if (ray_vertical_cylinder(r.cx, r.cy, r.r2, r.z_lo, r.z_hi, o, d, A, inv.z(), limit, &t))
+        limit = t, best = {t, r.obstacle};
     }
     for (int k = other_start_[c]; k < other_start_[c + 1]; ++k) {
       double t;
@@ -174,15 +176,26 @@ void PolarRayTracer::rebuild(const Eigen::Vector3d& o) const {
     const Primitive& p = prims[i];
     double cx = 0.0, cy = 0.0, r = 0.0;
     switch (p.type) {
-      case ShapeType::cylinder: cx = p.centre.x(), cy = p.centre.y(), r = p.radius; break;
-      case ShapeType::box: cx = p.centre.x(), cy = p.centre.y(), r = std::hypot(p.half_extents.x(), p.half_extents.y()); break;
-      case ShapeType::sphere: cx = p.centre.x(), cy = p.centre.y(), r = p.radius; break;
+      case ShapeType::cylinder:
+        cx = p.centre.x(), cy = p.centre.y(), r = p.radius;
+        break;
+      case ShapeType::box:
+        cx = p.centre.x(), cy = p.centre.y(), r = std::hypot(p.half_extents.x(), p.half_extents.y());
+        break;
+      case ShapeType::sphere:
+        cx = p.centre.x(), cy = p.centre.y(), r = p.radius;
+        break;
       case ShapeType::capsule:
         cx = 0.5 * (p.centre.x() + p.end.x()), cy = 0.5 * (p.centre.y() + p.end.y());
         r = 0.5 * std::hypot(p.end.x() - p.centre.x(), p.end.y() - p.centre.y()) + p.radius;
         break;
     }
-    Record rec{cx, cy, r * r, p.centre.z() - p.half_height, p.centre.z() + p.half_height, p.obstacle,
+    Record rec{cx,
+               cy,
+               r * r,
+               p.centre.z() - p.half_height,
+               p.centre.z() + p.half_height,
+               p.obstacle,
                p.type == ShapeType::cylinder ? -1 : static_cast<int>(i)};
     const int id = static_cast<int>(records_.size());
     records_.push_back(rec);
@@ -225,7 +238,7 @@ struct RaySetup {
   double ground;  // ground-plane hit, or inf
   double limit;   // nothing can be hit beyond: t_max, the ground, the top or bottom of the obstacles
   int bucket;
-  int kind;       // 0: trace candidates, 1: nothing to hit (only the ground), 2: steep ray (grid walk)
+  int kind;  // 0: trace candidates, 1: nothing to hit (only the ground), 2: steep ray (grid walk)
 };
 
 inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy, double dz, double t_max,
@@ -240,7 +253,8 @@ inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy,
   double limit = t_max < r.ground ? t_max : r.ground;
   limit = dz != 0.0 && t_slab < limit ? t_slab : limit;
   r.limit = limit;
-  const bool outside = ((dz > 0.0) & (oz > z_hi)) | ((dz < 0.0) & (oz < z_lo)) | ((dz == 0.0) & ((oz < z_lo) | (oz > z_hi)));
+  const bool outside =
+      ((dz > 0.0) & (oz > z_hi)) | ((dz < 0.0) & (oz < z_lo)) | ((dz == 0.0) & ((oz < z_lo) | (oz > z_hi)));
   // diamond_angle without branches: the same operations on |x|, |y| in each quadrant, so the
   // same bucket as the index's spans.
   const double ax = std::abs(dx), ay = std::abs(dy), den = ax + ay > 0.0 ? ax + ay : 1.0;
@@ -261,7 +275,8 @@ RayHit PolarRayTracer::trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   auto test = [&](const Record& e) {
     double t;
     if (e.prim < 0) {
-      if (ray_vertical_cylinder(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t)) limit = t, best = {t, e.obstacle};
+      if (ray_vertical_cylinder(e.cx, e.cy, e.r2, e.z_lo, e.z_hi, o, d, A, inv_dz, limit, &t))
+        limit = t, best = {t, e.obstacle};
     } else if (ray_intersect(prims[e.prim], o, d, limit, &t)) {
       limit = t, best = {t, e.obstacle};
     }
@@ -311,8 +326,8 @@ void PolarRayTracer::cast_batch(const RayBatch& rays, double t_max, RayHit* out)
   const double to_bucket = buckets_ / 4.0;
 #pragma omp simd
   for (int i = 0; i < n; ++i) {
-    const RaySetup r = setup_ray(rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i], t_max, with_ground,
-                                 z_lo_, z_hi_, to_bucket, buckets_);
+    const RaySetup r = setup_ray(rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i], t_max,
+                                 with_ground, z_lo_, z_hi_, to_bucket, buckets_);
     A[i] = r.A, inv_dz[i] = r.inv_dz, ground[i] = r.ground, limit[i] = r.limit, bucket[i] = r.bucket, kind[i] = r.kind;
   }
   for (int i = 0; i < n; ++i) {

@@ -12,10 +12,12 @@
 namespace conisim {
 
 void ScanPatternParams::validate() const {
-  if (!(elevation_min_deg < elevation_max_deg)) throw ValidationError("elevation_max_deg", "must exceed elevation_min_deg");
+  if (!(elevation_min_deg < elevation_max_deg))
+    throw ValidationError("elevation_max_deg", "must exceed elevation_min_deg");
   if (!(channel_elevation_min_deg <= channel_elevation_max_deg))
     throw ValidationError("channel_elevation_max_deg", "must be >= channel_elevation_min_deg");
-  if (type == ScanPatternType::csv && csv_file.empty()) throw ValidationError("csv_file", "type: csv needs a pattern file");
+  if (type == ScanPatternType::csv && csv_file.empty())
+    throw ValidationError("csv_file", "type: csv needs a pattern file");
 }
 
 ScanPattern ScanPattern::from_angles(std::span<const double> az, std::span<const double> el, double rate) {
@@ -58,15 +60,17 @@ ScanPattern ScanPattern::build(const ScanPatternParams& p) {
       }
       return from_angles(az, el, p.point_rate_hz);
     }
-    case ScanPatternType::csv: return from_csv(p.csv_file, p.point_rate_hz);
+    case ScanPatternType::csv:
+      return from_csv(p.csv_file, p.point_rate_hz);
     case ScanPatternType::spinning: {
       const int steps = static_cast<int>(std::llround(360.0 / p.azimuth_resolution_deg));
       for (int s = 0; s < steps; ++s)
         for (int c = 0; c < p.channels; ++c) {
           az.push_back(s * p.azimuth_resolution_deg);
-          el.push_back(p.channels == 1 ? p.channel_elevation_min_deg
-                                       : p.channel_elevation_min_deg + (p.channel_elevation_max_deg - p.channel_elevation_min_deg) *
-                                                                           c / (p.channels - 1));
+          el.push_back(p.channels == 1
+                           ? p.channel_elevation_min_deg
+                           : p.channel_elevation_min_deg +
+                                 (p.channel_elevation_max_deg - p.channel_elevation_min_deg) * c / (p.channels - 1));
         }
       return from_angles(az, el, static_cast<double>(steps) * p.channels * p.spin_rate_hz);
     }
@@ -77,7 +81,7 @@ ScanPattern ScanPattern::build(const ScanPatternParams& p) {
 ScanPattern ScanPattern::from_csv(const std::filesystem::path& file, double rate) {
   std::vector<double> az, el;
   io::for_each_csv_row3(file, "scan-pattern file", "three numbers 'time,azimuth_deg,zenith_deg'", false,
-                        [&](const double (&v)[3], int line) {
+                        [&](const double(&v)[3], int line) {
                           if (v[2] < 0.0 || v[2] > 180.0)
                             throw InputError(file.string() + ":" + std::to_string(line) + ": zenith " +
                                              format_number(v[2]) + " deg outside [0, 180]");

@@ -107,7 +107,8 @@ void Plant::drive_ugv(double t) {
   }
   const FrameKinematics k = ugv_kinematics();
   const Clock::time_point tc = timed_ ? Clock::now() : Clock::time_point{};
-  ugv_in_collision_ = clearance_query_->box_collides(ugv_params_.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(), k.q_WN);
+  ugv_in_collision_ =
+      clearance_query_->box_collides(ugv_params_.body_size_m, k.p_WN_W + k.q_WN * ugv_box_centre_N(), k.q_WN);
   if (timed_) times_.clearance_s += seconds_since(tc);
 }
 

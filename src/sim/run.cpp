@@ -27,37 +27,107 @@ const RecordedChannel kLayout[] = {
     {"/relative/estimate/p_NB_N", 3, "m", "N", "relative position the UAV stack received", "x,y,z", {}},
     {"/relative/estimate/v_NB_N", 3, "m/s", "N", "relative velocity the UAV stack received", "x,y,z", {}},
     {"/relative/estimate/q_NB", 4, "-", "N<-B", "relative attitude the UAV stack received", "w,x,y,z", {}},
-    {"/noninertial/true/a_imu_N", 3, "m/s^2", "N", "true specific force of N's origin, +g along z at rest", "x,y,z", {}},
+    {"/noninertial/true/a_imu_N",
+     3,
+     "m/s^2",
+     "N",
+     "true specific force of N's origin, +g along z at rest",
+     "x,y,z",
+     {}},
     {"/noninertial/true/omega_N", 3, "rad/s", "N", "true UGV body rate", "x,y,z", {}},
     {"/noninertial/true/beta_N", 3, "rad/s^2", "N", "true UGV angular acceleration", "x,y,z", {}},
     {"/noninertial/measured/a_imu_N", 3, "m/s^2", "N", "IMU specific force the UAV stack received", "x,y,z", {}},
     {"/noninertial/measured/omega_N", 3, "rad/s", "N", "IMU body rate the UAV stack received", "x,y,z", {}},
-    {"/noninertial/measured/beta_N", 3, "rad/s^2", "N", "angular acceleration estimate (zero or differenced)", "x,y,z", {}},
-    {"/input/commanded", 4, "m/s^2,rad/s", "B", "command u = [T, Omega_B] sent to the body-rate loop", "T,wx,wy,wz", {}},
+    {"/noninertial/measured/beta_N",
+     3,
+     "rad/s^2",
+     "N",
+     "angular acceleration estimate (zero or differenced)",
+     "x,y,z",
+     {}},
+    {"/input/commanded",
+     4,
+     "m/s^2,rad/s",
+     "B",
+     "command u = [T, Omega_B] sent to the body-rate loop",
+     "T,wx,wy,wz",
+     {}},
     {"/input/achieved", 4, "m/s^2,rad/s", "B", "achieved collective thrust / mass and body rate", "T,wx,wy,wz", {}},
-    {"/uav/clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the nearest obstacle (FCL)", "d", {}},
-    {"/uav/nearest_obstacle", 1, "-", "", "index of that obstacle in /world/primitives' obstacle column (-1 none)", "id", {}},
+    {"/uav/clearance_m",
+     1,
+     "m",
+     "",
+     "signed distance from the UAV collision sphere to the nearest obstacle (FCL)",
+     "d",
+     {}},
+    {"/uav/nearest_obstacle",
+     1,
+     "-",
+     "",
+     "index of that obstacle in /world/primitives' obstacle column (-1 none)",
+     "id",
+     {}},
     {"/lidar/points_N", 1, "-", "", "points in the latest frame the UAV stack received (after filters)", "n", {}},
     {"/uav/ugv_clearance_m", 1, "m", "", "signed distance from the UAV collision sphere to the UGV body box", "d", {}},
-    {"/ugv/in_collision", 1, "-", "", "1 when the UGV body box intersects an obstacle (checked at the UGV driver rate)", "flag", {}},
+    {"/ugv/in_collision",
+     1,
+     "-",
+     "",
+     "1 when the UGV body box intersects an obstacle (checked at the UGV driver rate)",
+     "flag",
+     {}},
     {"/reference/p_NB_N", 3, "m", "N", "the task's goal position now (what the reference tracks)", "x,y,z", {}},
-    {"/reference/first_p_NB_N", 3, "m", "N", "first point of the reference the controller received (one dt ahead)", "x,y,z", {}},
-    {"/control/status", 1, "-", "", "ControlStatus of the latest control tick (enum table /enums/control_status)", "status", {}},
+    {"/reference/first_p_NB_N",
+     3,
+     "m",
+     "N",
+     "first point of the reference the controller received (one dt ahead)",
+     "x,y,z",
+     {}},
+    {"/control/status",
+     1,
+     "-",
+     "",
+     "ControlStatus of the latest control tick (enum table /enums/control_status)",
+     "status",
+     {}},
     {"/control/solver_status", 1, "-", "", "the controller's solver status (mpc: /enums/nmpc_status)", "status", {}},
     {"/control/iterations", 1, "-", "", "solver iterations at the latest control tick", "n", {}},
     {"/control/compute_time_s", 1, "s", "", "wall time of the latest controller call", "t", {}},
-    {"/planner/status", 1, "-", "", "PlanStatus of the latest planner call (/enums/plan_status); 0 when planner.type is none", "status", {}},
-    {"/planner/compute_time_s", 1, "s", "", "wall time of the latest planner call (0 when planner.type is none)", "t", {}},
+    {"/planner/status",
+     1,
+     "-",
+     "",
+     "PlanStatus of the latest planner call (/enums/plan_status); 0 when planner.type is none",
+     "status",
+     {}},
+    {"/planner/compute_time_s",
+     1,
+     "s",
+     "",
+     "wall time of the latest planner call (0 when planner.type is none)",
+     "t",
+     {}},
 };
 
 constexpr std::size_t kPrimitiveColumns = 14;
 std::vector<double> primitive_table(const World& world) {
   std::vector<double> t;
   for (const Primitive& s : world.primitives()) {
-    const double row[kPrimitiveColumns] = {static_cast<double>(s.type), static_cast<double>(s.obstacle),
-                                           s.centre.x(), s.centre.y(), s.centre.z(), s.end.x(), s.end.y(), s.end.z(),
-                                           s.half_extents.x(), s.half_extents.y(), s.half_extents.z(), s.radius,
-                                           s.half_height, s.yaw};
+    const double row[kPrimitiveColumns] = {static_cast<double>(s.type),
+                                           static_cast<double>(s.obstacle),
+                                           s.centre.x(),
+                                           s.centre.y(),
+                                           s.centre.z(),
+                                           s.end.x(),
+                                           s.end.y(),
+                                           s.end.z(),
+                                           s.half_extents.x(),
+                                           s.half_extents.y(),
+                                           s.half_extents.z(),
+                                           s.radius,
+                                           s.half_height,
+                                           s.yaw};
     t.insert(t.end(), row, row + kPrimitiveColumns);
   }
   return t;
@@ -80,11 +150,15 @@ RunRecorder::RunRecorder(std::int64_t samples, int horizon) : channels_(std::beg
   std::string cols;
   for (int k = 1; k <= horizon; ++k)
     cols += (k > 1 ? "," : "") + ("x" + std::to_string(k)) + ",y" + std::to_string(k) + ",z" + std::to_string(k);
-  channels_.push_back({"/reference/trajectory_p_NB_N", 3 * horizon, "m", "N",
-                       "positions of the reference trajectory (planner's, or the task's with planner none) the controller "
-                       "received at the latest control tick, points 1..H at dt apart",
-                       cols,
-                       {}});
+  channels_.push_back(
+      {"/reference/trajectory_p_NB_N",
+       3 * horizon,
+       "m",
+       "N",
+       "positions of the reference trajectory (planner's, or the task's with planner none) the controller "
+       "received at the latest control tick, points 1..H at dt apart",
+       cols,
+       {}});
   for (auto& c : channels_) c.data.reserve(static_cast<std::size_t>(samples * c.width));
 }
 
@@ -130,7 +204,8 @@ void RunRecorder::sample(const Simulation& sim) {
   (c++)->data.push_back(plant.ugv_clearance());
   (c++)->data.push_back(plant.ugv_in_collision() ? 1.0 : 0.0);
   push(*c++, task_sample(sim.scenario().task, t).p_N);
-  push(*c++, stack.reference().points.empty() ? Eigen::Vector3d::Constant(std::nan("")) : stack.reference().points.front().p_NB_N);
+  push(*c++, stack.reference().points.empty() ? Eigen::Vector3d::Constant(std::nan(""))
+                                              : stack.reference().points.front().p_NB_N);
   const ControlReport& rep = stack.controller().report();
   (c++)->data.push_back(static_cast<double>(rep.status));
   (c++)->data.push_back(static_cast<double>(rep.solver_status));
@@ -203,7 +278,8 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   io::H5Writer w(out_h5);
   const std::vector<double> table = primitive_table(world);
   w.matrix("/world/primitives", table.data(), world.primitives().size(), kPrimitiveColumns,
-           {"m,rad", "W", "obstacle pieces: type (0 cylinder, 1 box, 2 sphere, 3 capsule), obstacle index, centre, end "
+           {"m,rad", "W",
+            "obstacle pieces: type (0 cylinder, 1 box, 2 sphere, 3 capsule), obstacle index, centre, end "
             "(capsules), half extents (boxes), radius, half height (cylinders), yaw (boxes)",
             "type,obstacle,cx,cy,cz,ex,ey,ez,hx,hy,hz,radius,half_height,yaw"});
   for (const auto& c : recorder.channels())
@@ -214,7 +290,8 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
            {"m", "N", "points of the stored frames as the UAV stack received them, concatenated", "x,y,z"});
   w.matrix("/lidar/frames/offsets", recorder.frame_offsets.data(), recorder.frame_offsets.size(), 1,
            {"-", "", "frame k's points are rows [offsets[k], offsets[k+1]) of points_N", "row"});
-  w.matrix("/lidar/frames/time", recorder.frame_times.data(), frames, 1, {"s", "", "end time of each stored frame", "t"});
+  w.matrix("/lidar/frames/time", recorder.frame_times.data(), frames, 1,
+           {"s", "", "end time of each stored frame", "t"});
   w.matrix("/lidar/frames/p_NB_N", recorder.frame_p_NB_N.data(), frames, 3,
            {"m", "N", "the relative position estimate the frame was expressed with", "x,y,z"});
   w.text("/config/resolved_yaml", resolved_yaml, "resolved scenario; `conisim run` accepts this file to re-run it");
@@ -255,8 +332,9 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
     values.push_back(value);
     names += (names.empty() ? "" : ",") + name;
   }
-  w.matrix("/metrics/values", values.data(), values.size(), 1,
-           {"-", "", "per-trial metrics, one value per name in `columns` (units in the names; NaN: not applicable)", names});
+  w.matrix(
+      "/metrics/values", values.data(), values.size(), 1,
+      {"-", "", "per-trial metrics, one value per name in `columns` (units in the names; NaN: not applicable)", names});
   w.commit();
 }
 

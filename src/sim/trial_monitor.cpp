@@ -70,17 +70,21 @@ void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, con
   const RelativeState rel = plant.true_relative();
   const double dist = rel.p_NB_N.norm();
   if (dist > sim_.max_relative_distance_m)
-    return end(TrialOutcome::diverged, "UAV " + format_number(dist) + " m from the UGV (limit " +
-                                           format_number(sim_.max_relative_distance_m) + " m)", t);
+    return end(
+        TrialOutcome::diverged,
+        "UAV " + format_number(dist) + " m from the UGV (limit " + format_number(sim_.max_relative_distance_m) + " m)",
+        t);
   const SimOptions& so = sim_;
   auto at = [](const Eigen::Vector3d& p) {
     return "(" + format_number(p.x()) + ", " + format_number(p.y()) + ", " + format_number(p.z()) + ") m in W";
   };
   const Clearance& clearance = plant.clearance();
   if (so.end_on_contact && clearance.distance_m < so.collision_clearance_m)
-    return end(TrialOutcome::collision, "UAV sphere " + format_number(clearance.distance_m) + " m from obstacle " +
-                                            std::to_string(clearance.obstacle) + " at " + at(uav.p_WB_W) + " (limit " +
-                                            format_number(so.collision_clearance_m) + " m)", t);
+    return end(TrialOutcome::collision,
+               "UAV sphere " + format_number(clearance.distance_m) + " m from obstacle " +
+                   std::to_string(clearance.obstacle) + " at " + at(uav.p_WB_W) + " (limit " +
+                   format_number(so.collision_clearance_m) + " m)",
+               t);
   const TaskParams& task = task_;
   const double radius = uav_radius_m_;
   // Landing: above the deck's footprint the deck is the target, not an obstacle; the touchdown
@@ -90,8 +94,10 @@ void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, con
                          std::abs(rel.p_NB_N.y()) <= half_deck.y() && rel.p_NB_N.z() > -radius;
   const double ugv_clearance = plant.ugv_clearance();
   if (so.end_on_contact && !over_deck && ugv_clearance < so.collision_clearance_m)
-    return end(TrialOutcome::ugv_collision, "UAV sphere " + format_number(ugv_clearance) + " m from the UGV body at " +
-                                                at(uav.p_WB_W) + " (limit " + format_number(so.collision_clearance_m) + " m)", t);
+    return end(TrialOutcome::ugv_collision,
+               "UAV sphere " + format_number(ugv_clearance) + " m from the UGV body at " + at(uav.p_WB_W) + " (limit " +
+                   format_number(so.collision_clearance_m) + " m)",
+               t);
   if (so.end_on_contact && uav.p_WB_W.z() <= radius)
     return end(TrialOutcome::ground_contact, "UAV sphere touched the ground at " + at(uav.p_WB_W), t);
   if (over_deck && rel.p_NB_N.z() - radius <= 0.0) {
@@ -101,22 +107,29 @@ void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, con
                              " m/s, tilted " + format_number(tilt) + " deg";
     if (off <= task.pad_tolerance_m && speed <= task.max_touchdown_speed_mps && tilt <= task.max_touchdown_tilt_deg)
       return end(TrialOutcome::success, what, t);
-    return end(TrialOutcome::landing_failed, what + " (limits " + format_number(task.pad_tolerance_m) + " m, " +
-                                                 format_number(task.max_touchdown_speed_mps) + " m/s, " +
-                                                 format_number(task.max_touchdown_tilt_deg) + " deg)", t);
+    return end(TrialOutcome::landing_failed,
+               what + " (limits " + format_number(task.pad_tolerance_m) + " m, " +
+                   format_number(task.max_touchdown_speed_mps) + " m/s, " + format_number(task.max_touchdown_tilt_deg) +
+                   " deg)",
+               t);
   }
   if (task.type == TaskType::navigation && (rel.p_NB_N - task.point_N).norm() < task.goal_tolerance_m)
-    return end(TrialOutcome::success, "reached the goal (" + format_number(task.point_N.x()) + ", " +
-                                          format_number(task.point_N.y()) + ", " + format_number(task.point_N.z()) + ") m in N", t);
+    return end(TrialOutcome::success,
+               "reached the goal (" + format_number(task.point_N.x()) + ", " + format_number(task.point_N.y()) + ", " +
+                   format_number(task.point_N.z()) + ") m in N",
+               t);
   const bool task_ends_trial = task.type == TaskType::directional_landing || task.type == TaskType::navigation;
   const RandomGoalDriver* driver = plant.ugv_driver();
   if (driver && !task_ends_trial && driver->status() == UgvDriverStatus::reached)
-    return end(TrialOutcome::success, "the UGV reached its goal (" + format_number(driver->goal_W().x()) + ", " +
-                                          format_number(driver->goal_W().y()) + ") m", t);
+    return end(TrialOutcome::success,
+               "the UGV reached its goal (" + format_number(driver->goal_W().x()) + ", " +
+                   format_number(driver->goal_W().y()) + ") m",
+               t);
   if (tick >= total_ticks_) {
     const bool has_goal = driver || task_ends_trial;
     end(has_goal ? TrialOutcome::timeout : TrialOutcome::completed,
-        has_goal ? "the task was not completed after " + format_number(so.duration_s) + " s" : "ran the full duration", t);
+        has_goal ? "the task was not completed after " + format_number(so.duration_s) + " s" : "ran the full duration",
+        t);
   }
 }
 

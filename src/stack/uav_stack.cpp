@@ -35,8 +35,10 @@ ControlInput UavStack::step(const SensorData& in) {
   // A non-finite sample (a faulty driver) never reaches the planner or the NMPC: the stack keeps
   // the last good one, as a driver watchdog would, and the trial counts it.
   obs_.n_hat = in.n_hat;
-  if (obs_.n_hat.allFinite()) last_good_imu_ = obs_.n_hat;
-  else obs_.n_hat = last_good_imu_, ++rejected_imu_;
+  if (obs_.n_hat.allFinite())
+    last_good_imu_ = obs_.n_hat;
+  else
+    obs_.n_hat = last_good_imu_, ++rejected_imu_;
   assembler_.push_estimate(t, obs_.x_hat);
   if (in.scan) {
     const Clock::time_point tp = Clock::now();

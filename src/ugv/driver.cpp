@@ -9,8 +9,8 @@
 
 namespace conisim {
 
-OccupancyGrid2D::OccupancyGrid2D(const World& world, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double resolution_m,
-                                 double height_m, double inflation_m)
+OccupancyGrid2D::OccupancyGrid2D(const World& world, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                                 double resolution_m, double height_m, double inflation_m)
     : lo_(lo), res_(resolution_m) {
   nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / res_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / res_)));
@@ -37,10 +37,13 @@ OccupancyGrid2D::OccupancyGrid2D(const World& world, const Eigen::Vector2d& lo, 
 }
 
 Eigen::Vector2i OccupancyGrid2D::cell(const Eigen::Vector2d& p) const {
-  return {static_cast<int>(std::floor((p.x() - lo_.x()) / res_)), static_cast<int>(std::floor((p.y() - lo_.y()) / res_))};
+  return {static_cast<int>(std::floor((p.x() - lo_.x()) / res_)),
+          static_cast<int>(std::floor((p.y() - lo_.y()) / res_))};
 }
 
-Eigen::Vector2d OccupancyGrid2D::centre(int ix, int iy) const { return lo_ + res_ * Eigen::Vector2d(ix + 0.5, iy + 0.5); }
+Eigen::Vector2d OccupancyGrid2D::centre(int ix, int iy) const {
+  return lo_ + res_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+}
 
 std::vector<Eigen::Vector2d> OccupancyGrid2D::astar(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
   const Eigen::Vector2i s = cell(from), g = cell(to);
@@ -124,10 +127,13 @@ RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvPara
     : params_(params), ugv_(ugv) {
   const Eigen::Vector2d s(start.x_m, start.y_m);
   const Eigen::Vector4d& a = params.area_xy_m;
-  const Eigen::Vector2d lo = Eigen::Vector2d(std::min(a[0], s.x()), std::min(a[2], s.y())).array() - params.grid_margin_m;
-  const Eigen::Vector2d hi = Eigen::Vector2d(std::max(a[1], s.x()), std::max(a[3], s.y())).array() + params.grid_margin_m;
+  const Eigen::Vector2d lo =
+      Eigen::Vector2d(std::min(a[0], s.x()), std::min(a[2], s.y())).array() - params.grid_margin_m;
+  const Eigen::Vector2d hi =
+      Eigen::Vector2d(std::max(a[1], s.x()), std::max(a[3], s.y())).array() + params.grid_margin_m;
   const double radius = 0.5 * ugv.body_size_m.head<2>().norm();
-  const OccupancyGrid2D grid(world, lo, hi, params.grid_resolution_m, ugv.body_size_m.z(), radius + params.inflation_margin_m);
+  const OccupancyGrid2D grid(world, lo, hi, params.grid_resolution_m, ugv.body_size_m.z(),
+                             radius + params.inflation_margin_m);
   int draws = 0, near = 0, blocked = 0, unreachable = 0;
   for (; draws < params.max_goal_draws; ++draws) {
     const Eigen::Vector2d goal(rng.uniform(a[0], a[1]), rng.uniform(a[2], a[3]));

@@ -72,7 +72,8 @@ struct ClearanceQuery::Impl {
             const octomap::OcTreeNode* n = tree.search(key);
             if (n && tree.isNodeOccupied(n)) continue;
             const octomap::point3d v = tree.keyToCoord(key);
-            const Primitive voxel = Primitive::box({v.x(), v.y(), v.z()}, Eigen::Vector3d::Constant(0.5 * res), 0.0, -1);
+            const Primitive voxel =
+                Primitive::box({v.x(), v.y(), v.z()}, Eigen::Vector3d::Constant(0.5 * res), 0.0, -1);
             best = std::min(best, std::max(signed_distance(voxel, p), 0.0));
           }
     }

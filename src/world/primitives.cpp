@@ -123,7 +123,8 @@ double signed_distance(const Primitive& s, const Eigen::Vector3d& p) {
       const Eigen::Vector3d q = to_box(s, p).cwiseAbs() - s.half_extents;
       return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
     }
-    case ShapeType::sphere: return (p - s.centre).norm() - s.radius;
+    case ShapeType::sphere:
+      return (p - s.centre).norm() - s.radius;
     case ShapeType::capsule: {
       const Eigen::Vector3d ab = s.end - s.centre;
       const double h = std::clamp((p - s.centre).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
@@ -140,8 +141,10 @@ bool ray_intersect(const Primitive& s, const Eigen::Vector3d& o, const Eigen::Ve
       return ray_vertical_cylinder(s.centre.x(), s.centre.y(), s.radius * s.radius, s.centre.z() - s.half_height,
                                    s.centre.z() + s.half_height, o, d, d.x() * d.x() + d.y() * d.y(),
                                    d.z() != 0.0 ? 1.0 / d.z() : std::numeric_limits<double>::infinity(), t_max, t);
-    case ShapeType::box: return ray_box_local(to_box(s, o), dir_to_box(s, d), s.half_extents, t_min, t_max, t);
-    case ShapeType::sphere: return ray_sphere(s.centre, s.radius, o, d, t_min, t_max, t);
+    case ShapeType::box:
+      return ray_box_local(to_box(s, o), dir_to_box(s, d), s.half_extents, t_min, t_max, t);
+    case ShapeType::sphere:
+      return ray_sphere(s.centre, s.radius, o, d, t_min, t_max, t);
     case ShapeType::capsule: {
       double best = t_max, tt;
       bool hit = false;
@@ -174,8 +177,8 @@ Aabb bounds(const Primitive& s) {
     }
     case ShapeType::box: {
       const double c = std::abs(std::cos(s.yaw)), sn = std::abs(std::sin(s.yaw));
-      const Eigen::Vector3d h(c * s.half_extents.x() + sn * s.half_extents.y(), sn * s.half_extents.x() + c * s.half_extents.y(),
-                              s.half_extents.z());
+      const Eigen::Vector3d h(c * s.half_extents.x() + sn * s.half_extents.y(),
+                              sn * s.half_extents.x() + c * s.half_extents.y(), s.half_extents.z());
       b.lo = s.centre - h, b.hi = s.centre + h;
       break;
     }

@@ -46,10 +46,12 @@ void PrimitiveListParams::validate() const {
   check_rows(spheres, 4, "spheres", "[x, y, z, radius]");
   check_rows(rings, 7, "rings", "[cx, cy, cz, yaw_deg, a, b, tube_radius]");
   check_rows(capsules, 7, "capsules", "[ax, ay, az, bx, by, bz, radius]");
-  auto positive = [](const std::vector<std::vector<double>>& rows, std::initializer_list<int> cols, const std::string& key) {
+  auto positive = [](const std::vector<std::vector<double>>& rows, std::initializer_list<int> cols,
+                     const std::string& key) {
     for (std::size_t i = 0; i < rows.size(); ++i)
       for (int c : cols)
-        if (!(rows[i][c] > 0.0)) throw ValidationError(key + "[" + std::to_string(i) + "]", "sizes and radii must be > 0");
+        if (!(rows[i][c] > 0.0))
+          throw ValidationError(key + "[" + std::to_string(i) + "]", "sizes and radii must be > 0");
   };
   positive(cylinders, {4}, "cylinders");
   positive(boxes, {3, 4, 5}, "boxes");
@@ -131,8 +133,8 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
   while (static_cast<int>(placed.size()) < p.pillars) {
     if (++attempts > p.max_attempts)
       throw InputError("random forest: placed only " + std::to_string(placed.size()) + " of " +
-                               std::to_string(p.pillars) + " pillars in " + std::to_string(p.max_attempts) +
-                               " attempts (map too small for this count and spacing)");
+                       std::to_string(p.pillars) + " pillars in " + std::to_string(p.max_attempts) +
+                       " attempts (map too small for this count and spacing)");
     const double x = rng.uniform(x0, x0 + p.size_xy_m.x()), y = rng.uniform(y0, y0 + p.size_xy_m.y());
     const double d = rng.uniform(p.diameter_base_m.x(), p.diameter_base_m.y()) *
                      rng.uniform(p.diameter_scale.x(), p.diameter_scale.y());
@@ -158,8 +160,11 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
 World build_world(const WorldParams& params, Rng& rng) {
   World w;
   switch (params.source) {
-    case WorldSource::none: break;
-    case WorldSource::random_forest: w = generate_random_forest(params.random_forest, params.ring_segments, rng); break;
+    case WorldSource::none:
+      break;
+    case WorldSource::random_forest:
+      w = generate_random_forest(params.random_forest, params.ring_segments, rng);
+      break;
     case WorldSource::primitives: {
       const PrimitiveListParams& l = params.primitives;
       for (const auto& r : l.cylinders)
@@ -167,10 +172,13 @@ World build_world(const WorldParams& params, Rng& rng) {
       for (const auto& r : l.boxes)
         w.add(Primitive::box({r[0], r[1], r[2]}, 0.5 * Eigen::Vector3d(r[3], r[4], r[5]), deg2rad(r[6]),
                              w.add_obstacle(ShapeType::box, false)));
-      for (const auto& r : l.spheres) w.add(Primitive::sphere({r[0], r[1], r[2]}, r[3], w.add_obstacle(ShapeType::sphere, false)));
-      for (const auto& r : l.rings) w.add_ring({r[0], r[1], r[2]}, deg2rad(r[3]), r[4], r[5], r[6], params.ring_segments);
+      for (const auto& r : l.spheres)
+        w.add(Primitive::sphere({r[0], r[1], r[2]}, r[3], w.add_obstacle(ShapeType::sphere, false)));
+      for (const auto& r : l.rings)
+        w.add_ring({r[0], r[1], r[2]}, deg2rad(r[3]), r[4], r[5], r[6], params.ring_segments);
       for (const auto& r : l.capsules)
-        w.add(Primitive::capsule({r[0], r[1], r[2]}, {r[3], r[4], r[5]}, r[6], w.add_obstacle(ShapeType::capsule, false)));
+        w.add(Primitive::capsule({r[0], r[1], r[2]}, {r[3], r[4], r[5]}, r[6],
+                                 w.add_obstacle(ShapeType::capsule, false)));
       break;
     }
     case WorldSource::octomap: {
@@ -225,8 +233,9 @@ std::string primitives_yaml(const World& world) {
             << s.centre.z() + s.half_height << ", " << s.radius << "]\n";
         break;
       case ShapeType::box:
-        box << "      - [" << s.centre.x() << ", " << s.centre.y() << ", " << s.centre.z() << ", " << 2 * s.half_extents.x()
-            << ", " << 2 * s.half_extents.y() << ", " << 2 * s.half_extents.z() << ", " << rad2deg(s.yaw) << "]\n";
+        box << "      - [" << s.centre.x() << ", " << s.centre.y() << ", " << s.centre.z() << ", "
+            << 2 * s.half_extents.x() << ", " << 2 * s.half_extents.y() << ", " << 2 * s.half_extents.z() << ", "
+            << rad2deg(s.yaw) << "]\n";
         break;
       case ShapeType::sphere:
         sph << "      - [" << s.centre.x() << ", " << s.centre.y() << ", " << s.centre.z() << ", " << s.radius << "]\n";
@@ -241,7 +250,8 @@ std::string primitives_yaml(const World& world) {
     const std::string r = rows.str();
     return std::string("    ") + key + ":" + (r.empty() ? " []\n" : "\n" + r);
   };
-  return "# conisim world export: load with `include: [this_file.yaml]`\nworld:\n  source: primitives\n  primitives:\n" +
+  return "# conisim world export: load with `include: [this_file.yaml]`\nworld:\n  source: primitives\n  "
+         "primitives:\n" +
          section("cylinders", cyl) + section("boxes", box) + section("spheres", sph) + section("capsules", cap);
 }
 

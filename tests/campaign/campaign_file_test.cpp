@@ -40,7 +40,8 @@ TEST_F(CampaignFile, RecordsRoundTripBitForBit) {
     r.index = t.index, r.key = t.key, r.seed = t.seed;
     r.outcome = t.index % 2 ? TrialOutcome::collision : TrialOutcome::success;
     r.outcome_time_s = 0.1 * static_cast<double>(t.index);
-    for (std::size_t m = 0; m < r.metrics.size(); ++m) r.metrics[m] = static_cast<double>(t.index * 100 + static_cast<int>(m));
+    for (std::size_t m = 0; m < r.metrics.size(); ++m)
+      r.metrics[m] = static_cast<double>(t.index * 100 + static_cast<int>(m));
     r.metrics[0] = t.index == 1 ? std::numeric_limits<double>::infinity() : 1.0 / 3.0;  // no obstacle: inf
     r.wall_time_s = 2.5;
     r.message = "trial " + std::to_string(t.index);
@@ -72,8 +73,10 @@ TEST_F(CampaignFile, AFileWithoutTheNewestColumnsReadsThemAsZero) {
     const std::vector<double> zero{0.0}, three{3.0};
     for (const RecordColumn& c : record_columns())
       if (c.required) w.matrix("/trials/" + c.name, (c.name == "controller_failures" ? three : zero).data(), 1, 1, {});
-    for (const char* c : {"cell", "trial", "level_planner"}) w.matrix(std::string("/trials/") + c, zero.data(), 1, 1, {});
-    w.strings("/trials/key", {"planner=coni_oa/trial=0"}), w.strings("/trials/seed", {"1"}), w.strings("/trials/message", {""});
+    for (const char* c : {"cell", "trial", "level_planner"})
+      w.matrix(std::string("/trials/") + c, zero.data(), 1, 1, {});
+    w.strings("/trials/key", {"planner=coni_oa/trial=0"}), w.strings("/trials/seed", {"1"}),
+        w.strings("/trials/message", {""});
     w.commit();
   }
   const CampaignFileData d = read_campaign_file(h5);
@@ -83,7 +86,8 @@ TEST_F(CampaignFile, AFileWithoutTheNewestColumnsReadsThemAsZero) {
 }
 
 TEST_F(CampaignFile, TheKeptCorpusFileStillReads) {
-  const CampaignFileData d = read_campaign_file(CONISIM_SOURCE_DIR "/tests/fuzz/corpus/campaign_h5_bytes/two_planners.h5");
+  const CampaignFileData d =
+      read_campaign_file(CONISIM_SOURCE_DIR "/tests/fuzz/corpus/campaign_h5_bytes/two_planners.h5");
   EXPECT_EQ(d.rows, 4u);
   EXPECT_EQ(d.axes, (std::vector<std::string>{"planner", "speed"}));
   for (std::size_t i = 0; i < d.rows; ++i) EXPECT_EQ(d.record(i).index, static_cast<std::int64_t>(i));

@@ -42,7 +42,8 @@ class CampaignRun : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::vector<TrialRecord> run(const fs::path& spec_file, const fs::path& out, int jobs, CampaignRunSummary* summary = nullptr) {
+  std::vector<TrialRecord> run(const fs::path& spec_file, const fs::path& out, int jobs,
+                               CampaignRunSummary* summary = nullptr) {
     const CampaignSpec spec = load_campaign(spec_file);
     CampaignRunOptions o;
     o.out_dir = out;

@@ -68,7 +68,8 @@ TEST_F(CampaignRun, ATornJournalLineIsRerunAndAForeignJournalRefused) {
   {
     std::ofstream j(out / "journal.tsv");
     const std::string second = journal_line(reference[1]);
-    j << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n" << journal_line(reference[0]) << second.substr(0, second.size() / 2);
+    j << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n"
+      << journal_line(reference[0]) << second.substr(0, second.size() / 2);
   }
   CampaignRunSummary s;
   const auto resumed = run(spec_file, out, 1, &s);
@@ -100,7 +101,8 @@ TEST_F(CampaignRun, ADamagedJournalLineIsRerunNotACrash) {
     f[field] = garbage;
     std::string second;
     for (std::size_t i = 0; i < f.size(); ++i) second += (i ? "\t" : "") + f[i];
-    std::ofstream(out / "journal.tsv") << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n" << journal_line(reference[0]) << second;
+    std::ofstream(out / "journal.tsv") << campaign_fingerprint(spec, CampaignRunOptions{}) << "\n"
+                                       << journal_line(reference[0]) << second;
     CampaignRunSummary s;
     const auto resumed = run(spec_file, out, 1, &s);
     EXPECT_EQ(s.already_done, 1) << field;

@@ -35,10 +35,11 @@ TEST_F(CampaignRun, ShardsMergedEqualOneRunAndOverlapsAreRefused) {
   EXPECT_EQ(m.trials, 6);
   EXPECT_TRUE(m.complete);
   io::H5Reader whole(dir_ / "whole" / "campaign.h5"), merged(dir_ / "merged.h5");
-  for (const char* c : {"index", "cell", "trial", "level_planner", "ran", "outcome", "outcome_time_s", "min_clearance_m",
-                        "tracking_rmse_m", "uav_path_m", "ugv_path_m", "controller_failures"}) {
+  for (const char* c : {"index", "cell", "trial", "level_planner", "ran", "outcome", "outcome_time_s",
+                        "min_clearance_m", "tracking_rmse_m", "uav_path_m", "ugv_path_m", "controller_failures"}) {
     std::size_t r1 = 0, c1 = 0, r2 = 0, c2 = 0;
-    EXPECT_EQ(whole.matrix(std::string("/trials/") + c, &r1, &c1), merged.matrix(std::string("/trials/") + c, &r2, &c2)) << c;
+    EXPECT_EQ(whole.matrix(std::string("/trials/") + c, &r1, &c1), merged.matrix(std::string("/trials/") + c, &r2, &c2))
+        << c;
   }
   EXPECT_EQ(whole.strings("/trials/key"), merged.strings("/trials/key"));
   EXPECT_EQ(whole.strings("/trials/seed"), merged.strings("/trials/seed"));

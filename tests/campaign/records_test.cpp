@@ -16,10 +16,10 @@ TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
     names.push_back(c.name);
     if (!c.required) optional.push_back(c.name);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"index", "ran", "outcome", "outcome_time_s", "min_clearance_m", "tracking_rmse_m",
-                                             "uav_path_m", "ugv_path_m", "planner_median_ms", "planner_p99_ms",
-                                             "control_median_ms", "control_p99_ms", "controller_failures", "faults_injected",
-                                             "inputs_rejected", "wall_time_s"}));
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "index", "ran", "outcome", "outcome_time_s", "min_clearance_m", "tracking_rmse_m", "uav_path_m",
+                       "ugv_path_m", "planner_median_ms", "planner_p99_ms", "control_median_ms", "control_p99_ms",
+                       "controller_failures", "faults_injected", "inputs_rejected", "wall_time_s"}));
   EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected", "inputs_rejected"}));
 }
 

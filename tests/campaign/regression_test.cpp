@@ -124,7 +124,8 @@ TEST_F(FloorsFileTest, BadFloorsFilesNameTheLineAndKey) {
   EXPECT_NE(error_of("campaign: [\n").find("malformed"), std::string::npos);
   // Read as scenarios are: a duplicate key is refused at its line, a misspelt one gets a suggestion.
   EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {floor: 3, floor: 4}\n").find(":3:"), std::string::npos);
-  EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {floor: 3, floor: 4}\n").find("duplicate key"), std::string::npos);
+  EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {floor: 3, floor: 4}\n").find("duplicate key"),
+            std::string::npos);
   EXPECT_NE(error_of("campaign: \"r h\"\nfloors:\n  vo: {flor: 3}\n").find("did you mean 'floor'?"), std::string::npos);
 }
 

@@ -43,10 +43,11 @@ TEST_F(CampaignRun, TwoWorkerProcessesGiveTheRecordsOfOne) {
 // the fault injector draw on their random streams, so any shared or global RNG would show.
 TEST_F(CampaignRun, TheSameSeedGivesBitIdenticalRecordsAcrossRunsJobsAndShards) {
   const fs::path spec_file = dir_ / "det.yaml";
-  std::ofstream(spec_file) << "campaign:\n  name: det\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
-                           << "  seed: 99\n  trials: 1\n  set: [sim.duration_s=2.5, faults.point_nonfinite_probability=0.001,\n"
-                           << "        faults.imu_spike_probability=0.01, faults.empty_frame_probability=0.05]\n  matrix:\n"
-                           << "    - {axis: planner, paired: true, key: planner.type, values: [coni_oa, ego_planner, vo, avo]}\n";
+  std::ofstream(spec_file)
+      << "campaign:\n  name: det\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+      << "  seed: 99\n  trials: 1\n  set: [sim.duration_s=2.5, faults.point_nonfinite_probability=0.001,\n"
+      << "        faults.imu_spike_probability=0.01, faults.empty_frame_probability=0.05]\n  matrix:\n"
+      << "    - {axis: planner, paired: true, key: planner.type, values: [coni_oa, ego_planner, vo, avo]}\n";
   const CampaignSpec spec = load_campaign(spec_file);
   run(spec_file, dir_ / "a", 1);
   run(spec_file, dir_ / "b", 1);
@@ -64,7 +65,8 @@ TEST_F(CampaignRun, TheSameSeedGivesBitIdenticalRecordsAcrossRunsJobsAndShards) 
   std::int64_t faults = 0;
   for (std::size_t i = 0; i < ref.rows; ++i) faults += ref.record(i).metric("faults_injected");
   EXPECT_GT(faults, 0);  // the fault streams did draw
-  const std::set<std::string> timings = {"planner_median_ms", "planner_p99_ms", "control_median_ms", "control_p99_ms", "wall_time_s"};
+  const std::set<std::string> timings = {"planner_median_ms", "planner_p99_ms", "control_median_ms", "control_p99_ms",
+                                         "wall_time_s"};
   for (const fs::path& other : {dir_ / "b" / "campaign.h5", dir_ / "c" / "campaign.h5", dir_ / "merged.h5"}) {
     const CampaignFileData d = read_campaign_file(other);
     ASSERT_EQ(d.rows, ref.rows) << other;
@@ -72,7 +74,8 @@ TEST_F(CampaignRun, TheSameSeedGivesBitIdenticalRecordsAcrossRunsJobsAndShards) 
       if (timings.count(name)) continue;
       const auto& v = d.column(name);
       for (std::size_t i = 0; i < ref.rows; ++i)  // bit for bit: memcmp, so NaN == NaN and -0 != +0
-        EXPECT_EQ(std::memcmp(&v[i], &col[i], sizeof(double)), 0) << other << " " << name << "[" << i << "]: " << v[i] << " vs " << col[i];
+        EXPECT_EQ(std::memcmp(&v[i], &col[i], sizeof(double)), 0)
+            << other << " " << name << "[" << i << "]: " << v[i] << " vs " << col[i];
     }
     EXPECT_EQ(d.strings.at("key"), ref.strings.at("key")) << other;
     EXPECT_EQ(d.strings.at("seed"), ref.strings.at("seed")) << other;
@@ -122,7 +125,8 @@ TEST_F(CampaignRun, FailuresKeepTheirTimeSeriesInTheCampaignFileAndThroughMerge)
   // navigation_pillar: `none` flies into the pillar (collision at ~0.9 s), ego_planner arrives
   // (success at ~5.9 s). `failures` keeps only the first's time series, `all` both.
   const fs::path spec_file = dir_ / "series.yaml";
-  std::ofstream(spec_file) << "campaign:\n  name: series\n  base: " CONISIM_SOURCE_DIR "/scenarios/navigation_pillar.yaml\n"
+  std::ofstream(spec_file) << "campaign:\n  name: series\n  base: " CONISIM_SOURCE_DIR
+                              "/scenarios/navigation_pillar.yaml\n"
                            << "  seed: 3\n  trials: 1\n  time_series: failures\n  matrix:\n"
                            << "    - {axis: planner, paired: true, key: planner.type, values: [none, ego_planner]}\n";
   const CampaignSpec spec = load_campaign(spec_file);
@@ -172,7 +176,8 @@ TEST_F(CampaignRun, FailuresKeepTheirTimeSeriesInTheCampaignFileAndThroughMerge)
 
 TEST_F(CampaignRun, InjectedFaultsAreCountedInTheRecordsAndTheCampaignGoesOn) {
   const fs::path spec_file = dir_ / "faults.yaml";
-  std::ofstream(spec_file) << "campaign:\n  name: faults\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+  std::ofstream(spec_file) << "campaign:\n  name: faults\n  base: " CONISIM_SOURCE_DIR
+                              "/scenarios/leader_following_sparse.yaml\n"
                            << "  seed: 5\n  trials: 1\n  set: [sim.duration_s=3]\n  matrix:\n"
                            << "    - axis: fault\n      levels:\n        none: []\n"
                            << "        points: [faults.point_nonfinite_probability=0.05]\n"
@@ -187,12 +192,13 @@ TEST_F(CampaignRun, InjectedFaultsAreCountedInTheRecordsAndTheCampaignGoesOn) {
   EXPECT_EQ(records[1].metric("inputs_rejected"), records[1].metric("faults_injected"));  // every bad point dropped
   EXPECT_GT(records[2].metric("faults_injected"), 0);
   EXPECT_EQ(records[2].metric("inputs_rejected"), records[2].metric("faults_injected"));  // every bad sample replaced
-  EXPECT_GE(records[3].metric("faults_injected"), 19);                          // frames ending in [0.5, 2.5) s
+  EXPECT_GE(records[3].metric("faults_injected"), 19);  // frames ending in [0.5, 2.5) s
   EXPECT_EQ(records[3].metric("inputs_rejected"), 0);
   EXPECT_GT(records[4].metric("controller_failures"), 0);
   io::H5Reader h5(dir_ / "out" / "campaign.h5");
   std::size_t rows = 0, cols = 0;
-  EXPECT_EQ(h5.matrix("/trials/faults_injected", &rows, &cols)[1], static_cast<double>(records[1].metric("faults_injected")));
+  EXPECT_EQ(h5.matrix("/trials/faults_injected", &rows, &cols)[1],
+            static_cast<double>(records[1].metric("faults_injected")));
 }
 
 }  // namespace

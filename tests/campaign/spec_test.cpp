@@ -90,26 +90,39 @@ TEST(Campaign, BadCampaignFilesFailWithFileLineAndKey) {
       {"bad_override", "campaign:\n  name: x\n" + kBase + "  set: [sim.duration_s]\n", "campaign.set", 4},
       {"missing_base", "campaign:\n  name: x\n  base: no_such.yaml\n", "campaign.base", 3},
       {"duplicate_axis",
-       "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: p, key: a.b, values: [1]}\n    - {axis: p, key: a.c, values: [2]}\n",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - {axis: p, key: a.b, values: [1]}\n    - {axis: p, key: a.c, values: [2]}\n",
        "campaign.matrix[1].axis", 6},
       // Overrides are checked against the base scenario at load time, before any trial runs; the
       // error points at the line of the campaign file where the override is written.
-      {"unknown_key_in_values", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - axis: n\n      key: world.random_forest.pilars\n      values: [100]\n",
+      {"unknown_key_in_values",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - axis: n\n      key: world.random_forest.pilars\n      values: [100]\n",
        "world.random_forest.pilars", 7},
-      {"out_of_range_value", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - axis: n\n      key: world.random_forest.pillars\n      values: [10, -5]\n",
+      {"out_of_range_value",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - axis: n\n      key: world.random_forest.pillars\n      values: [10, -5]\n",
        "world.random_forest.pillars", 7},
       {"bad_level_override",
-       "campaign:\n  name: x\n" + kBase + "  matrix:\n    - axis: s\n      levels:\n        slow: [ugv.v_max_mps=0.5]\n        fast: [ugv.v_max_mps=fast]\n",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - axis: s\n      levels:\n        slow: [ugv.v_max_mps=0.5]\n        fast: "
+           "[ugv.v_max_mps=fast]\n",
        "ugv.v_max_mps", 8},
-      {"unknown_key_in_set", "campaign:\n  name: x\n" + kBase + "  set: [sim.duration_s=5, sim.durration_s=5]\n", "sim.durration_s", 4},
-      {"duplicate_level", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: d, key: sim.duration_s, values: [1, 1]}\n",
+      {"unknown_key_in_set", "campaign:\n  name: x\n" + kBase + "  set: [sim.duration_s=5, sim.durration_s=5]\n",
+       "sim.durration_s", 4},
+      {"duplicate_level",
+       "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: d, key: sim.duration_s, values: [1, 1]}\n",
        "campaign.matrix[0]", 5},
-      {"level_name_with_a_tab", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - axis: s\n      levels:\n        \"a\\tb\": [sim.duration_s=1]\n",
+      {"level_name_with_a_tab",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - axis: s\n      levels:\n        \"a\\tb\": [sim.duration_s=1]\n",
        "campaign.matrix[0]", 5},
-      {"axis_name_with_a_slash", "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: a/b, key: sim.duration_s, values: [1]}\n",
+      {"axis_name_with_a_slash",
+       "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: a/b, key: sim.duration_s, values: [1]}\n",
        "campaign.matrix[0].axis", 5},
       {"too_many_trials",
-       "campaign:\n  name: x\n" + kBase + "  trials: 2000000\n  matrix:\n    - {axis: p, key: sim.duration_s, values: [1, 2, 3, 4, 5, 6]}\n",
+       "campaign:\n  name: x\n" + kBase +
+           "  trials: 2000000\n  matrix:\n    - {axis: p, key: sim.duration_s, values: [1, 2, 3, 4, 5, 6]}\n",
        "campaign.trials", 4},
   };
   for (const Case& c : cases) {

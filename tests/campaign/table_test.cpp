@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 /// A campaign.h5 as `conisim campaign` writes it: planner x task x obstacles x speed, 10 trials.
 /// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
-fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false, const std::string& corrupt = "") {
+fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false,
+                             const std::string& corrupt = "") {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -37,15 +38,20 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
       for (int k = 0; k < 10; ++k) {
         if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
         const bool ok = p == 0 ? k < 8 : (s == 0 && k >= 2);
-        planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k), ran.push_back(1);
-        const TrialOutcome o = trial9_without_goal && k == 9 ? TrialOutcome::no_ugv_goal : ok ? TrialOutcome::success : TrialOutcome::collision;
+        planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k),
+            ran.push_back(1);
+        const TrialOutcome o = trial9_without_goal && k == 9 ? TrialOutcome::no_ugv_goal
+                               : ok                          ? TrialOutcome::success
+                                                             : TrialOutcome::collision;
         outcome.push_back(static_cast<double>(o));
         index.push_back(static_cast<double>(index.size()));
       }
   if (corrupt == "level_out_of_range") planner[3] = 2;  // only two planners
   if (corrupt == "nan_outcome") outcome[5] = std::nan("");
   if (corrupt == "short_column") trial.pop_back();
-  auto col = [&](const char* name, const std::vector<double>& v) { w.matrix(std::string("/trials/") + name, v.data(), v.size(), 1, {}); };
+  auto col = [&](const char* name, const std::vector<double>& v) {
+    w.matrix(std::string("/trials/") + name, v.data(), v.size(), 1, {});
+  };
   col("index", index), col("level_planner", planner), col("level_task", task), col("level_obstacles", obstacles);
   col("level_speed", speed), col("trial", trial), col("ran", ran), col("outcome", outcome);
   // The rest of a real file's columns (the reader checks every one is there).
@@ -66,20 +72,22 @@ TEST(CampaignTable, CorruptFilesAreInputErrorsNamingTheDataset) {
                                                        {"nan_outcome", "/trials/outcome[5]"},
                                                        {"short_column", "/trials/trial is 39 x 1, expected 40 x 1"}};
   for (const auto& [corrupt, message] : cases) {
-    const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table_bad_" + std::to_string(::getpid()) + ".h5"), 0,
-                                           false, corrupt);
+    const fs::path p = write_fake_campaign(
+        fs::temp_directory_path() / ("conisim_table_bad_" + std::to_string(::getpid()) + ".h5"), 0, false, corrupt);
     try {
       build_campaign_table(p);
       ADD_FAILURE() << corrupt << ": read";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(p.string() + ": " + message), std::string::npos) << corrupt << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(p.string() + ": " + message), std::string::npos)
+          << corrupt << ": " << e.what();
     }
     fs::remove(p);
   }
 }
 
 TEST(CampaignTable, CellsCarryWilsonIntervalsPaperValuesAndPairedMcNemarTests) {
-  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table_" + std::to_string(::getpid()) + ".h5"));
+  const fs::path p =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_table_" + std::to_string(::getpid()) + ".h5"));
   const CampaignTable t = build_campaign_table(p);
   ASSERT_EQ(t.cells.size(), 4u);
   EXPECT_EQ(t.row_axes, (std::vector<std::string>{"task", "obstacles"}));
@@ -104,7 +112,8 @@ TEST(CampaignTable, CellsCarryWilsonIntervalsPaperValuesAndPairedMcNemarTests) {
 
 TEST(CampaignTable, TrialsWithoutAReachableUgvGoalAreLeftOutOfNAndShown) {
   // Trial 9 of every cell: the map leaves the UGV no goal (the same map for both planners).
-  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table3_" + std::to_string(::getpid()) + ".h5"), 0, true);
+  const fs::path p = write_fake_campaign(
+      fs::temp_directory_path() / ("conisim_table3_" + std::to_string(::getpid()) + ".h5"), 0, true);
   const CampaignTable t = build_campaign_table(p);
   const TableCell& coni_slow = t.at(0, 0, 0);
   EXPECT_EQ(coni_slow.trials, 9);
@@ -124,16 +133,21 @@ TEST(CampaignTable, TrialsWithoutAReachableUgvGoalAreLeftOutOfNAndShown) {
 }
 
 TEST(CampaignTable, PrintersUseThePapersLayoutAndTheLongCsv) {
-  const fs::path p = write_fake_campaign(fs::temp_directory_path() / ("conisim_table2_" + std::to_string(::getpid()) + ".h5"), 3);
+  const fs::path p =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_table2_" + std::to_string(::getpid()) + ".h5"), 3);
   const CampaignTable t = build_campaign_table(p);
   std::ostringstream md, csv, json;
   print_table_markdown(t, md);
   print_table_csv(t, csv);
   print_table_json(t, json);
   // Rows task x obstacles; columns speed x planner.
-  EXPECT_NE(md.str().find("| task | obstacles | slow: coni_oa | slow: vo | fast: coni_oa | fast: vo |"), std::string::npos) << md.str();
-  EXPECT_NE(md.str().find("| leader_following | 100 | 80.0 [49.0, 94.3] n=10 (paper 94.0) |"), std::string::npos) << md.str();
-  EXPECT_NE(md.str().find("n=7 (3 missing)"), std::string::npos) << md.str();  // never a rate without its missing trials
+  EXPECT_NE(md.str().find("| task | obstacles | slow: coni_oa | slow: vo | fast: coni_oa | fast: vo |"),
+            std::string::npos)
+      << md.str();
+  EXPECT_NE(md.str().find("| leader_following | 100 | 80.0 [49.0, 94.3] n=10 (paper 94.0) |"), std::string::npos)
+      << md.str();
+  EXPECT_NE(md.str().find("n=7 (3 missing)"), std::string::npos)
+      << md.str();  // never a rate without its missing trials
   EXPECT_NE(md.str().find("| planner | collision | success | missing |"), std::string::npos) << md.str();
   std::istringstream lines(csv.str());
   std::string line;

@@ -28,10 +28,13 @@ TEST(CampaignWorkerPool, EveryTaskRunsExactlyOnceInAWorkerProcess) {
   const pid_t parent = ::getpid();
   WorkerPoolOptions o;
   o.jobs = 3;
-  const WorkerPoolSummary s = run_worker_pool(10, [&](std::int64_t i) {
-    std::ofstream(dir / std::to_string(i)) << (::getpid() != parent ? "child" : "parent");
-    return true;
-  }, o);
+  const WorkerPoolSummary s = run_worker_pool(
+      10,
+      [&](std::int64_t i) {
+        std::ofstream(dir / std::to_string(i)) << (::getpid() != parent ? "child" : "parent");
+        return true;
+      },
+      o);
   EXPECT_EQ(s.finished, 10);
   EXPECT_FALSE(s.stopped);
   std::set<std::string> names;
@@ -51,10 +54,13 @@ TEST(CampaignWorkerPool, AStopRequestEndsTheWorkersAndNoTasksIsNoWorker) {
   o.jobs = 2;
   o.stop_requested = [] { return true; };
   const auto t0 = std::chrono::steady_clock::now();
-  const WorkerPoolSummary s = run_worker_pool(4, [](std::int64_t) {
-    std::this_thread::sleep_for(std::chrono::seconds(30));
-    return true;
-  }, o);
+  const WorkerPoolSummary s = run_worker_pool(
+      4,
+      [](std::int64_t) {
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+        return true;
+      },
+      o);
   EXPECT_TRUE(s.stopped);
   EXPECT_EQ(s.finished, 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));  // SIGTERM, not the tasks' end

@@ -25,8 +25,8 @@ struct Result {
 Result run(const std::string& args) {
   // ctest runs these tests in parallel processes: one stderr file per process and call.
   static int calls = 0;
-  const fs::path err_file =
-      fs::temp_directory_path() / ("conisim_cli_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".txt");
+  const fs::path err_file = fs::temp_directory_path() / ("conisim_cli_stderr_" + std::to_string(::getpid()) + "_" +
+                                                         std::to_string(calls++) + ".txt");
   const std::string cmd = std::string(CONISIM_BINARY) + " " + args + " 2>" + err_file.string();
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -43,7 +43,8 @@ Result run(const std::string& args) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("conisim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() /
+           ("conisim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -88,7 +89,10 @@ TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
   EXPECT_NE(r.err.find("no_such.h5"), std::string::npos) << r.err;
   // A run file is an HDF5 file, but not a campaign's.
   const fs::path run_file = dir_ / "run.h5";
-  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=0.2 --out " + run_file.string()).status, 0);
+  ASSERT_EQ(
+      run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=0.2 --out " + run_file.string())
+          .status,
+      0);
   r = run("table " + run_file.string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("not a campaign file"), std::string::npos) << r.err;
@@ -96,9 +100,10 @@ TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
 
 TEST_F(Cli, RegressExits1BelowAFloorAnd2ForBadFloors) {
   // A real two-trial campaign, then floors that it meets, floors it misses, and broken floors.
-  const std::string spec = write("c.yaml", "campaign:\n  name: floors\n  base: " CONISIM_SOURCE_DIR
-                                           "/scenarios/navigation_pillar.yaml\n  seed: 3\n  trials: 1\n  matrix:\n"
-                                           "    - {axis: planner, paired: true, key: planner.type, values: [none, ego_planner]}\n");
+  const std::string spec =
+      write("c.yaml", "campaign:\n  name: floors\n  base: " CONISIM_SOURCE_DIR
+                      "/scenarios/navigation_pillar.yaml\n  seed: 3\n  trials: 1\n  matrix:\n"
+                      "    - {axis: planner, paired: true, key: planner.type, values: [none, ego_planner]}\n");
   const fs::path out = dir_ / "out";
   ASSERT_EQ(run("campaign " + spec + " --out " + out.string()).status, 0);
   const std::string h5 = (out / "campaign.h5").string();
@@ -106,7 +111,7 @@ TEST_F(Cli, RegressExits1BelowAFloorAnd2ForBadFloors) {
   Result r = run("regress " + h5 + " --floors " + floors.string() + " --write --slack 0");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("| ego_planner | 1 | 1 (0) |"), std::string::npos) << r.out;  // arrives past the pillar
-  EXPECT_NE(r.out.find("| none | 0 | 1 (0) |"), std::string::npos) << r.out;        // flies into it
+  EXPECT_NE(r.out.find("| none | 0 | 1 (0) |"), std::string::npos) << r.out;         // flies into it
   r = run("regress " + h5 + " --floors " + floors.string());
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   // Raise none's floor above what it measured: a regression, exit 1, and the table says which.
@@ -146,7 +151,8 @@ TEST_F(Cli, CampaignWithAMissingFileExits2AndWritesNothing) {
 
 TEST_F(Cli, RunsTheMpcScenarioWithTheRealController) {
   const fs::path out = dir_ / "mpc.h5";
-  const Result r = run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=1 --json --out " + out.string());
+  const Result r =
+      run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=1 --json --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"outcome\":\"completed\"", 0), 0u) << r.out;
   EXPECT_TRUE(fs::exists(out));
@@ -156,8 +162,8 @@ TEST_F(Cli, BenchMpcPrintsItsJsonRecord) {
   // Shortened (1 s per case) so the test stays quick; the benchmark itself runs 20 s + 5 s.
   const Result r = run("bench mpc --json --set sim.duration_s=1");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* key : {"\"benchmark\":\"mpc\"", "\"horizon\":20", "\"median_ms\":", "\"p95_ms\":", "\"p99_ms\":",
-                          "\"median_iterations\":", "\"failures\":0"})
+  for (const char* key : {"\"benchmark\":\"mpc\"", "\"horizon\":20",
+                          "\"median_ms\":", "\"p95_ms\":", "\"p99_ms\":", "\"median_iterations\":", "\"failures\":0"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
 }
 
@@ -165,18 +171,20 @@ TEST_F(Cli, PlotTrialDrawsItsThreeFigures) {
   // scripts/plot_trial.py on a short default trial, with Debian's python3 (skipped without it).
   if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib, numpy' >/dev/null 2>&1") != 0) GTEST_SKIP();
   const fs::path h5 = dir_ / "trial.h5";
-  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --out " + h5.string()).status, 0);
-  const std::string cmd = "/usr/bin/python3 " CONISIM_SOURCE_DIR "/scripts/plot_trial.py " + h5.string() + " --out-prefix " +
-                          (dir_ / "trial").string() + " >/dev/null 2>&1";
+  ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --out " + h5.string()).status,
+            0);
+  const std::string cmd = "/usr/bin/python3 " CONISIM_SOURCE_DIR "/scripts/plot_trial.py " + h5.string() +
+                          " --out-prefix " + (dir_ / "trial").string() + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  for (const char* s : {"trial_top.png", "trial_flight.png", "trial_3d.png"}) EXPECT_GT(fs::file_size(dir_ / s), 10000u) << s;
+  for (const char* s : {"trial_top.png", "trial_flight.png", "trial_3d.png"})
+    EXPECT_GT(fs::file_size(dir_ / s), 10000u) << s;
 }
 
 TEST_F(Cli, BenchTrialPrintsItsJsonRecord) {
   const Result r = run("bench trial --json --repeats 1 --set sim.duration_s=1");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* key : {"\"benchmark\":\"trial\"", "\"outcome\":\"timeout\"", "\"median_real_time_factor\":",
-                          "\"planner_median_ms\":", "\"control_median_ms\":"})
+  for (const char* key : {"\"benchmark\":\"trial\"", "\"outcome\":\"timeout\"",
+                          "\"median_real_time_factor\":", "\"planner_median_ms\":", "\"control_median_ms\":"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
 }
 
@@ -184,7 +192,8 @@ TEST_F(Cli, RunWritesFileAndJsonSummary) {
   const fs::path out = dir_ / "default.h5";
   // The default scenario is a random-goal trial: cut to 1 s, the UGV has not arrived (timeout, a
   // failed trial is data: exit status 0).
-  const Result r = run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --json --out " + out.string());
+  const Result r =
+      run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=1 --json --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"outcome\":\"timeout\"", 0), 0u) << r.out;
   for (const char* key : {"\"min_clearance_m\":", "\"real_time_factor\":", "\"metrics\":{", "\"tracking_rmse_m\":",
@@ -197,7 +206,8 @@ TEST_F(Cli, RunWritesFileAndJsonSummary) {
   const fs::path again = dir_ / "again.h5";
   const Result r2 = run("run " + out.string() + " --json --out " + again.string());
   ASSERT_EQ(r2.status, 0) << r2.err;
-  EXPECT_EQ(conisim::io::H5Reader(out).text("/config/resolved_yaml"), conisim::io::H5Reader(again).text("/config/resolved_yaml"));
+  EXPECT_EQ(conisim::io::H5Reader(out).text("/config/resolved_yaml"),
+            conisim::io::H5Reader(again).text("/config/resolved_yaml"));
 }
 
 TEST_F(Cli, RunWithoutScenarioUsesEmbeddedDefault) {
@@ -209,9 +219,12 @@ TEST_F(Cli, RunWithoutScenarioUsesEmbeddedDefault) {
 TEST_F(Cli, BadInputClassesExit2WithLocationAndLeaveNoFile) {
   const std::string ok = CONISIM_SOURCE_DIR "/scenarios/default.yaml";
   expect_rejected(write("malformed.yaml", "uav:\n  mass_kg: [1,\n"), "malformed.yaml:");
-  expect_rejected(write("unknown.yaml", "include: [sim]\nuav:\n  mas_kg: 1\n"), "unknown.yaml:3:3: uav.mas_kg: unknown key; did you mean 'mass_kg'?");
-  expect_rejected(write("type.yaml", "sim:\n  duration_s: long\n"), "type.yaml:2:15: sim.duration_s: expected a number > 0 (s), got 'long'");
-  expect_rejected(write("range.yaml", "uav:\n  thrust_to_weight: 0.5\n"), "range.yaml:2:21: uav.thrust_to_weight: value 0.5 is out of range");
+  expect_rejected(write("unknown.yaml", "include: [sim]\nuav:\n  mas_kg: 1\n"),
+                  "unknown.yaml:3:3: uav.mas_kg: unknown key; did you mean 'mass_kg'?");
+  expect_rejected(write("type.yaml", "sim:\n  duration_s: long\n"),
+                  "type.yaml:2:15: sim.duration_s: expected a number > 0 (s), got 'long'");
+  expect_rejected(write("range.yaml", "uav:\n  thrust_to_weight: 0.5\n"),
+                  "range.yaml:2:21: uav.thrust_to_weight: value 0.5 is out of range");
   expect_rejected((dir_ / "missing.yaml").string(), "missing.yaml: cannot open scenario file: no such file");
   expect_rejected(write("inc.yaml", "include: [nope]\n"), "inc.yaml:1:11: include: parameter set 'nope' not found");
   expect_rejected(ok + " --set uav.mass_kg=-3", "--set #1 'uav.mass_kg=-3'");
@@ -226,9 +239,11 @@ TEST_F(Cli, BadInputFilesOfEveryKindExit2WithLocationAndLeaveNoOutput) {
   const std::string pattern = write("pattern.csv", "time,azimuth,zenith\n0,0,90\n1e-5,abc,90\n");
   expect_rejected(ok + " --set lidar.pattern.type=csv --set lidar.pattern.csv_file=" + pattern, "pattern.csv:3");
   // OctoMap: not an OctoMap at all, and a real one cut short.
-  expect_rejected(ok + " --set world.source=octomap --set world.octomap_file=" + write("garbage.bt", "not an octree\n"), "garbage.bt");
+  expect_rejected(ok + " --set world.source=octomap --set world.octomap_file=" + write("garbage.bt", "not an octree\n"),
+                  "garbage.bt");
   const fs::path tree = dir_ / "tree.bt";
-  ASSERT_EQ(run("world " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml --out " + tree.string()).status, 0);
+  ASSERT_EQ(run("world " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml --out " + tree.string()).status,
+            0);
   {
     std::ifstream in(tree, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -237,20 +252,24 @@ TEST_F(Cli, BadInputFilesOfEveryKindExit2WithLocationAndLeaveNoOutput) {
   }
   expect_rejected(ok + " --set world.source=octomap --set world.octomap_file=" + (dir_ / "cut.bt").string(), "cut.bt");
   // Point clouds: a PCD whose header lies about its size, and a CSV row with two columns.
-  const std::string pcd = write("lying.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
-                                             "POINTS 1000\nDATA binary\n0123456789ab");
+  const std::string pcd = write("lying.pcd",
+                                "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
+                                "POINTS 1000\nDATA binary\n0123456789ab");
   const std::string csv = write("short.csv", "x,y,z\n1,2,3\n4,5\n");
-  for (const auto& [cloud, where] : {std::pair{pcd, std::string("lying.pcd")}, std::pair{csv, std::string("short.csv:3")}}) {
-    const Result r = run("plan --points " + cloud + " --position 0,0,1 --goal 1,0,1 --out " + (dir_ / "traj.csv").string());
+  for (const auto& [cloud, where] :
+       {std::pair{pcd, std::string("lying.pcd")}, std::pair{csv, std::string("short.csv:3")}}) {
+    const Result r =
+        run("plan --points " + cloud + " --position 0,0,1 --goal 1,0,1 --out " + (dir_ / "traj.csv").string());
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "traj.csv"));
   }
   // HDF5: a file that is not HDF5, given to every command that reads a campaign file.
   const std::string not_h5 = write("campaign.h5", "this is not an HDF5 file\n");
-  for (const std::string& cmd : {"table " + not_h5, "run --replay " + not_h5 + " --trial 0 --out " + (dir_ / "replay.h5").string(),
-                                 "merge " + not_h5 + " --out " + (dir_ / "merged.h5").string(),
-                                 "regress " + not_h5 + " --floors " CONISIM_SOURCE_DIR "/tests/regression/floors.yaml"}) {
+  for (const std::string& cmd :
+       {"table " + not_h5, "run --replay " + not_h5 + " --trial 0 --out " + (dir_ / "replay.h5").string(),
+        "merge " + not_h5 + " --out " + (dir_ / "merged.h5").string(),
+        "regress " + not_h5 + " --floors " CONISIM_SOURCE_DIR "/tests/regression/floors.yaml"}) {
     const Result r = run(cmd);
     EXPECT_EQ(r.status, 2) << cmd << ": " << r.err;
     EXPECT_NE(r.err.find("campaign.h5"), std::string::npos) << cmd << ": " << r.err;
@@ -275,18 +294,21 @@ TEST_F(Cli, UnknownOptionsAndTargetsExit2) {
 
 TEST_F(Cli, WorldExportsOctomapAndPrimitives) {
   const std::string bt = (dir_ / "map.bt").string(), yaml = (dir_ / "map.yaml").string();
-  const Result r = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --out " + bt + " --dump " + yaml + " --json");
+  const Result r =
+      run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --out " + bt + " --dump " + yaml + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"obstacles\":150"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(bt));
   // The exported map loads back as an OctoMap world.
-  const Result again = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" +
-                           bt + " --out " + (dir_ / "again.bt").string() + " --json");
+  const Result again = run(
+      "world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" + bt +
+      " --out " + (dir_ / "again.bt").string() + " --json");
   ASSERT_EQ(again.status, 0) << again.err;
   // A file that is not an OctoMap: clear error, status 2.
   std::ofstream(dir_ / "junk.bt") << "not a map";
-  const Result bad = run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" +
-                         (dir_ / "junk.bt").string() + " --out " + (dir_ / "x.bt").string());
+  const Result bad =
+      run("world " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set world.source=octomap --set world.octomap_file=" +
+          (dir_ / "junk.bt").string() + " --out " + (dir_ / "x.bt").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("junk.bt"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.bt"));
@@ -294,7 +316,8 @@ TEST_F(Cli, WorldExportsOctomapAndPrimitives) {
 
 TEST_F(Cli, LidarExportsAFrameAsPcd) {
   const std::string pcd = (dir_ / "frame.pcd").string();
-  const Result r = run("lidar " CONISIM_SOURCE_DIR "/scenarios/default.yaml --time 0.5 --binary --out " + pcd + " --json");
+  const Result r =
+      run("lidar " CONISIM_SOURCE_DIR "/scenarios/default.yaml --time 0.5 --binary --out " + pcd + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"frame_end_s\":0.5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"rays\":20000"), std::string::npos) << r.out;
@@ -303,8 +326,9 @@ TEST_F(Cli, LidarExportsAFrameAsPcd) {
   ASSERT_EQ(p.status, 0) << p.err;
   EXPECT_EQ(run("lidar --time 0.01 --out " + pcd).status, 2);  // before the first frame
   std::ofstream(dir_ / "bad.csv") << "1,2\n";
-  const Result bad = run("run --set lidar.pattern.type=csv --set lidar.pattern.csv_file=" + (dir_ / "bad.csv").string() +
-                         " --out " + (dir_ / "r.h5").string());
+  const Result bad =
+      run("run --set lidar.pattern.type=csv --set lidar.pattern.csv_file=" + (dir_ / "bad.csv").string() + " --out " +
+          (dir_ / "r.h5").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("bad.csv:1:"), std::string::npos) << bad.err;
 }
@@ -320,12 +344,14 @@ TEST_F(Cli, PlanOnPcdAndCsvGivesTheSameTrajectory) {
     f.precision(9);
     for (const auto& p : pts) f << p.x() << "," << p.y() << "," << p.z() << "\n";
   }
-  const std::string common = " --position 0,0.1,1 --goal 4,0,1 --set planner.coni_oa.d_scal_m=0.05 --set planner.coni_oa.w_max=4 --json";
+  const std::string common =
+      " --position 0,0.1,1 --goal 4,0,1 --set planner.coni_oa.d_scal_m=0.05 --set planner.coni_oa.w_max=4 --json";
   const Result a = run("plan --points " + pcd + common + " --out " + (dir_ / "a.csv").string());
   const Result b = run("plan --points " + csv + common + " --out " + (dir_ / "b.csv").string());
   ASSERT_EQ(a.status, 0) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
-  EXPECT_NE(a.out.find("\"method\":\"coni_oa\",\"status\":\"ok\",\"points\":60,\"steps\":20"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("\"method\":\"coni_oa\",\"status\":\"ok\",\"points\":60,\"steps\":20"), std::string::npos)
+      << a.out;
   std::ifstream fa(dir_ / "a.csv"), fb(dir_ / "b.csv");
   const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
   EXPECT_EQ(sa, sb);
@@ -338,13 +364,17 @@ TEST_F(Cli, PlanOnPcdAndCsvGivesTheSameTrajectory) {
   EXPECT_NE(bad.err.find("bad.csv:2:"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "c.csv"));
   EXPECT_EQ(run("plan --points " + pcd + " --position 0,0 --goal 1,0,1 --out " + (dir_ / "d.csv").string()).status, 2);
-  EXPECT_EQ(run("plan --points " + pcd + " --position 0,0,1 --goal 1,0,1 --method rrt --out " + (dir_ / "d.csv").string()).status, 2);
+  EXPECT_EQ(
+      run("plan --points " + pcd + " --position 0,0,1 --goal 1,0,1 --method rrt --out " + (dir_ / "d.csv").string())
+          .status,
+      2);
 }
 
 TEST_F(Cli, PlanReadsAFrameStoredInARunFile) {
   const std::string h5 = (dir_ / "run.h5").string();
   ASSERT_EQ(run("run " CONISIM_SOURCE_DIR "/scenarios/default.yaml --set sim.duration_s=2.05 --out " + h5).status, 0);
-  const Result r = run("plan --points " + h5 + " --frame-time 1.5 --goal 2,0,1 --json --out " + (dir_ / "t.csv").string());
+  const Result r =
+      run("plan --points " + h5 + " --frame-time 1.5 --goal 2,0,1 --json --out " + (dir_ / "t.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("frame ending at 1 s"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("\"steps\":20"), std::string::npos) << r.out;

@@ -28,7 +28,8 @@ TEST(ConfigurationDocs, NameEverySectionOfAScenario) {
   sc.visit(top);
   ASSERT_GE(top.keys.size(), 14u);  // name, sim, uav, ugv, ..., faults
   for (const std::string& key : top.keys)
-    EXPECT_NE(text.str().find("`" + key + "`"), std::string::npos) << "docs/configuration.md does not name `" << key << "`";
+    EXPECT_NE(text.str().find("`" + key + "`"), std::string::npos)
+        << "docs/configuration.md does not name `" << key << "`";
 }
 
 }  // namespace

@@ -11,8 +11,9 @@ namespace fs = std::filesystem;
 class Loader : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("conisim_loader_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("conisim_loader_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "configs");
     fs::create_directories(dir_ / "scenarios");
@@ -110,13 +111,15 @@ TEST_F(Loader, UnknownKeySuggestsTheClosestName) {
 }
 
 TEST_F(Loader, UnknownTopLevelSection) {
-  const ConfigError e = expect_error(write("scenarios/sec.yaml", "uva:\n  mass_kg: 1.0\n"), ConfigError::Kind::unknown_key);
+  const ConfigError e =
+      expect_error(write("scenarios/sec.yaml", "uva:\n  mass_kg: 1.0\n"), ConfigError::Kind::unknown_key);
   EXPECT_EQ(e.key_path(), "uva");
   EXPECT_NE(e.message().find("did you mean 'uav'"), std::string::npos);
 }
 
 TEST_F(Loader, WrongTypeSaysWhatWasExpected) {
-  const ConfigError e = expect_error(write("scenarios/t.yaml", "uav:\n  mass_kg: heavy\n"), ConfigError::Kind::wrong_type);
+  const ConfigError e =
+      expect_error(write("scenarios/t.yaml", "uav:\n  mass_kg: heavy\n"), ConfigError::Kind::wrong_type);
   EXPECT_EQ(e.key_path(), "uav.mass_kg");
   EXPECT_EQ(e.mark().line, 2);
   EXPECT_EQ(e.mark().column, 12);
@@ -129,7 +132,8 @@ TEST_F(Loader, WrongTypeSaysWhatWasExpected) {
 }
 
 TEST_F(Loader, OutOfRangeNamesTheBound) {
-  const ConfigError e = expect_error(write("scenarios/r.yaml", "uav:\n  mass_kg: -1\n"), ConfigError::Kind::out_of_range);
+  const ConfigError e =
+      expect_error(write("scenarios/r.yaml", "uav:\n  mass_kg: -1\n"), ConfigError::Kind::out_of_range);
   EXPECT_EQ(e.key_path(), "uav.mass_kg");
   EXPECT_NE(e.message().find("out of range: expected a number > 0 (kg)"), std::string::npos) << e.what();
   const ConfigError r = expect_error(write("scenarios/r2.yaml", "uav:\n  rate_loop:\n    rate_hz: 200\n"),
@@ -142,8 +146,8 @@ TEST_F(Loader, OutOfRangeNamesTheBound) {
 }
 
 TEST_F(Loader, CrossFieldViolationPointsAtTheKey) {
-  const ConfigError e = expect_error(write("scenarios/v.yaml", "sim:\n  physics_rate_hz: 1000\n  control_rate_hz: 300\n"),
-                                     ConfigError::Kind::invalid);
+  const ConfigError e = expect_error(
+      write("scenarios/v.yaml", "sim:\n  physics_rate_hz: 1000\n  control_rate_hz: 300\n"), ConfigError::Kind::invalid);
   EXPECT_EQ(e.key_path(), "sim.control_rate_hz");
   EXPECT_EQ(e.mark().line, 3);
   const ConfigError c = expect_error(
@@ -157,7 +161,8 @@ TEST_F(Loader, CrossFieldViolationPointsAtTheKey) {
 TEST_F(Loader, MissingFiles) {
   const ConfigError e = expect_error(dir_ / "scenarios/none.yaml", ConfigError::Kind::missing_file);
   EXPECT_NE(std::string(e.what()).find("none.yaml"), std::string::npos);
-  const ConfigError inc = expect_error(write("scenarios/i.yaml", "include: [sim, no_such_set]\n"), ConfigError::Kind::missing_file);
+  const ConfigError inc =
+      expect_error(write("scenarios/i.yaml", "include: [sim, no_such_set]\n"), ConfigError::Kind::missing_file);
   EXPECT_EQ(inc.mark().line, 1);
   EXPECT_EQ(inc.mark().column, 16);
   EXPECT_NE(inc.message().find("'no_such_set' not found"), std::string::npos) << inc.what();
@@ -193,8 +198,9 @@ TEST(ConfigFiles, RestateTheStructDefaults) {
   // configs/*.yaml document every default with its unit; they must say what the code does.
   LoadOptions o;
   o.overrides = {"name=\"unnamed\""};
-  const LoadedScenario l =
-      load_scenario_text("include: [sim, uav, ugv, estimate, world, lidar, perception, planners, task, mpc, ugv_driver, faults]\n", CONISIM_SOURCE_DIR "/scenarios/defaults_check.yaml", o);
+  const LoadedScenario l = load_scenario_text(
+      "include: [sim, uav, ugv, estimate, world, lidar, perception, planners, task, mpc, ugv_driver, faults]\n",
+      CONISIM_SOURCE_DIR "/scenarios/defaults_check.yaml", o);
   const Scenario defaults;  // a named object: GCC 12 warns (maybe-uninitialized) on the temporary's destructor
   EXPECT_EQ(l.resolved_yaml, dump_yaml(defaults));
 }

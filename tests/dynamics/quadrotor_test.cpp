@@ -43,8 +43,10 @@ TEST(Quadrotor, RateLoopTracksOneRadPerSecondStep) {
     loop.step(kG, Eigen::Vector3d(1.0, 0.0, 0.0));
     const double wx = loop.s.omega_B.x();
     peak = std::max(peak, wx);
-    if (std::abs(wx - 1.0) > 0.05) settle = -1.0;
-    else if (settle < 0.0) settle = k * kH;
+    if (std::abs(wx - 1.0) > 0.05)
+      settle = -1.0;
+    else if (settle < 0.0)
+      settle = k * kH;
     EXPECT_LT(std::abs(loop.s.omega_B.y()), 1e-6);  // no cross-coupling for a pure roll command
   }
   RecordProperty("settling_time_s", std::to_string(settle));
@@ -70,7 +72,8 @@ TEST(Quadrotor, IntegralActionWhenEnabledIsClampedAndConverges) {
   QuadrotorState s = model.hover_state(Eigen::Vector3d(0, 0, 1), Eigen::Quaterniond::Identity());
   RateController rate;
   rate.reset(s.omega_B);
-  for (int k = 0; k < 3000; ++k) model.step(s, rate.update(model, kG, Eigen::Vector3d(1.0, 0.0, 0.0), s.omega_B, kH), kH);
+  for (int k = 0; k < 3000; ++k)
+    model.step(s, rate.update(model, kG, Eigen::Vector3d(1.0, 0.0, 0.0), s.omega_B, kH), kH);
   EXPECT_NEAR(s.omega_B.x(), 1.0, 1e-3);
 }
 

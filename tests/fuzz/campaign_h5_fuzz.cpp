@@ -30,8 +30,18 @@ class Bytes {
   int below(int n) { return n <= 1 ? 0 : byte() % n; }
   bool flip(int one_in) { return below(one_in) == 0; }
   double number() {
-    static const double special[] = {0.0, 1.0, 2.0, 3.0, -1.0, 0.5, 1e9, -0.0, std::numeric_limits<double>::quiet_NaN(),
-                                     std::numeric_limits<double>::infinity(), 4800.0, 1e300};
+    static const double special[] = {0.0,
+                                     1.0,
+                                     2.0,
+                                     3.0,
+                                     -1.0,
+                                     0.5,
+                                     1e9,
+                                     -0.0,
+                                     std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::infinity(),
+                                     4800.0,
+                                     1e300};
     const int k = below(16);
     if (k < 12) return special[k];
     if (k < 15) return static_cast<double>(byte());
@@ -42,8 +52,22 @@ class Bytes {
     return d;
   }
   std::string text() {
-    static const char* words[] = {"planner", "speed", "task", "obstacles", "coni_oa", "vo", "slow", "fast", "success", "collision",
-                                  "", "1", "18446744073709551615", "99999999999999999999", "-3", "leader_following"};
+    static const char* words[] = {"planner",
+                                  "speed",
+                                  "task",
+                                  "obstacles",
+                                  "coni_oa",
+                                  "vo",
+                                  "slow",
+                                  "fast",
+                                  "success",
+                                  "collision",
+                                  "",
+                                  "1",
+                                  "18446744073709551615",
+                                  "99999999999999999999",
+                                  "-3",
+                                  "leader_following"};
     return words[below(16)];
   }
 

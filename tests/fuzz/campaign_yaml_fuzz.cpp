@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const conisim::CampaignSpec spec = conisim::load_campaign(file);
     std::int64_t cells = 1;
     for (const auto& a : spec.axes) cells *= static_cast<std::int64_t>(a.levels.size());
-    if (cells * spec.trials > 100000) return 0;  // loading bounded it (kMaxCampaignTrials); expanding that many is slow, not wrong
+    if (cells * spec.trials > 100000)
+      return 0;  // loading bounded it (kMaxCampaignTrials); expanding that many is slow, not wrong
     const auto trials = conisim::expand_campaign(spec);
     if (static_cast<std::int64_t>(trials.size()) != cells * spec.trials) std::abort();
     std::set<std::string> keys;  // the loader refuses two levels of one name on an axis

@@ -57,11 +57,14 @@ TEST(PointCloud, ReadsPclStyleFilesWithExtraFields) {
 
 TEST(PointCloud, MalformedFilesNameFileAndLineOrByte) {
   const fs::path f = temp("bad.pcd");
-  std::ofstream(f) << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+  std::ofstream(f)
+      << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
   EXPECT_NE(error_of(f).find("must include x, y and z"), std::string::npos) << error_of(f);
-  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 five 6\n";
+  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 "
+                      "3\n4 five 6\n";
   EXPECT_NE(error_of(f).find(f.string() + ":10:"), std::string::npos) << error_of(f);
-  const std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n";
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n";
   std::ofstream(f) << header << "0123456789ab";
   // The second point would start 12 bytes into the data: the offset is counted from the file start.
   EXPECT_NE(error_of(f).find(":byte " + std::to_string(header.size() + 12) + ":"), std::string::npos) << error_of(f);
@@ -71,12 +74,14 @@ TEST(PointCloud, MalformedFilesNameFileAndLineOrByte) {
   EXPECT_NE(error_of(f).find("binary_compressed"), std::string::npos);
   EXPECT_NE(error_of(temp("missing.pcd")).find("cannot open"), std::string::npos);
   // A hostile header: a trillion points promised, a zero COUNT, an overflowing WIDTH x HEIGHT.
-  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1000000000000\nDATA binary\n"
-                   << "0123456789ab";
+  std::ofstream(f)
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1000000000000\nDATA binary\n"
+      << "0123456789ab";
   EXPECT_NE(error_of(f).find("binary data ends after 1 of 1000000000000 points"), std::string::npos) << error_of(f);
   std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
   EXPECT_NE(error_of(f).find("COUNT entries"), std::string::npos) << error_of(f);
-  std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4000000000\nHEIGHT 4000000000\nDATA ascii\n1 2 3\n";
+  std::ofstream(f)
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4000000000\nHEIGHT 4000000000\nDATA ascii\n1 2 3\n";
   EXPECT_NE(error_of(f).find("WIDTH x HEIGHT"), std::string::npos) << error_of(f);
   std::ofstream(temp("bad.csv")) << "1,2,3\n4,5\n";
   EXPECT_THROW(read_xyz_csv(temp("bad.csv")), InputError);

@@ -50,14 +50,14 @@ TEST(Stats, ExactMcNemarIsTheTwoSidedBinomialTestOnDiscordantPairs) {
 
 TEST(Stats, PercentileIsTheNearestRankSampleWithoutInterpolation) {
   const std::vector<double> v{5.0, 1.0, 4.0, 2.0, 3.0};  // unsorted on purpose: percentile sorts a copy
-  EXPECT_EQ(percentile(v, 0.5), 3.0);                   // v[5 / 2]
+  EXPECT_EQ(percentile(v, 0.5), 3.0);                    // v[5 / 2]
   EXPECT_EQ(percentile(v, 0.0), 1.0);
-  EXPECT_EQ(percentile(v, 0.95), 5.0);                  // floor(4.75) = 4
-  EXPECT_EQ(percentile(v, 0.39), 2.0);                  // floor(1.95) = 1
-  EXPECT_EQ(percentile(v, 1.0), 5.0);                   // clamped to the last sample
+  EXPECT_EQ(percentile(v, 0.95), 5.0);  // floor(4.75) = 4
+  EXPECT_EQ(percentile(v, 0.39), 2.0);  // floor(1.95) = 1
+  EXPECT_EQ(percentile(v, 1.0), 5.0);   // clamped to the last sample
   EXPECT_EQ(percentile(v, 7.0), 5.0);
   EXPECT_EQ(percentile(v, -1.0), 1.0);
-  EXPECT_EQ(v.front(), 5.0);                            // the caller's vector is left as it was
+  EXPECT_EQ(v.front(), 5.0);  // the caller's vector is left as it was
   // Even counts: the upper median, not the mean of the middle two.
   EXPECT_EQ(percentile({4.0, 1.0, 3.0, 2.0}, 0.5), 3.0);
   EXPECT_EQ(percentile({7.5}, 0.99), 7.5);

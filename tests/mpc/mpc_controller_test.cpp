@@ -74,8 +74,8 @@ TEST(MpcClosedLoop, TracksACircleAboutAMovingUgvWithRmseBelow10cm) {
 
 TEST(MpcClosedLoop, WorldFrameDegenerateCaseHoldsAPoint) {
   // The UGV stands still: N = [(0, 0, g); 0; 0] up to IMU noise, f_N is the world-frame model.
-  const LoopStats s = run_loop("mpc_hover.yaml",
-                               {"sim.duration_s=8.0", "ugv_driver.open_loop.commands=[[0.0, 0.0, 0.0]]"}, 4.0);
+  const LoopStats s =
+      run_loop("mpc_hover.yaml", {"sim.duration_s=8.0", "ugv_driver.open_loop.commands=[[0.0, 0.0, 0.0]]"}, 4.0);
   EXPECT_EQ(s.outcome, TrialOutcome::completed);
   EXPECT_LT(s.max_err_m, 0.05);
 }
@@ -95,7 +95,8 @@ TEST(MpcClosedLoop, InputsNeverLeaveTheirBoundsFromAFarStart) {
 TEST(MpcClosedLoop, InjectedSolverFailuresFallBackAndTheRunContinues) {
   // Every 4th solve fails by injection: the shifted previous solution is applied instead,
   // counted, and tracking survives.
-  const LoopStats s = run_loop("mpc_orbit.yaml", {"sim.duration_s=10.0", "uav_controller.mpc.inject_failure_every=4"}, 5.0);
+  const LoopStats s =
+      run_loop("mpc_orbit.yaml", {"sim.duration_s=10.0", "uav_controller.mpc.inject_failure_every=4"}, 5.0);
   EXPECT_EQ(s.outcome, TrialOutcome::completed);
   EXPECT_EQ(s.solves, 1000);
   EXPECT_EQ(s.counters_copy.by_status[static_cast<int>(NmpcStatus::injected_failure)], 250);
@@ -108,7 +109,8 @@ TEST(MpcClosedLoop, InjectedSolverFailuresFallBackAndTheRunContinues) {
 TEST(MpcClosedLoop, EveryFailedSolveWithoutAPreviousSolutionFallsBackToHover) {
   // inject_failure_every = 1: no solve ever succeeds, so there is no solution to shift; the
   // controller sends hover and the run still ends normally.
-  const LoopStats s = run_loop("mpc_hover.yaml", {"sim.duration_s=1.0", "uav_controller.mpc.inject_failure_every=1"}, 0.0);
+  const LoopStats s =
+      run_loop("mpc_hover.yaml", {"sim.duration_s=1.0", "uav_controller.mpc.inject_failure_every=1"}, 0.0);
   EXPECT_EQ(s.outcome, TrialOutcome::completed);
   EXPECT_EQ(s.counters_copy.fallback_hover, s.solves);
   EXPECT_EQ(s.failures, s.solves);

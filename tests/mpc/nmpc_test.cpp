@@ -35,9 +35,10 @@ Case make_case(const NonInertialVec<double>& n, Rng& rng, bool use_beta, VzBound
   c.params.vz_bound = vz;
   c.params.vz_max_mps = 0.3;  // low, so the soft bound's penalty is active at some nodes
   c.n = n;
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Eigen::Vector3d(rng.normal(), rng.normal(), 1.0).normalized()));
-  c.x0 << rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.5, 0.5),
-      q.w(), q.x(), q.y(), q.z();
+  const Eigen::Quaterniond q(
+      Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Eigen::Vector3d(rng.normal(), rng.normal(), 1.0).normalized()));
+  c.x0 << rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2), rng.uniform(-1, 1), rng.uniform(-1, 1),
+      rng.uniform(-0.5, 0.5), q.w(), q.x(), q.y(), q.z();
   c.ref.setZero(kStateDim, c.params.horizon);
   for (int k = 0; k < c.params.horizon; ++k) c.ref.col(k) << 1.0 + 0.1 * k, 0.2, 0.5, 0.3, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0;
   for (int k = 0; k < c.params.horizon; ++k) {
@@ -61,8 +62,10 @@ TEST(Rk4StepJacobian, MatchesFiniteDifferences) {
       const double h = 1e-6;
       StateVec<double> xp = x, xm = x;
       InputVec<double> up = u, um = u;
-      if (j < 10) xp[j] += h, xm[j] -= h;
-      else up[j - 10] += h, um[j - 10] -= h;
+      if (j < 10)
+        xp[j] += h, xm[j] -= h;
+      else
+        up[j - 10] += h, um[j - 10] -= h;
       StateVec<double> a, b;
       Eigen::Matrix<double, kStateDim, 14> unused;
       rk4_step_jacobian<double>(xp, up, n, 0.1, &a, &unused);
@@ -81,102 +84,104 @@ TEST(CondensedProblem, DerivativesMatchFiniteDifferences) {
   for (const NonInertialVec<double>& n : frames())
     for (bool use_beta : {false, true})
       for (VzBound vz : {VzBound::hard, VzBound::soft}) {
-      Case c = make_case(n, rng, use_beta, vz);
-      CondensedProblem prob(c.params, 9.81);
-      prob.set_data(c.x0, c.n, c.ref);
-      const int nu = prob.num_inputs(), m = prob.num_constraints();
-      std::vector<double> grad(nu), g(m), jac(prob.jacobian_nonzeros());
-      std::vector<int> jr(jac.size()), jc(jac.size());
-      prob.gradient(c.u.data(), grad.data());
-      prob.jacobian_structure(jr.data(), jc.data());
-      prob.jacobian(c.u.data(), jac.data());
-      Eigen::MatrixXd J_dense = Eigen::MatrixXd::Zero(m, nu);
-      for (std::size_t k = 0; k < jac.size(); ++k) J_dense(jr[k], jc[k]) = jac[k];
-      const double h = 1e-6;
-      // The soft bound's penalty is C1 with a jump in curvature where |v_z| = vz_max: a central
-      // difference across it is off by O(h w_vz), so coordinates whose +-h straddle it are skipped.
-      auto straddles = [&](const std::vector<double>& a, const std::vector<double>& b) {
-        if (vz != VzBound::soft) return false;
-        const std::vector<StateVec<double>> xa = prob.states(a.data());
-        const std::vector<StateVec<double>> xb = prob.states(b.data());
-        for (int k = 1; k <= c.params.horizon; ++k)
-          if ((std::abs(xa[k][5]) > c.params.vz_max_mps) != (std::abs(xb[k][5]) > c.params.vz_max_mps)) return true;
-        return false;
-      };
-      int skipped = 0;
-      const double f0 = std::abs(prob.objective(c.u.data()));
-      for (int j = 0; j < nu; ++j) {
-        std::vector<double> up = c.u, um = c.u;
-        up[j] += h, um[j] -= h;
-        if (straddles(up, um)) {
-          ++skipped;
-          continue;
+        Case c = make_case(n, rng, use_beta, vz);
+        CondensedProblem prob(c.params, 9.81);
+        prob.set_data(c.x0, c.n, c.ref);
+        const int nu = prob.num_inputs(), m = prob.num_constraints();
+        std::vector<double> grad(nu), g(m), jac(prob.jacobian_nonzeros());
+        std::vector<int> jr(jac.size()), jc(jac.size());
+        prob.gradient(c.u.data(), grad.data());
+        prob.jacobian_structure(jr.data(), jc.data());
+        prob.jacobian(c.u.data(), jac.data());
+        Eigen::MatrixXd J_dense = Eigen::MatrixXd::Zero(m, nu);
+        for (std::size_t k = 0; k < jac.size(); ++k) J_dense(jr[k], jc[k]) = jac[k];
+        const double h = 1e-6;
+        // The soft bound's penalty is C1 with a jump in curvature where |v_z| = vz_max: a central
+        // difference across it is off by O(h w_vz), so coordinates whose +-h straddle it are skipped.
+        auto straddles = [&](const std::vector<double>& a, const std::vector<double>& b) {
+          if (vz != VzBound::soft) return false;
+          const std::vector<StateVec<double>> xa = prob.states(a.data());
+          const std::vector<StateVec<double>> xb = prob.states(b.data());
+          for (int k = 1; k <= c.params.horizon; ++k)
+            if ((std::abs(xa[k][5]) > c.params.vz_max_mps) != (std::abs(xb[k][5]) > c.params.vz_max_mps)) return true;
+          return false;
+        };
+        int skipped = 0;
+        const double f0 = std::abs(prob.objective(c.u.data()));
+        for (int j = 0; j < nu; ++j) {
+          std::vector<double> up = c.u, um = c.u;
+          up[j] += h, um[j] -= h;
+          if (straddles(up, um)) {
+            ++skipped;
+            continue;
+          }
+          const double fd = (prob.objective(up.data()) - prob.objective(um.data())) / (2 * h);
+          // Truncation (1e-6 relative) plus the difference's rounding error, eps |f| / h.
+          EXPECT_NEAR(grad[j], fd, 1e-6 * (1.0 + std::abs(fd)) + 1e-15 * f0 / h) << "gradient " << j;
+          std::vector<double> gp(m), gm(m);
+          prob.constraints(up.data(), gp.data());
+          prob.constraints(um.data(), gm.data());
+          for (int i = 0; i < m; ++i)
+            EXPECT_NEAR(J_dense(i, j), (gp[i] - gm[i]) / (2 * h), 1e-6) << "jacobian " << i << "," << j;
         }
-        const double fd = (prob.objective(up.data()) - prob.objective(um.data())) / (2 * h);
-        // Truncation (1e-6 relative) plus the difference's rounding error, eps |f| / h.
-        EXPECT_NEAR(grad[j], fd, 1e-6 * (1.0 + std::abs(fd)) + 1e-15 * f0 / h) << "gradient " << j;
-        std::vector<double> gp(m), gm(m);
-        prob.constraints(up.data(), gp.data());
-        prob.constraints(um.data(), gm.data());
-        for (int i = 0; i < m; ++i) EXPECT_NEAR(J_dense(i, j), (gp[i] - gm[i]) / (2 * h), 1e-6) << "jacobian " << i << "," << j;
+        EXPECT_LE(skipped, 2);
+        // Hessian of the Lagrangian sigma J + lambda^T g from differences of its exact gradient.
+        const double sigma = 0.7;
+        std::vector<double> lambda(m);
+        for (double& l : lambda) l = rng.uniform(-50.0, 50.0);
+        auto lag_grad = [&](const std::vector<double>& u) {
+          std::vector<double> gr(nu), jv(jac.size());
+          prob.gradient(u.data(), gr.data());
+          prob.jacobian(u.data(), jv.data());
+          Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(gr.data(), nu);
+          for (std::size_t k = 0; k < jv.size(); ++k) out[jc[k]] += lambda[jr[k]] * jv[k];
+          return out;
+        };
+        Eigen::MatrixXd H_fd(nu, nu);
+        for (int j = 0; j < nu; ++j) {
+          std::vector<double> up = c.u, um = c.u;
+          const double hh = 1e-5;
+          up[j] += hh, um[j] -= hh;
+          H_fd.col(j) = straddles(up, um) ? Eigen::VectorXd::Constant(nu, std::nan(""))
+                                          : Eigen::VectorXd((lag_grad(up) - lag_grad(um)) / (2 * hh));
+        }
+        std::vector<double> hv(prob.hessian_nonzeros());
+        std::vector<int> hr(hv.size()), hc(hv.size());
+        prob.hessian_structure(hr.data(), hc.data());
+        prob.hessian(c.u.data(), sigma, lambda.data(), HessianKind::exact, hv.data());
+        const double scale = H_fd.array().isNaN().select(0.0, H_fd.cwiseAbs()).maxCoeff();
+        for (std::size_t k = 0; k < hv.size(); ++k) {
+          // Each entry is checked from whichever of its column or row was differenced cleanly.
+          const double fd = std::isnan(H_fd(hr[k], hc[k])) ? H_fd(hc[k], hr[k]) : H_fd(hr[k], hc[k]);
+          if (std::isnan(fd)) continue;
+          ASSERT_NEAR(hv[k], fd, 1e-5 * scale) << "exact Hessian " << hr[k] << "," << hc[k];
+        }
+        // Gauss-Newton: 2 sigma (sum S^T W S + R), S from differences of the predicted states.
+        std::vector<Eigen::MatrixXd> S(c.params.horizon + 1, Eigen::MatrixXd::Zero(kStateDim, nu));
+        for (int j = 0; j < nu; ++j) {
+          std::vector<double> up = c.u, um = c.u;
+          up[j] += h, um[j] -= h;
+          const std::vector<StateVec<double>> xp = prob.states(up.data());
+          const std::vector<StateVec<double>> xm = prob.states(um.data());
+          for (int k = 0; k <= c.params.horizon; ++k) S[k].col(j) = (xp[k] - xm[k]) / (2 * h);
+        }
+        Eigen::MatrixXd H_gn = Eigen::MatrixXd::Zero(nu, nu);
+        StateVec<double> w_stage, w_final;
+        w_stage << c.params.Q_p, c.params.Q_v, c.params.Q_q;
+        w_final << c.params.Q_final_p, c.params.Q_final_v, c.params.Q_final_q;
+        for (int k = 1; k <= c.params.horizon; ++k)
+          H_gn += 2.0 * sigma * S[k].transpose() * (k == c.params.horizon ? w_final : w_stage).asDiagonal() * S[k];
+        for (int j = 0; j < nu; ++j) H_gn(j, j) += 2.0 * sigma * c.params.R[j % 4];
+        for (int k = 1; k <= c.params.horizon && vz == VzBound::soft; ++k) {
+          const double vzk = prob.states(c.u.data())[k][5];
+          if (std::abs(vzk) > c.params.vz_max_mps)
+            H_gn += 2.0 * sigma * c.params.vz_soft_weight * S[k].row(5).transpose() * S[k].row(5);
+        }
+        prob.hessian(c.u.data(), sigma, lambda.data(), HessianKind::gauss_newton, hv.data());
+        const double gscale = H_gn.cwiseAbs().maxCoeff();
+        for (std::size_t k = 0; k < hv.size(); ++k)
+          ASSERT_NEAR(hv[k], H_gn(hr[k], hc[k]), 1e-6 * gscale) << "Gauss-Newton Hessian " << hr[k] << "," << hc[k];
       }
-      EXPECT_LE(skipped, 2);
-      // Hessian of the Lagrangian sigma J + lambda^T g from differences of its exact gradient.
-      const double sigma = 0.7;
-      std::vector<double> lambda(m);
-      for (double& l : lambda) l = rng.uniform(-50.0, 50.0);
-      auto lag_grad = [&](const std::vector<double>& u) {
-        std::vector<double> gr(nu), jv(jac.size());
-        prob.gradient(u.data(), gr.data());
-        prob.jacobian(u.data(), jv.data());
-        Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(gr.data(), nu);
-        for (std::size_t k = 0; k < jv.size(); ++k) out[jc[k]] += lambda[jr[k]] * jv[k];
-        return out;
-      };
-      Eigen::MatrixXd H_fd(nu, nu);
-      for (int j = 0; j < nu; ++j) {
-        std::vector<double> up = c.u, um = c.u;
-        const double hh = 1e-5;
-        up[j] += hh, um[j] -= hh;
-        H_fd.col(j) = straddles(up, um) ? Eigen::VectorXd::Constant(nu, std::nan("")) : Eigen::VectorXd((lag_grad(up) - lag_grad(um)) / (2 * hh));
-      }
-      std::vector<double> hv(prob.hessian_nonzeros());
-      std::vector<int> hr(hv.size()), hc(hv.size());
-      prob.hessian_structure(hr.data(), hc.data());
-      prob.hessian(c.u.data(), sigma, lambda.data(), HessianKind::exact, hv.data());
-      const double scale = H_fd.array().isNaN().select(0.0, H_fd.cwiseAbs()).maxCoeff();
-      for (std::size_t k = 0; k < hv.size(); ++k) {
-        // Each entry is checked from whichever of its column or row was differenced cleanly.
-        const double fd = std::isnan(H_fd(hr[k], hc[k])) ? H_fd(hc[k], hr[k]) : H_fd(hr[k], hc[k]);
-        if (std::isnan(fd)) continue;
-        ASSERT_NEAR(hv[k], fd, 1e-5 * scale) << "exact Hessian " << hr[k] << "," << hc[k];
-      }
-      // Gauss-Newton: 2 sigma (sum S^T W S + R), S from differences of the predicted states.
-      std::vector<Eigen::MatrixXd> S(c.params.horizon + 1, Eigen::MatrixXd::Zero(kStateDim, nu));
-      for (int j = 0; j < nu; ++j) {
-        std::vector<double> up = c.u, um = c.u;
-        up[j] += h, um[j] -= h;
-        const std::vector<StateVec<double>> xp = prob.states(up.data());
-        const std::vector<StateVec<double>> xm = prob.states(um.data());
-        for (int k = 0; k <= c.params.horizon; ++k) S[k].col(j) = (xp[k] - xm[k]) / (2 * h);
-      }
-      Eigen::MatrixXd H_gn = Eigen::MatrixXd::Zero(nu, nu);
-      StateVec<double> w_stage, w_final;
-      w_stage << c.params.Q_p, c.params.Q_v, c.params.Q_q;
-      w_final << c.params.Q_final_p, c.params.Q_final_v, c.params.Q_final_q;
-      for (int k = 1; k <= c.params.horizon; ++k)
-        H_gn += 2.0 * sigma * S[k].transpose() * (k == c.params.horizon ? w_final : w_stage).asDiagonal() * S[k];
-      for (int j = 0; j < nu; ++j) H_gn(j, j) += 2.0 * sigma * c.params.R[j % 4];
-      for (int k = 1; k <= c.params.horizon && vz == VzBound::soft; ++k) {
-        const double vzk = prob.states(c.u.data())[k][5];
-        if (std::abs(vzk) > c.params.vz_max_mps)
-          H_gn += 2.0 * sigma * c.params.vz_soft_weight * S[k].row(5).transpose() * S[k].row(5);
-      }
-      prob.hessian(c.u.data(), sigma, lambda.data(), HessianKind::gauss_newton, hv.data());
-      const double gscale = H_gn.cwiseAbs().maxCoeff();
-      for (std::size_t k = 0; k < hv.size(); ++k)
-        ASSERT_NEAR(hv[k], H_gn(hr[k], hc[k]), 1e-6 * gscale) << "Gauss-Newton Hessian " << hr[k] << "," << hc[k];
-    }
 }
 
 TEST(NmpcSolver, OutcomesAreTyped) {

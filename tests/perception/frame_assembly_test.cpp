@@ -10,7 +10,8 @@ namespace conisim {
 namespace {
 
 TEST(FrameAssembly, VoxelGridKeepsOneCentroidPerVoxel) {
-  std::vector<Eigen::Vector3f> pts = {{0.01f, 0.01f, 0.01f}, {0.03f, 0.05f, 0.07f}, {0.15f, 0.0f, 0.0f}, {-0.05f, 0.0f, 0.0f}};
+  std::vector<Eigen::Vector3f> pts = {
+      {0.01f, 0.01f, 0.01f}, {0.03f, 0.05f, 0.07f}, {0.15f, 0.0f, 0.0f}, {-0.05f, 0.0f, 0.0f}};
   VoxelGrid g;
   g.filter(pts, 0.1);
   ASSERT_EQ(pts.size(), 3u);
@@ -64,7 +65,9 @@ TEST(FrameAssembly, NonFinitePointsAreDroppedAndCounted) {
   a.push_estimate(0.1, x);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   std::vector<Eigen::Vector3f> out;
-  a.assemble(frame_of({{2.0f, 0.0f, 0.0f}, {nan, 1.0f, 0.0f}, {0.0f, -inf, 0.0f}, {0.0f, 0.0f, inf}, {3.0f, 0.0f, 0.0f}}), &out);
+  a.assemble(
+      frame_of({{2.0f, 0.0f, 0.0f}, {nan, 1.0f, 0.0f}, {0.0f, -inf, 0.0f}, {0.0f, 0.0f, inf}, {3.0f, 0.0f, 0.0f}}),
+      &out);
   ASSERT_EQ(out.size(), 2u);
   for (const auto& q : out) EXPECT_TRUE(q.allFinite());
   EXPECT_EQ(a.nonfinite_points(), 3);

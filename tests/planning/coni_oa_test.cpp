@@ -25,8 +25,8 @@ TEST(ConiOa, BasisIsSymmetricOrthonormalAndAlignedWithR) {
 TEST(ConiOa, EigenvaluesEqualTheirFormulas) {
   const double s2 = std::sqrt(0.5);
   const double r[] = {0.0, 0.5, 1.0, 2.0, 3.0};
-  const double lr[] = {1.0, s2, 0.0, -1.0, -1.0};              // Eq. 8
-  const double lt[] = {1.0, 1.0 + s2, 2.0, 2.0 * s2, 1.0};     // Eq. 10
+  const double lr[] = {1.0, s2, 0.0, -1.0, -1.0};           // Eq. 8
+  const double lt[] = {1.0, 1.0 + s2, 2.0, 2.0 * s2, 1.0};  // Eq. 10
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(lambda_r(r[i], false), lr[i], 1e-15) << r[i];
     EXPECT_NEAR(lambda_r(r[i], true), -lr[i], 1e-15) << r[i];
@@ -190,8 +190,9 @@ namespace {
 
 TEST(Planners, CreatedByNameFromConfig) {
   PlannerConfig c;
-  for (auto [type, name] : {std::pair{PlannerType::coni_oa, "coni_oa"}, std::pair{PlannerType::foa_pointmass, "foa_pointmass"},
-                            std::pair{PlannerType::none, "none"}}) {
+  for (auto [type, name] :
+       {std::pair{PlannerType::coni_oa, "coni_oa"}, std::pair{PlannerType::foa_pointmass, "foa_pointmass"},
+        std::pair{PlannerType::none, "none"}}) {
     c.type = type;
     EXPECT_STREQ(make_planner(c)->name(), name);
   }
@@ -250,27 +251,31 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 4000; ++i) {
     const double a = rng.uniform(0.0, 2.0 * kPi);
-    pts.emplace_back(static_cast<float>(rng.uniform(1, 8) + 0.3 * std::cos(a)), static_cast<float>(rng.uniform(-4, 4) + 0.3 * std::sin(a)),
-                     static_cast<float>(rng.uniform(0, 3)));
+    pts.emplace_back(static_cast<float>(rng.uniform(1, 8) + 0.3 * std::cos(a)),
+                     static_cast<float>(rng.uniform(-4, 4) + 0.3 * std::sin(a)), static_cast<float>(rng.uniform(0, 3)));
   }
   PointsSoA soa;
   soa.assign(pts, Eigen::Vector3d(4.0, 0.0, 1.0));
-  for (const ConiOaParams& p : {ConiOaParams{}, [] {
-         ConiOaParams q;
-         q.d_scal_m = 0.05;
-         q.w_max = 4.0;
-         return q;
-       }(),
-       [] {  // a floor above the 5 cm near band: the least D_o then comes from every point, not the near blocks
-         ConiOaParams q;
-         q.min_distance_m = 0.08;
-         return q;
-       }()}) {
+  for (const ConiOaParams& p :
+       {ConiOaParams{},
+        [] {
+          ConiOaParams q;
+          q.d_scal_m = 0.05;
+          q.w_max = 4.0;
+          return q;
+        }(),
+        [] {  // a floor above the 5 cm near band: the least D_o then comes from every point, not the near blocks
+          ConiOaParams q;
+          q.min_distance_m = 0.08;
+          return q;
+        }()}) {
     for (int k = 0; k < 200; ++k) {
-      const Eigen::Vector3d xi = k % 20 == 0 ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)
-                                             : Eigen::Vector3d(rng.uniform(0, 9), rng.uniform(-4, 4), rng.uniform(0.5, 2.5));
+      const Eigen::Vector3d xi = k % 20 == 0
+                                     ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)
+                                     : Eigen::Vector3d(rng.uniform(0, 9), rng.uniform(-4, 4), rng.uniform(0.5, 2.5));
       const Eigen::Vector3d a = reference_direction(p, xi, pts), b = reference_direction_simd(p, xi, soa);
-      ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3)) << k << ": " << a.transpose() << " vs " << b.transpose();
+      ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3))
+          << k << ": " << a.transpose() << " vs " << b.transpose();
     }
   }
 }
@@ -283,7 +288,7 @@ namespace {
 
 TEST(ConiOaExtensions, EscapeFadesInAlongRAndIsOffByDefault) {
   ConiOaParams p;
-  const Eigen::Vector3d r(0.0, 0.6, 0.0);  // |r| < 1: a partly cancelling set of points
+  const Eigen::Vector3d r(0.0, 0.6, 0.0);                            // |r| < 1: a partly cancelling set of points
   EXPECT_EQ(escape_velocity(p, r, 100.0), Eigen::Vector3d::Zero());  // escape_speed_mps = 0: Eq. 13 as printed
   p.escape_speed_mps = 2.0;
   EXPECT_EQ(escape_velocity(p, r, p.escape_onset), Eigen::Vector3d::Zero());
@@ -357,7 +362,8 @@ TEST(ConiOaExtensions, PlanarReferenceDirectionIgnoresWhereAPillarIsSeenVertical
   // leans upwards; the planar r is horizontal and points straight back from the pillar.
   std::vector<Eigen::Vector3f> seen;
   for (int k = 0; k < 16; ++k)
-    for (int a = -4; a <= 4; ++a) seen.emplace_back(1.0f + 0.3f * (1.0f - std::cos(0.2f * a)), 0.3f * std::sin(0.2f * a), 0.05f * k);
+    for (int a = -4; a <= 4; ++a)
+      seen.emplace_back(1.0f + 0.3f * (1.0f - std::cos(0.2f * a)), 0.3f * std::sin(0.2f * a), 0.05f * k);
   const Eigen::Vector3d xi(-0.3, 0.0, 0.8);
   ConiOaParams p;
   p.planar = false;

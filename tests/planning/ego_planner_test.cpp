@@ -68,10 +68,13 @@ TEST(EgoPlanner, CostGradientMatchesCentralDifferences) {
   const EgoPlanner planner = make_planner();
   Rng rng(5, "ego_grad");
   Eigen::Matrix3Xd Q(3, 12);
-  for (int i = 0; i < 12; ++i) Q.col(i) = Eigen::Vector3d(0.45 * i, rng.uniform(-0.3, 0.3), 0.5 + rng.uniform(-0.2, 0.2));
+  for (int i = 0; i < 12; ++i)
+    Q.col(i) = Eigen::Vector3d(0.45 * i, rng.uniform(-0.3, 0.3), 0.5 + rng.uniform(-0.2, 0.2));
   std::vector<EgoAnchor> anchors;
-  for (int i : {4, 5, 7}) anchors.push_back({i, Q.col(i) + Eigen::Vector3d(0.1, 0.3, 0.0), Eigen::Vector3d(0.0, -1.0, 0.0)});
-  anchors.push_back({5, Q.col(5) - Eigen::Vector3d(0.0, 0.9, 0.0), Eigen::Vector3d(0.0, 1.0, 0.0)});  // beyond s_f: quadratic branch
+  for (int i : {4, 5, 7})
+    anchors.push_back({i, Q.col(i) + Eigen::Vector3d(0.1, 0.3, 0.0), Eigen::Vector3d(0.0, -1.0, 0.0)});
+  anchors.push_back(
+      {5, Q.col(5) - Eigen::Vector3d(0.0, 0.9, 0.0), Eigen::Vector3d(0.0, 1.0, 0.0)});  // beyond s_f: quadratic branch
   const double dt = 0.15;
   Eigen::Matrix3Xd g;
   planner.cost(Q, dt, anchors, &g);
@@ -92,8 +95,9 @@ TEST(EgoPlanner, OptimiserLowersTheCostAndReturnsACollisionFreeSplineAroundAWall
   add_wall(&pts, 3.0, -1.0, 1.0);
   LocalGridMap map(GridMapParams{});
   map.build(pts, Eigen::Vector3d(0.0, 0.0, 0.5));
-  UniformBspline s = planner.initial_trajectory(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                                Eigen::Vector3d(6.0, 0.0, 0.5), Eigen::Vector3d::Zero());
+  UniformBspline s =
+      planner.initial_trajectory(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d(6.0, 0.0, 0.5), Eigen::Vector3d::Zero());
   ASSERT_GE(planner.first_collision(map, s, 0.0), 0.0);  // the straight start crosses the wall
   const EgoReport r = planner.optimize(map, &s);
   EXPECT_EQ(r.outcome, EgoOutcome::ok) << r.message;
@@ -120,15 +124,17 @@ TEST(EgoPlanner, ReboundFiresWhenTheOptimisedSplineMeetsANewObstacle) {
   add_wall(&pts, 3.0, -2.5, -1.9);
   LocalGridMap map(GridMapParams{});
   map.build(pts, Eigen::Vector3d(0.0, 0.0, 0.5));
-  UniformBspline s = planner.initial_trajectory(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                                Eigen::Vector3d(6.0, 0.0, 0.5), Eigen::Vector3d::Zero());
+  UniformBspline s =
+      planner.initial_trajectory(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d(6.0, 0.0, 0.5), Eigen::Vector3d::Zero());
   const EgoReport r = planner.optimize(map, &s);
   EXPECT_EQ(r.outcome, EgoOutcome::ok) << r.message;
   EXPECT_GE(r.rebounds, 1);
   EXPECT_GT(r.anchors, 2);
   EXPECT_LT(planner.first_collision(map, s, 0.0), 0.0);
   EXPECT_GT(min_distance(s, pts), 0.25);
-  for (int i = 0; i < s.ctrl.cols(); ++i) EXPECT_NEAR(s.ctrl(2, i), 0.5, 0.05) << i;  // a planar map gives no reason to climb
+  for (int i = 0; i < s.ctrl.cols(); ++i)
+    EXPECT_NEAR(s.ctrl(2, i), 0.5, 0.05) << i;  // a planar map gives no reason to climb
 }
 
 Observation observation_at(const Eigen::Vector3d& p, double t, std::int64_t seq) {
@@ -189,7 +195,8 @@ TEST(EgoPlanner, EnclosedUavStopsInPlace) {
   EgoPlanner planner = make_planner();
   Observation obs = observation_at(Eigen::Vector3d(0.0, 0.0, 0.5), 0.0, 1);
   for (int k = 0; k < 200; ++k)
-    obs.points_N.emplace_back(static_cast<float>(0.9 * std::cos(0.0314159 * k)), static_cast<float>(0.9 * std::sin(0.0314159 * k)), 0.5f);
+    obs.points_N.emplace_back(static_cast<float>(0.9 * std::cos(0.0314159 * k)),
+                              static_cast<float>(0.9 * std::sin(0.0314159 * k)), 0.5f);
   PlannerInput in;
   in.observation = &obs;
   in.goal_N = Eigen::Vector3d(5.0, 0.0, 0.5);

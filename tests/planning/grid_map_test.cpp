@@ -22,9 +22,10 @@ TEST(LocalGridMap, AnOccupiedVoxelIsInflatedByTheRadiusAndNoFurther) {
   EXPECT_LT((c - Eigen::Vector3d(2.05, 0.05, 0.55)).norm(), 0.0867);  // within half a voxel diagonal
   // Cell centres within inflation_m (0.3) of the voxel's centre are occupied, beyond are free.
   for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, -0.3, 0), Eigen::Vector3d(0, 0, 0.3),
-                                  Eigen::Vector3d(0.2, 0.2, 0)})
+                                   Eigen::Vector3d(0.2, 0.2, 0)})
     EXPECT_TRUE(map.occupied(Eigen::Vector3d(c + d))) << d.transpose();
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.4, 0, 0), Eigen::Vector3d(0, 0, -0.4), Eigen::Vector3d(0.3, 0.3, 0)})
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0.4, 0, 0), Eigen::Vector3d(0, 0, -0.4), Eigen::Vector3d(0.3, 0.3, 0)})
     EXPECT_FALSE(map.occupied(Eigen::Vector3d(c + d))) << d.transpose();
 }
 

@@ -33,8 +33,7 @@ TEST(VelocityObstacles, TrackerEstimatesVelocityAndAccelerationOfAMovingCloud) {
   auto frame = [](double t) {
     std::vector<Eigen::Vector3f> pts;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        pts.emplace_back(2.0f + 0.5f * i, static_cast<float>(0.5 * j + t + t * t), 0.5f);
+      for (int j = 0; j < 3; ++j) pts.emplace_back(2.0f + 0.5f * i, static_cast<float>(0.5 * j + t + t * t), 0.5f);
     return pts;
   };
   PointTracker::Options o;
@@ -61,7 +60,8 @@ TEST(VelocityObstacles, LpOptimumIsFeasibleAndNoFeasibleSampleIsCloserToTheTarge
       const Eigen::Vector3d n = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
       planes.push_back({n, n * rng.uniform(-0.8, 0.4)});
     }
-    const Eigen::Vector3d centre(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0), target(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    const Eigen::Vector3d centre(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0),
+        target(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
     for (auto& h : planes) h.q += centre;
     Eigen::Vector3d v;
     const bool ok = solve_velocity_lp(planes, centre, 1.0, target, &v);
@@ -88,8 +88,8 @@ TEST(VelocityObstacles, LpOptimumIsFeasibleAndNoFeasibleSampleIsCloserToTheTarge
 /// (a small cluster, as a voxelised LiDAR return) approaches at constant velocity.
 struct Encounter {
   double min_distance = std::numeric_limits<double>::infinity();
-  double max_accel = 0.0;        // along the executed motion (m/s^2)
-  double max_plan_accel = 0.0;   // inside every plan (m/s^2)
+  double max_accel = 0.0;       // along the executed motion (m/s^2)
+  double max_plan_accel = 0.0;  // inside every plan (m/s^2)
   Eigen::Vector3d final_p = Eigen::Vector3d::Zero();
 };
 
@@ -110,7 +110,8 @@ Encounter encounter(LocalPlanner& planner, const Eigen::Vector3d& obstacle0, con
     obs.frame_seq = k + 1;
     obs.points_N.clear();
     for (int dx = -1; dx <= 1; dx += 2)
-      for (int dy = -1; dy <= 1; dy += 2) obs.points_N.emplace_back((o + Eigen::Vector3d(0.03 * dx, 0.03 * dy, 0.0)).cast<float>());
+      for (int dy = -1; dy <= 1; dy += 2)
+        obs.points_N.emplace_back((o + Eigen::Vector3d(0.03 * dx, 0.03 * dy, 0.0)).cast<float>());
     e.min_distance = std::min(e.min_distance, (obs.x_hat.p_NB_N - o).head<2>().norm());
     planner.plan(in, &ref);
     Eigen::Vector3d v_prev = obs.x_hat.v_NB_N;
@@ -136,8 +137,10 @@ TEST(VelocityObstacles, VoAndAvoStepAsideFromAPointApproachingAtConstantVelocity
                                  std::pair{Eigen::Vector3d(0.05, -4.5, 0.5), Eigen::Vector3d(0.0, 1.5, 0.0)}}) {
       ReferenceParams ref;
       std::unique_ptr<LocalPlanner> planner;
-      if (std::string(name) == "vo") planner = std::make_unique<VoPlanner>(VoParams{}, ref);
-      else planner = std::make_unique<AvoPlanner>(AvoParams{}, ref);
+      if (std::string(name) == "vo")
+        planner = std::make_unique<VoPlanner>(VoParams{}, ref);
+      else
+        planner = std::make_unique<AvoPlanner>(AvoParams{}, ref);
       const Encounter e = encounter(*planner, o0, ov);
       EXPECT_GT(e.min_distance, 0.3) << name << " obstacle from " << o0.transpose();
       EXPECT_LT(e.final_p.head<2>().norm(), 0.5) << name << ": returns towards the goal after the pass";
@@ -159,8 +162,10 @@ TEST(VelocityObstacles, AvoNeverExceedsItsAccelerationLimit) {
 TEST(VelocityObstacles, EmptyCloudGivesAGoalDirectedReference) {
   for (int which = 0; which < 2; ++which) {
     std::unique_ptr<LocalPlanner> planner;
-    if (which == 0) planner = std::make_unique<VoPlanner>(VoParams{}, ReferenceParams{});
-    else planner = std::make_unique<AvoPlanner>(AvoParams{}, ReferenceParams{});
+    if (which == 0)
+      planner = std::make_unique<VoPlanner>(VoParams{}, ReferenceParams{});
+    else
+      planner = std::make_unique<AvoPlanner>(AvoParams{}, ReferenceParams{});
     Observation obs;
     obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
     obs.n_hat = inertial_noninertial(9.81);

@@ -34,11 +34,13 @@ LidarParams noiseless() {
 Pose pose_at(double t) {
   Pose s;
   s.p = Eigen::Vector3d(2.0 * t, 0.5 * std::sin(3.0 * t), 1.2);
-  s.q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * t, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()));
+  s.q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * t, Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()));
   return s;
 }
 void fly(LidarSensor& l, double seconds) {
-  for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) l.cast(k * 1e-3, (k + 1) * 1e-3, pose_at(k * 1e-3), pose_at((k + 1) * 1e-3));
+  for (int k = 0; k < static_cast<int>(seconds * 1000); ++k)
+    l.cast(k * 1e-3, (k + 1) * 1e-3, pose_at(k * 1e-3), pose_at((k + 1) * 1e-3));
 }
 
 TEST(Lidar, FrameStatisticsMatchTheConfiguredSensor) {
@@ -92,7 +94,8 @@ TEST(Lidar, SameSeedSameFrameDifferentSeedDifferentNoise) {
   LidarSensor c(LidarParams{}, rig.pattern, *rig.tracer, Rng(6, "lidar_noise"));
   fly(a, 0.15), fly(b, 0.15), fly(c, 0.15);
   ASSERT_EQ(a.last_scan().points_S.size(), b.last_scan().points_S.size());
-  for (std::size_t i = 0; i < a.last_scan().points_S.size(); ++i) ASSERT_EQ(a.last_scan().points_S[i], b.last_scan().points_S[i]);
+  for (std::size_t i = 0; i < a.last_scan().points_S.size(); ++i)
+    ASSERT_EQ(a.last_scan().points_S[i], b.last_scan().points_S[i]);
   EXPECT_NE(a.last_scan().points_S[0], c.last_scan().points_S[0]);
 }
 

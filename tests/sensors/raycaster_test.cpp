@@ -40,7 +40,8 @@ TEST(Raycaster, GridEqualsBruteForceSoRaysNeverCrossObstacles) {
   const GridRayTracer tracer(w, 1.0);
   const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
   int hits = 0;
-  for (const Eigen::Vector3d& o : {Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(6.3, -2.1, 0.4), Eigen::Vector3d(1.0, 1.0, 4.0)}) {
+  for (const Eigen::Vector3d& o :
+       {Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(6.3, -2.1, 0.4), Eigen::Vector3d(1.0, 1.0, 4.0)}) {
     for (int i = 0; i < 20000; ++i) {
       Eigen::Vector3d d = pattern.direction(i * 7);
       if (o.z() > 3.5) d.z() = -std::abs(d.z()) - 0.3, d.normalize();  // look down from above
@@ -80,7 +81,8 @@ TEST(Raycaster, BatchCastEqualsSingleRayCast) {
       }
       batched.cast_batch(batch, 40.0, out.data());
       for (int i = 0; i < batch.n; ++i) {
-        const RayHit h = single.cast({batch.ox[i], batch.oy[i], batch.oz[i]}, {batch.dx[i], batch.dy[i], batch.dz[i]}, 40.0);
+        const RayHit h =
+            single.cast({batch.ox[i], batch.oy[i], batch.oz[i]}, {batch.dx[i], batch.dy[i], batch.dz[i]}, 40.0);
         ASSERT_EQ(out[i].obstacle, h.obstacle) << "step " << step << " ray " << i;
         ASSERT_EQ(out[i].t, h.t) << "step " << step << " ray " << i;  // bit for bit
         ++compared;
@@ -152,7 +154,8 @@ TEST(Raycaster, AnalyticAndOctomapAgreeOnMostRaysWithinOneVoxel) {
     if (std::isinf(ha.t) || std::isinf(hb.t)) continue;
     range_agree += std::abs(ha.t - hb.t) <= res;
     const Eigen::Vector3d pa = o + ha.t * d, pb = o + (hb.t + 1e-9) * d;
-    const octomap::OcTreeKey ka = tree->coordToKey(pa.x(), pa.y(), pa.z()), kb = tree->coordToKey(pb.x(), pb.y(), pb.z());
+    const octomap::OcTreeKey ka = tree->coordToKey(pa.x(), pa.y(), pa.z()),
+                             kb = tree->coordToKey(pb.x(), pb.y(), pb.z());
     bool near = true;
     for (int k = 0; k < 3; ++k) near = near && std::abs(static_cast<int>(ka[k]) - static_cast<int>(kb[k])) <= 1;
     agree += near;

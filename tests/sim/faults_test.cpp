@@ -16,7 +16,8 @@ LidarScan frame_with(int n, double t_end) {
   LidarScan f;
   f.t_end = t_end;
   f.t_start = t_end - 0.1;
-  for (int i = 0; i < n; ++i) f.points_S.emplace_back(1.0f + 0.01f * static_cast<float>(i), 0.0f, 0.0f), f.time_s.push_back(0.0f);
+  for (int i = 0; i < n; ++i)
+    f.points_S.emplace_back(1.0f + 0.01f * static_cast<float>(i), 0.0f, 0.0f), f.time_s.push_back(0.0f);
   return f;
 }
 
@@ -60,8 +61,10 @@ TEST(Faults, InjectedPointsFramesAndSamplesAreCorruptedAtTheirRates) {
     Eigen::Matrix<double, 9, 1> n = Eigen::Matrix<double, 9, 1>::Zero();
     n(2) = 9.81;
     imu.imu(&n);
-    if (!n.allFinite()) ++nonfinite;
-    else if ((n.head<3>() - Eigen::Vector3d(0, 0, 9.81)).norm() > 29.0) ++spikes;
+    if (!n.allFinite())
+      ++nonfinite;
+    else if ((n.head<3>() - Eigen::Vector3d(0, 0, 9.81)).norm() > 29.0)
+      ++spikes;
   }
   EXPECT_EQ(nonfinite, imu.counts().nonfinite_imu);
   EXPECT_NEAR(nonfinite, 400, 80);

@@ -38,7 +38,8 @@ Eq1Check check_eq1(const Scenario& sc, NonInertialVec<double> mask = NonInertial
     const UgvCommand cmd = sim.plant().ugv_command();
     const StateVec<double> xa = sim.plant().true_relative().pack();
     const InputVec<double> ua = as_input(sim.plant().achieved_input());
-    const NonInertialVec<double> na = true_noninertial(sim.plant().ugv_model().kinematics(sim.plant().ugv(), cmd), g).cwiseProduct(mask);
+    const NonInertialVec<double> na =
+        true_noninertial(sim.plant().ugv_model().kinematics(sim.plant().ugv(), cmd), g).cwiseProduct(mask);
     sim.step_physics();
     const StateVec<double> xb = sim.plant().true_relative().pack();
     const InputVec<double> ub = as_input(sim.plant().achieved_input());
@@ -150,9 +151,14 @@ TEST(Simulation, UavStackReceivesLidarFramesInN) {
   // points the stack receives are the true hits expressed in N (up to float storage and the
   // voxel grid being off).
   LoadOptions o;
-  o.overrides = {"estimate.position_sigma_m=0", "estimate.velocity_sigma_mps=0", "estimate.attitude_sigma_deg=0",
-                 "lidar.range_noise_sigma_m=0", "lidar.angular_noise_sigma_deg=0", "perception.voxel_size_m=0",
-                 "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.duration_s=0.25"};
+  o.overrides = {"estimate.position_sigma_m=0",
+                 "estimate.velocity_sigma_mps=0",
+                 "estimate.attitude_sigma_deg=0",
+                 "lidar.range_noise_sigma_m=0",
+                 "lidar.angular_noise_sigma_deg=0",
+                 "perception.voxel_size_m=0",
+                 "ugv_driver.open_loop.commands=[[0, 0, 0]]",
+                 "sim.duration_s=0.25"};
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   ASSERT_TRUE(sc.perception.filter_ugv_body);  // the default: the UGV's own box is not among the points
   Simulation sim(sc);
@@ -200,8 +206,11 @@ TEST(Simulation, UgvBodyIsAnObstacleForClearance) {
 
 TEST(Simulation, UgvDrivenIntoAPillarIsInCollision) {
   LoadOptions o;
-  o.overrides = {"world.source=primitives", "world.primitives.cylinders=[[1.0, 0.0, 0.0, 3.0, 0.3]]",
-                 "ugv_driver.open_loop.commands=[[0, 0.5, 0]]", "initial.uav_p_NB_N=[-1, 0, 1]", "sim.duration_s=3",
+  o.overrides = {"world.source=primitives",
+                 "world.primitives.cylinders=[[1.0, 0.0, 0.0, 3.0, 0.3]]",
+                 "ugv_driver.open_loop.commands=[[0, 0.5, 0]]",
+                 "initial.uav_p_NB_N=[-1, 0, 1]",
+                 "sim.duration_s=3",
                  "lidar.enabled=false"};
   const Scenario sc = load_scenario(CONISIM_SOURCE_DIR "/scenarios/open_loop_hover.yaml", o).scenario;
   Simulation sim(sc);
@@ -274,23 +283,23 @@ TEST(SimulationOutcome, APillarWithinTheClearanceIsACollisionAtItsFirstTick) {
 
 TEST(SimulationOutcome, FreeFallEndsAsGroundContact) {
   // No thrust, 2 m to the side of the UGV: the sphere meets the ground after about 0.3 s.
-  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[2, 0, 0.5]",
-                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
+  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]",
+                                    "initial.uav_p_NB_N=[2, 0, 0.5]", "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
   EXPECT_EQ(sim.outcome(), TrialOutcome::ground_contact);
   EXPECT_NEAR(sim.outcome_time(), std::sqrt(2.0 * (0.8 - 0.2) / 9.81), 0.05);
 }
 
 TEST(SimulationOutcome, FallingOntoTheDeckIsAUgvCollision) {
-  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[0, 0, 0.6]",
-                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
+  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]",
+                                    "initial.uav_p_NB_N=[0, 0, 0.6]", "ugv_driver.open_loop.commands=[[0, 0, 0]]"});
   EXPECT_EQ(sim.outcome(), TrialOutcome::ugv_collision);
   EXPECT_NE(sim.outcome_message().find("UGV body"), std::string::npos) << sim.outcome_message();
 }
 
 TEST(SimulationOutcome, ContactChecksCanBeSwitchedOffForDynamicsRuns) {
-  const Simulation sim = run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[2, 0, 0.5]",
-                                    "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.end_on_contact=false",
-                                    "sim.duration_s=0.5"});
+  const Simulation sim =
+      run_hover({"uav_controller.open_loop.commands=[[0, 0, 0, 0, 0]]", "initial.uav_p_NB_N=[2, 0, 0.5]",
+                 "ugv_driver.open_loop.commands=[[0, 0, 0]]", "sim.end_on_contact=false", "sim.duration_s=0.5"});
   EXPECT_EQ(sim.outcome(), TrialOutcome::completed);
 }
 
@@ -376,9 +385,9 @@ TEST(SimulationTask, LeaderFollowingHoldsItsPointBehindTheFastUgvWithoutObstacle
   // The fast class (1.5 m/s, 1.5 rad/s) through an empty map, CoNi-OA + CoNi-MPC with the UGV's
   // angular acceleration differenced from its gyro and kept in the model (measured RMSE 0.080 m,
   // seeds 1-3: 0.079-0.080 m; with the paper's beta = 0 it is 0.14-0.15 m: docs/trial.md).
-  const Simulation sim = run_scenario_file(
-      "leader_following_sparse.yaml", {"world.source=none", "ugv.v_max_mps=1.5", "ugv.omega_max_radps=1.5",
-                                       "ugv.imu.beta_mode=finite_difference", "uav_controller.mpc.use_beta=true"});
+  const Simulation sim = run_scenario_file("leader_following_sparse.yaml",
+                                           {"world.source=none", "ugv.v_max_mps=1.5", "ugv.omega_max_radps=1.5",
+                                            "ugv.imu.beta_mode=finite_difference", "uav_controller.mpc.use_beta=true"});
   EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
   EXPECT_GT(sim.metrics().ugv_path_m, 8.0);
   EXPECT_LT(sim.metrics().tracking_rmse_m, 0.1);
@@ -387,7 +396,8 @@ TEST(SimulationTask, LeaderFollowingHoldsItsPointBehindTheFastUgvWithoutObstacle
 TEST(SimulationTask, OrbitTracksItsCircleAroundADrivingUgv) {
   // Starting on the circle (phase 0); CoNi-OA's goals are the circle's points over the horizon with
   // their velocity fed forward (measured RMSE 0.037 m; 0.177 m without the feed-forward).
-  const Simulation sim = run_scenario_file("orbit_sparse.yaml", {"world.source=none", "initial.uav_p_NB_N=[2.0, 0.0, 0.5]"});
+  const Simulation sim =
+      run_scenario_file("orbit_sparse.yaml", {"world.source=none", "initial.uav_p_NB_N=[2.0, 0.0, 0.5]"});
   EXPECT_EQ(sim.outcome(), TrialOutcome::success) << sim.outcome_message();
   EXPECT_LT(sim.metrics().tracking_rmse_m, 0.1);
   EXPECT_GT(sim.metrics().uav_path_m, sim.metrics().ugv_path_m);  // it circles while it follows

@@ -57,7 +57,8 @@ TEST(UgvDriver, AWalledInStartHasNoGoalAndTheTrialSaysSo) {
   LoadOptions o;
   // Four walls around the start: nothing is reachable.
   o.overrides = {"world.source=primitives",
-                 "world.primitives.boxes=[[0, 2, 0.5, 4.4, 0.2, 1, 0], [0, -2, 0.5, 4.4, 0.2, 1, 0], [2, 0, 0.5, 0.2, 4.4, 1, 0], [-2, 0, 0.5, 0.2, 4.4, 1, 0]]"};
+                 "world.primitives.boxes=[[0, 2, 0.5, 4.4, 0.2, 1, 0], [0, -2, 0.5, 4.4, 0.2, 1, 0], [2, 0, 0.5, 0.2, "
+                 "4.4, 1, 0], [-2, 0, 0.5, 0.2, 4.4, 1, 0]]"};
   const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o);
   Simulation sim(l.scenario);
   EXPECT_TRUE(sim.ended());
@@ -71,7 +72,8 @@ TEST(UgvDriver, DrivesToItsGoalWithinItsLimitsWithoutTouchingAPillar) {
   for (const char* speed : {"ugv_slow", "ugv_fast"}) {
     LoadOptions o;
     o.overrides = {"uav_controller.type=open_loop", "sim.end_on_contact=false", "lidar.enabled=false"};
-    if (std::string(speed) == "ugv_fast") o.overrides.insert(o.overrides.end(), {"ugv.v_max_mps=1.5", "ugv.omega_max_radps=1.5"});
+    if (std::string(speed) == "ugv_fast")
+      o.overrides.insert(o.overrides.end(), {"ugv.v_max_mps=1.5", "ugv.omega_max_radps=1.5"});
     const LoadedScenario l = load_scenario(CONISIM_SOURCE_DIR "/scenarios/default.yaml", o);
     Simulation sim(l.scenario);
     double v_max = 0.0, w_max = 0.0;

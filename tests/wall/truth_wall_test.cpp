@@ -32,12 +32,15 @@ const std::vector<std::pair<std::string, std::set<std::string>>> kLayers = {
     {"world", {"core", "math", "world"}},
     {"sensors", {"core", "math", "dynamics", "msgs", "io", "world", "sensors"}},
     {"ugv", {"core", "math", "dynamics", "control", "world", "ugv"}},
-    {"config", {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "io", "world", "sensors",
-                "ugv", "config"}},
-    {"sim", {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack", "io", "world",
-             "sensors", "ugv", "config", "sim"}},
-    {"campaign", {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack", "io",
-                  "world", "sensors", "ugv", "config", "sim", "campaign"}},
+    {"config",
+     {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "io", "world", "sensors", "ugv",
+      "config"}},
+    {"sim",
+     {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack", "io", "world", "sensors",
+      "ugv", "config", "sim"}},
+    {"campaign",
+     {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack", "io", "world", "sensors",
+      "ugv", "config", "sim", "campaign"}},
 };
 const std::set<std::string> kUavSide = {"msgs", "control", "perception", "planning", "mpc", "stack"};
 // Third-party headers of the truth side and of the loader: the UAV side never sees a map or YAML.

@@ -34,7 +34,8 @@ TEST(World, RandomForestRespectsCountSpacingKeepOutAndSizes) {
     EXPECT_LE(std::abs(a.centre.y()), 10.0);
     EXPECT_NEAR(a.centre.z() - a.half_height, 0.0, 1e-12);
     EXPECT_NEAR(a.centre.z() + a.half_height, 3.0, 1e-12);
-    for (const auto& k : p.keep_out) EXPECT_GE(std::hypot(a.centre.x() - k[0], a.centre.y() - k[1]) - a.radius, k[2] - 1e-12);
+    for (const auto& k : p.keep_out)
+      EXPECT_GE(std::hypot(a.centre.x() - k[0], a.centre.y() - k[1]) - a.radius, k[2] - 1e-12);
     for (std::size_t j = i + 1; j < prims.size(); ++j)
       EXPECT_GE(std::hypot(a.centre.x() - prims[j].centre.x(), a.centre.y() - prims[j].centre.y()), 0.8);
   }

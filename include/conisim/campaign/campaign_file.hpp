@@ -22,13 +22,13 @@ namespace conisim {
 /// written, e.g. the fault counters) read as zeros.
 struct CampaignFileData {
   std::filesystem::path path;
-  std::string fingerprint;                 // /header/fingerprint (the journal's first line)
-  std::string campaign_file;               // /header/campaign_file ("" when absent)
+  std::string fingerprint;    // /header/fingerprint (the journal's first line)
+  std::string campaign_file;  // /header/campaign_file ("" when absent)
   std::int64_t trials_per_cell = 0;
   bool complete = false;
-  std::vector<std::string> axes;           // /header/axis_order, the first slowest
+  std::vector<std::string> axes;                           // /header/axis_order, the first slowest
   std::map<std::string, std::vector<std::string>> levels;  // /header/axes/AXIS: level names
-  std::vector<std::string> outcome_labels; // /enums/trial_outcome
+  std::vector<std::string> outcome_labels;                 // /enums/trial_outcome
   std::size_t rows = 0;
   std::map<std::string, std::vector<double>> numeric;       // /trials/NAME: records, cell, trial, level_AXIS
   std::map<std::string, std::vector<std::string>> strings;  // /trials/{key,seed,message}

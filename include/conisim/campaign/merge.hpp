@@ -7,9 +7,9 @@
 namespace conisim {
 
 struct MergeSummary {
-  int shards = 0, of = 0;       // shards merged, of how many the campaign was cut into
+  int shards = 0, of = 0;  // shards merged, of how many the campaign was cut into
   std::int64_t trials = 0;
-  bool complete = false;        // every shard present and complete
+  bool complete = false;  // every shard present and complete
 };
 /// Joins the campaign.h5 files of shards (files or their directories) into one, sorted by trial.
 /// Refuses shards of different campaigns, of different cuts, a shard given twice, and trials

@@ -20,11 +20,11 @@ struct TrialRecord {
   std::int64_t index = 0;
   std::string key;
   std::uint64_t seed = 0;
-  bool ran = true;                // false: the trial could not be set up or threw (message says why)
+  bool ran = true;  // false: the trial could not be set up or threw (message says why)
   TrialOutcome outcome = TrialOutcome::completed;
   double outcome_time_s = 0.0;
   std::vector<double> metrics = std::vector<double>(record_metric_infos().size(), 0.0);  // record_metric_infos() order
-  double wall_time_s = 0.0;       // with the wall-clock metrics, the only fields that differ between runs
+  double wall_time_s = 0.0;  // with the wall-clock metrics, the only fields that differ between runs
   std::string message;
 
   /// The record metric `name` (std::out_of_range for a name that is not a record metric).

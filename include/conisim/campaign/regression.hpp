@@ -24,8 +24,8 @@ struct PlannerFloor {
 };
 
 struct FloorsFile {
-  std::string campaign;       // the campaign name the floors belong to
-  std::int64_t slack = 2;     // floor = measured - slack when refreshed
+  std::string campaign;    // the campaign name the floors belong to
+  std::int64_t slack = 2;  // floor = measured - slack when refreshed
   std::vector<PlannerFloor> floors;
 };
 
@@ -36,8 +36,9 @@ FloorsFile load_floors(const std::filesystem::path& file);
 void save_floors(const FloorsFile& f, const std::filesystem::path& file, const std::string& provenance);
 
 enum class FloorStatus { pass, below_floor, missing_planner };
-inline constexpr EnumLabel<FloorStatus> kFloorStatusLabels[] = {
-    {FloorStatus::pass, "pass"}, {FloorStatus::below_floor, "below_floor"}, {FloorStatus::missing_planner, "missing_planner"}};
+inline constexpr EnumLabel<FloorStatus> kFloorStatusLabels[] = {{FloorStatus::pass, "pass"},
+                                                                {FloorStatus::below_floor, "below_floor"},
+                                                                {FloorStatus::missing_planner, "missing_planner"}};
 inline std::span<const EnumLabel<FloorStatus>> enum_labels(FloorStatus) { return kFloorStatusLabels; }
 
 struct FloorCheck {

@@ -15,12 +15,12 @@
 namespace conisim {
 
 struct CampaignRunOptions {
-  std::filesystem::path out_dir;  // journal.tsv and campaign.h5 go here
-  int jobs = 1;                   // worker processes
-  int shard = 1, shards = 1;      // run trials whose index % shards == shard - 1
-  double progress_period_s = 5.0; // a progress line on the log this often
-  bool progress_bar = false;      // a terminal: one bar redrawn in place (twice a second) instead
-  int time_series_override = -1;  // >= 0: a TimeSeriesMode replacing the campaign file's
+  std::filesystem::path out_dir;   // journal.tsv and campaign.h5 go here
+  int jobs = 1;                    // worker processes
+  int shard = 1, shards = 1;       // run trials whose index % shards == shard - 1
+  double progress_period_s = 5.0;  // a progress line on the log this often
+  bool progress_bar = false;       // a terminal: one bar redrawn in place (twice a second) instead
+  int time_series_override = -1;   // >= 0: a TimeSeriesMode replacing the campaign file's
   /// Polled while the trials run (the CLI's SIGINT/SIGTERM flag): true stops the workers, and the
   /// file holds the trials finished so far. Empty: never.
   std::function<bool()> stop_requested;
@@ -51,7 +51,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
 /// One trial in this process (what each worker does). With a non-empty `series_h5` and a
 /// `mode` other than none, the trial's full time series go there (`conisim run`'s layout) when
 /// the mode keeps the trial (failures: every outcome but success).
-TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial, const std::filesystem::path& series_h5 = {},
-                               TimeSeriesMode mode = TimeSeriesMode::none);
+TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial,
+                               const std::filesystem::path& series_h5 = {}, TimeSeriesMode mode = TimeSeriesMode::none);
 
 }  // namespace conisim

@@ -35,11 +35,11 @@ inline std::span<const EnumLabel<TimeSeriesMode>> enum_labels(TimeSeriesMode) { 
 
 struct CampaignSpec {
   std::string name;
-  std::filesystem::path file;            // the campaign file itself
-  std::filesystem::path base;            // base scenario, resolved against the campaign file's directory
+  std::filesystem::path file;  // the campaign file itself
+  std::filesystem::path base;  // base scenario, resolved against the campaign file's directory
   std::uint64_t seed = 1;
-  int trials = 1;                        // per cell
-  std::vector<std::string> overrides;    // for every trial, before the levels'
+  int trials = 1;                          // per cell
+  std::vector<std::string> overrides;      // for every trial, before the levels'
   std::vector<SourceMark> override_marks;  // where each is written in the campaign file
   std::vector<CampaignAxis> axes;
   TimeSeriesMode time_series = TimeSeriesMode::none;  // not part of the records: a resume may change it
@@ -53,7 +53,7 @@ struct CampaignTrial {
   std::vector<int> levels;
   int trial = 0;
   std::uint64_t seed = 0;
-  std::string key;         // "planner=coni_oa/density=sparse/trial=3"
+  std::string key;  // "planner=coni_oa/density=sparse/trial=3"
 };
 
 /// At most this many trials in one campaign (cells x trials): a bigger expansion is a typo, and

@@ -16,16 +16,16 @@
 namespace conisim {
 
 struct TableCell {
-  std::vector<std::string> row;     // level names of the row axes
-  std::string speed;                // "" without a speed axis
+  std::vector<std::string> row;  // level names of the row axes
+  std::string speed;             // "" without a speed axis
   std::string planner;
   std::int64_t successes = 0, trials = 0, missing = 0;  // trials: records counted; missing: expected - present
   // Trials whose map leaves the UGV no reachable goal (outcome no_ugv_goal): the UGV cannot
   // drive, whatever the planner, so they are left out of n and shown beside it.
   std::int64_t excluded = 0;
   Interval ci;
-  double paper_percent = -1.0;      // Table I's value; < 0: none
-  double mcnemar_p = -1.0;          // coni_oa against this planner; < 0: not applicable
+  double paper_percent = -1.0;  // Table I's value; < 0: none
+  double mcnemar_p = -1.0;      // coni_oa against this planner; < 0: not applicable
   std::int64_t discordant_coni_only = 0, discordant_other_only = 0;
   std::map<std::string, std::int64_t> outcomes;  // outcome label (or "not_run") -> count
 };
@@ -37,7 +37,7 @@ struct CampaignTable {
   std::vector<std::string> speeds;  // {""} without a speed axis
   std::vector<std::string> planners;
   std::int64_t trials_per_cell = 0;
-  std::vector<TableCell> cells;     // rows x speeds x planners, in that order
+  std::vector<TableCell> cells;  // rows x speeds x planners, in that order
   const TableCell& at(std::size_t row, std::size_t speed, std::size_t planner) const {
     return cells[(row * speeds.size() + speed) * planners.size() + planner];
   }

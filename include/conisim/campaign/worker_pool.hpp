@@ -8,9 +8,9 @@
 namespace conisim {
 
 struct WorkerPoolOptions {
-  int jobs = 1;                                  // worker processes (at most one per task)
-  std::function<bool()> stop_requested;          // polled by the parent; true: the workers are sent SIGTERM
-  double progress_period_s = 5.0;                // `progress` is called this often
+  int jobs = 1;                          // worker processes (at most one per task)
+  std::function<bool()> stop_requested;  // polled by the parent; true: the workers are sent SIGTERM
+  double progress_period_s = 5.0;        // `progress` is called this often
   std::function<void(std::int64_t finished, double elapsed_s)> progress;  // in the parent
 };
 

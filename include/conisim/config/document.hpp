@@ -50,9 +50,8 @@ std::string flow_yaml(const ConfigNode& n);
 /// Reads `n` (at key path `path`) into `field` as the scenario loader reads a field of that type,
 /// checking the range: ConfigError wrong_type / out_of_range at the value, with the loader's
 /// messages. Defined for double, bool, std::string, int, std::int64_t and std::uint64_t.
-template <class T>
-void read_config_value(const ConfigNode& n, const std::string& path, T& field, const char* unit = "-",
-                       const Check& check = Check::any());
+template <class T> void read_config_value(const ConfigNode& n, const std::string& path, T& field,
+                                          const char* unit = "-", const Check& check = Check::any());
 
 /// The index of n's label in `labels` (what read_config_enum uses).
 std::size_t read_config_label(const ConfigNode& n, const std::string& path, const std::vector<std::string>& labels);

@@ -20,8 +20,8 @@ struct LoadOptions {
 
 struct LoadedScenario {
   Scenario scenario;
-  std::string resolved_yaml;             // every key with its value: a self-contained scenario
-  std::vector<std::string> sources;      // files read, in order
+  std::string resolved_yaml;         // every key with its value: a self-contained scenario
+  std::vector<std::string> sources;  // files read, in order
 };
 
 /// Loads a scenario file. Throws ConfigError (file, line, column, key, what was expected).

@@ -24,18 +24,18 @@ namespace conisim {
 
 /// Scheduler rates and global constants. Every rate must divide physics_rate_hz.
 struct SimOptions {
-  double duration_s = 10.0;             // simulated time (s)
-  double physics_rate_hz = 1000.0;      // RK4 step rate (Hz)
-  double control_rate_hz = 100.0;       // UAV stack (planner + controller) rate (Hz)
-  double ugv_control_rate_hz = 50.0;    // UGV driver rate (Hz)
-  double record_rate_hz = 100.0;        // time-series sample rate in the output (Hz)
-  int record_lidar_every = 10;          // store every k-th LiDAR frame the UAV stack received (points in N); 0 = none
-  std::uint64_t seed = 1;               // run seed; named noise streams derive from it
-  double gravity_mps2 = 9.81;           // (m/s^2)
+  double duration_s = 10.0;           // simulated time (s)
+  double physics_rate_hz = 1000.0;    // RK4 step rate (Hz)
+  double control_rate_hz = 100.0;     // UAV stack (planner + controller) rate (Hz)
+  double ugv_control_rate_hz = 50.0;  // UGV driver rate (Hz)
+  double record_rate_hz = 100.0;      // time-series sample rate in the output (Hz)
+  int record_lidar_every = 10;        // store every k-th LiDAR frame the UAV stack received (points in N); 0 = none
+  std::uint64_t seed = 1;             // run seed; named noise streams derive from it
+  double gravity_mps2 = 9.81;         // (m/s^2)
   double max_relative_distance_m = 100.0;  // |p_NB_N| beyond this ends the run as diverged (m)
-  double collision_clearance_m = 0.1;   // the UAV sphere nearer than this to an obstacle or the UGV is a collision (m)
-  double control_latency_s = 0.0;       // commands reach the body-rate loop this long after their control tick (s)
-  bool end_on_contact = true;           // collision, UGV collision and ground contact end the run (off: dynamics checks)
+  double collision_clearance_m = 0.1;  // the UAV sphere nearer than this to an obstacle or the UGV is a collision (m)
+  double control_latency_s = 0.0;      // commands reach the body-rate loop this long after their control tick (s)
+  bool end_on_contact = true;          // collision, UGV collision and ground contact end the run (off: dynamics checks)
 
   template <class A> void visit(A& a) {
     a("duration_s", duration_s, "s", Check::positive());
@@ -55,14 +55,14 @@ struct SimOptions {
 
 /// Initial conditions. The UAV starts relative to the UGV (the stack's own coordinates).
 struct InitialState {
-  Eigen::Vector3d uav_p_NB_N{1.0, 0.0, 0.5};       // (m)
-  Eigen::Vector3d uav_v_NB_N{0.0, 0.0, 0.0};       // (m/s)
-  Eigen::Vector3d uav_rpy_NB_deg{0.0, 0.0, 0.0};   // roll, pitch, yaw of B in N, Z-Y-X (deg)
-  bool uav_rotors_at_hover = true;                 // rotors spinning at hover speed, else at rest
-  Eigen::Vector2d ugv_xy_W_m{0.0, 0.0};            // (m)
-  double ugv_yaw_deg = 0.0;                        // (deg)
-  double ugv_speed_mps = 0.0;                      // (m/s)
-  double ugv_yaw_rate_radps = 0.0;                 // (rad/s)
+  Eigen::Vector3d uav_p_NB_N{1.0, 0.0, 0.5};      // (m)
+  Eigen::Vector3d uav_v_NB_N{0.0, 0.0, 0.0};      // (m/s)
+  Eigen::Vector3d uav_rpy_NB_deg{0.0, 0.0, 0.0};  // roll, pitch, yaw of B in N, Z-Y-X (deg)
+  bool uav_rotors_at_hover = true;                // rotors spinning at hover speed, else at rest
+  Eigen::Vector2d ugv_xy_W_m{0.0, 0.0};           // (m)
+  double ugv_yaw_deg = 0.0;                       // (deg)
+  double ugv_speed_mps = 0.0;                     // (m/s)
+  double ugv_yaw_rate_radps = 0.0;                // (rad/s)
 
   template <class A> void visit(A& a) {
     a("uav_p_NB_N", uav_p_NB_N, "m", Check::any());

@@ -23,9 +23,9 @@ inline std::span<const EnumLabel<ControlStatus>> enum_labels(ControlStatus) { re
 /// What the latest compute() did, for logs and metrics.
 struct ControlReport {
   ControlStatus status = ControlStatus::ok;
-  int solver_status = 0;       // the controller's own status enum (NmpcStatus for mpc), as an integer
-  int iterations = 0;          // solver iterations (0 when there is no solver)
-  double compute_time_s = 0.0; // wall time of compute() (s)
+  int solver_status = 0;        // the controller's own status enum (NmpcStatus for mpc), as an integer
+  int iterations = 0;           // solver iterations (0 when there is no solver)
+  double compute_time_s = 0.0;  // wall time of compute() (s)
   std::string message;
 };
 
@@ -35,7 +35,8 @@ class UavController {
   virtual const char* name() const = 0;
   /// Writes the command for this tick. `ref` is the reference in N (points at ref.dt_s after
   /// obs.t_s); `budget_s` the wall-time budget (0: none). Never throws for numerical trouble.
-  virtual ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) = 0;
+  virtual ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s,
+                                ControlInput* u) = 0;
   virtual const ControlReport& report() const = 0;
   /// Whether compute() uses the reference: the stack plans only for a controller that does.
   virtual bool tracks_reference() const = 0;
@@ -47,7 +48,8 @@ class OpenLoopController final : public UavController {
  public:
   explicit OpenLoopController(const CommandSchedule& schedule) : schedule_(schedule) {}
   const char* name() const override { return "open_loop"; }
-  ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) override;
+  ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s,
+                        ControlInput* u) override;
   const ControlReport& report() const override { return report_; }
   bool tracks_reference() const override { return false; }
 

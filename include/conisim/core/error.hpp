@@ -6,9 +6,9 @@ namespace conisim {
 
 /// Where a configuration value came from: a file (1-based line and column), or a --set override.
 struct SourceMark {
-  std::string file;  // path as given, "<embedded>/...", or "--set #k"
-  int line = 0;      // 1-based; 0 when unknown
-  int column = 0;    // 1-based; 0 when unknown
+  std::string file;         // path as given, "<embedded>/...", or "--set #k"
+  int line = 0;             // 1-based; 0 when unknown
+  int column = 0;           // 1-based; 0 when unknown
   std::string str() const;  // "file:line:col" (or just "file")
 };
 

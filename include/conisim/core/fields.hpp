@@ -71,7 +71,8 @@ struct InputError : std::runtime_error {
 /// path relative to the struct being validated ("rate_loop.rate_hz"); the loader prefixes the
 /// section and adds the file and line where that key was set.
 struct ValidationError : std::runtime_error {
-  ValidationError(std::string key_path, const std::string& message) : std::runtime_error(message), key(std::move(key_path)) {}
+  ValidationError(std::string key_path, const std::string& message)
+      : std::runtime_error(message), key(std::move(key_path)) {}
   std::string key;
 };
 

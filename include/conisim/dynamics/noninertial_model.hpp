@@ -23,8 +23,12 @@ template <class S> using InputVec = Eigen::Matrix<S, kInputDim, 1>;
 template <class S> using NonInertialVec = Eigen::Matrix<S, kNonInertialDim, 1>;
 
 /// Index helpers for the packed vectors.
-struct StateIdx { static constexpr int p = 0, v = 3, q = 6; };
-struct NonInertialIdx { static constexpr int a_imu = 0, omega = 3, beta = 6; };
+struct StateIdx {
+  static constexpr int p = 0, v = 3, q = 6;
+};
+struct NonInertialIdx {
+  static constexpr int a_imu = 0, omega = 3, beta = 6;
+};
 
 /// f_N(x, u, N): time derivative of the relative state (Eq. 1).
 /// The packed vectors split into named parts.
@@ -34,32 +38,35 @@ template <class S> struct NonInertialArgs {
   S T;
   Vec3<S> omega_b, a_imu, omega, beta;
   NonInertialArgs(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n)
-      : p(x.template segment<3>(StateIdx::p)), v(x.template segment<3>(StateIdx::v)),
-        q(x.template segment<4>(StateIdx::q)), T(u[0]), omega_b(u.template segment<3>(1)),
-        a_imu(n.template segment<3>(NonInertialIdx::a_imu)), omega(n.template segment<3>(NonInertialIdx::omega)),
+      : p(x.template segment<3>(StateIdx::p)),
+        v(x.template segment<3>(StateIdx::v)),
+        q(x.template segment<4>(StateIdx::q)),
+        T(u[0]),
+        omega_b(u.template segment<3>(1)),
+        a_imu(n.template segment<3>(NonInertialIdx::a_imu)),
+        omega(n.template segment<3>(NonInertialIdx::omega)),
         beta(n.template segment<3>(NonInertialIdx::beta)) {}
 };
 
-template <class S>
-StateVec<S> f_noninertial(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n) {
+template <class S> StateVec<S> f_noninertial(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n) {
   const NonInertialArgs<S> a(x, u, n);
   const Vec3<S>&p = a.p, &v = a.v, &a_imu = a.a_imu, &omega = a.omega, &beta = a.beta, &omega_b = a.omega_b;
   const Vec4<S>& q = a.q;
 
   StateVec<S> xdot;
   xdot.template segment<3>(StateIdx::p) = v;
-  xdot.template segment<3>(StateIdx::v) = -beta.cross(p) - S(2) * omega.cross(v) - omega.cross(omega.cross(p)) +
-                                          a.T * quat_z_axis(q) - a_imu;
+  xdot.template segment<3>(StateIdx::v) =
+      -beta.cross(p) - S(2) * omega.cross(v) - omega.cross(omega.cross(p)) + a.T * quat_z_axis(q) - a_imu;
   xdot.template segment<4>(StateIdx::q) =
       S(0.5) * (quat_mul<S>(q, quat_pure<S>(omega_b)) - quat_mul<S>(quat_pure<S>(omega), q));
   return xdot;
 }
 
 /// Analytic Jacobians of f_noninertial with respect to x, u and N (any pointer may be null).
-template <class S>
-void f_noninertial_jacobians(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n,
-                             Eigen::Matrix<S, kStateDim, kStateDim>* dx, Eigen::Matrix<S, kStateDim, kInputDim>* du,
-                             Eigen::Matrix<S, kStateDim, kNonInertialDim>* dn) {
+template <class S> void f_noninertial_jacobians(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n,
+                                                Eigen::Matrix<S, kStateDim, kStateDim>* dx,
+                                                Eigen::Matrix<S, kStateDim, kInputDim>* du,
+                                                Eigen::Matrix<S, kStateDim, kNonInertialDim>* dn) {
   const NonInertialArgs<S> a(x, u, n);
   const Vec3<S>&p = a.p, &v = a.v, &omega = a.omega, &beta = a.beta, &omega_b = a.omega_b;
   const Vec4<S>& q = a.q;

@@ -11,13 +11,13 @@ namespace conisim {
 
 /// Gains of the body-rate PID, as angular accelerations per rate error (so they scale with J).
 struct RateLoopParams {
-  double rate_hz = 1000.0;                       // loop rate (Hz); >= 500, divides the physics rate
-  Eigen::Vector3d kp{70.0, 70.0, 35.0};          // (1/s)
-  Eigen::Vector3d ki{0.0, 0.0, 0.0};             // (1/s^2); 0: the simulated airframe has no torque
-                                                 // bias to reject, and an integrator on this type-1
-                                                 // plant only adds a slow tail (docs/dynamics.md)
-  Eigen::Vector3d kd{1.6, 1.6, 0.8};             // (-), on the measured rate (no derivative kick)
-  double integral_limit_rad = 0.5;               // |integral of rate error| cap (rad), anti-windup
+  double rate_hz = 1000.0;               // loop rate (Hz); >= 500, divides the physics rate
+  Eigen::Vector3d kp{70.0, 70.0, 35.0};  // (1/s)
+  Eigen::Vector3d ki{0.0, 0.0, 0.0};     // (1/s^2); 0: the simulated airframe has no torque
+                                         // bias to reject, and an integrator on this type-1
+                                         // plant only adds a slow tail (docs/dynamics.md)
+  Eigen::Vector3d kd{1.6, 1.6, 0.8};     // (-), on the measured rate (no derivative kick)
+  double integral_limit_rad = 0.5;       // |integral of rate error| cap (rad), anti-windup
 
   template <class A> void visit(A& a) {
     a("rate_hz", rate_hz, "Hz", Check::at_least(500.0));
@@ -33,14 +33,14 @@ struct RateLoopParams {
 struct QuadrotorParams {
   double mass_kg = 0.974;
   Eigen::Vector3d inertia_kgm2{0.0049, 0.0049, 0.0088};  // principal moments (kg m^2)
-  double arm_length_m = 0.125;                            // centre to rotor axis (m), X layout
-  double thrust_to_weight = 2.78;                         // all rotors at full thrust / weight (-)
-  double rotor_thrust_coeff = 2.0e-6;                     // f = k_f w^2 (N s^2/rad^2)
-  double rotor_torque_ratio_m = 0.016;                    // yaw drag torque per rotor thrust (m)
-  double motor_time_constant_s = 0.033;                   // first-order rotor speed lag (s)
-  double min_rotor_thrust_N = 0.0;                        // idle thrust per rotor (N)
-  Eigen::Vector3d rotor_drag_per_mass{0.3, 0.3, 0.0};     // linear rotor drag D (1/s): a_drag = -R D R^T v
-  double collision_radius_m = 0.2;                        // sphere enclosing the vehicle (m)
+  double arm_length_m = 0.125;                           // centre to rotor axis (m), X layout
+  double thrust_to_weight = 2.78;                        // all rotors at full thrust / weight (-)
+  double rotor_thrust_coeff = 2.0e-6;                    // f = k_f w^2 (N s^2/rad^2)
+  double rotor_torque_ratio_m = 0.016;                   // yaw drag torque per rotor thrust (m)
+  double motor_time_constant_s = 0.033;                  // first-order rotor speed lag (s)
+  double min_rotor_thrust_N = 0.0;                       // idle thrust per rotor (N)
+  Eigen::Vector3d rotor_drag_per_mass{0.3, 0.3, 0.0};    // linear rotor drag D (1/s): a_drag = -R D R^T v
+  double collision_radius_m = 0.2;                       // sphere enclosing the vehicle (m)
   RateLoopParams rate_loop;
 
   template <class A> void visit(A& a) {
@@ -62,10 +62,10 @@ struct QuadrotorParams {
 
 /// Full world-frame state. Packed layout for the integrator: [p(3) v(3) q(4, wxyz) omega(3) w(4)].
 struct QuadrotorState {
-  Eigen::Vector3d p_WB_W = Eigen::Vector3d::Zero();     // (m)
-  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();     // (m/s)
+  Eigen::Vector3d p_WB_W = Eigen::Vector3d::Zero();  // (m)
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();  // (m/s)
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();    // body rate (rad/s)
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();      // body rate (rad/s)
   Eigen::Vector4d rotor_speed = Eigen::Vector4d::Zero();  // (rad/s)
 
   using Packed = Eigen::Matrix<double, 17, 1>;
@@ -80,9 +80,9 @@ class QuadrotorModel {
 
   const QuadrotorParams& params() const { return params_; }
   double gravity() const { return gravity_; }
-  double max_rotor_thrust() const { return f_max_; }    // (N)
-  double max_rotor_speed() const { return w_max_; }     // (rad/s)
-  double hover_rotor_speed() const;                      // (rad/s)
+  double max_rotor_thrust() const { return f_max_; }  // (N)
+  double max_rotor_speed() const { return w_max_; }   // (rad/s)
+  double hover_rotor_speed() const;                   // (rad/s)
   /// Rotor positions in B (m) and yaw-torque signs; rotor i at azimuth 45 + 90 i deg.
   const Eigen::Matrix<double, 3, 4>& rotor_positions_B() const { return r_B_; }
   /// [F; tau_B] = A f, with f the four rotor thrusts (N).

@@ -19,15 +19,15 @@ inline std::span<const EnumLabel<BetaMode>> enum_labels(BetaMode) { return kBeta
 
 /// The UGV's IMU, mounted at the origin of N with N's axes.
 struct ImuParams {
-  double rate_hz = 200.0;                               // sample rate (Hz); divides the physics rate
-  double accel_noise_sigma_mps2 = 0.02;                 // white noise per sample (m/s^2)
-  double gyro_noise_sigma_radps = 0.002;                // white noise per sample (rad/s)
+  double rate_hz = 200.0;                                     // sample rate (Hz); divides the physics rate
+  double accel_noise_sigma_mps2 = 0.02;                       // white noise per sample (m/s^2)
+  double gyro_noise_sigma_radps = 0.002;                      // white noise per sample (rad/s)
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();  // initial bias (m/s^2)
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  // initial bias (rad/s)
-  double accel_bias_walk = 0.0;                         // bias random walk (m/s^2/sqrt(s))
-  double gyro_bias_walk = 0.0;                          // bias random walk (rad/s/sqrt(s))
-  BetaMode beta_mode = BetaMode::zero;                  // the paper sets beta = 0
-  double beta_filter_time_constant_s = 0.05;            // low-pass on the differenced rate (s); 0 = raw
+  double accel_bias_walk = 0.0;                               // bias random walk (m/s^2/sqrt(s))
+  double gyro_bias_walk = 0.0;                                // bias random walk (rad/s/sqrt(s))
+  BetaMode beta_mode = BetaMode::zero;                        // the paper sets beta = 0
+  double beta_filter_time_constant_s = 0.05;                  // low-pass on the differenced rate (s); 0 = raw
 
   template <class A> void visit(A& a) {
     a("rate_hz", rate_hz, "Hz", Check::positive());
@@ -43,14 +43,14 @@ struct ImuParams {
 };
 
 struct UgvParams {
-  Eigen::Vector3d body_size_m{0.60, 0.45, 0.30};      // box length, width, height (m)
-  double frame_height_m = 0.30;                        // N's origin (deck top centre) above ground (m)
-  double v_max_mps = 0.5;                              // |forward speed| limit (m/s); slow class
-  double omega_max_radps = 0.5;                        // |yaw rate| limit (rad/s); slow class
-  double a_max_mps2 = 1.0;                             // |forward acceleration| limit (m/s^2)
-  double alpha_max_radps2 = 2.0;                       // |yaw acceleration| limit (rad/s^2)
-  double velocity_time_constant_s = 0.2;               // speed tracking lag (s)
-  double yaw_rate_time_constant_s = 0.1;               // yaw-rate tracking lag (s)
+  Eigen::Vector3d body_size_m{0.60, 0.45, 0.30};  // box length, width, height (m)
+  double frame_height_m = 0.30;                   // N's origin (deck top centre) above ground (m)
+  double v_max_mps = 0.5;                         // |forward speed| limit (m/s); slow class
+  double omega_max_radps = 0.5;                   // |yaw rate| limit (rad/s); slow class
+  double a_max_mps2 = 1.0;                        // |forward acceleration| limit (m/s^2)
+  double alpha_max_radps2 = 2.0;                  // |yaw acceleration| limit (rad/s^2)
+  double velocity_time_constant_s = 0.2;          // speed tracking lag (s)
+  double yaw_rate_time_constant_s = 0.1;          // yaw-rate tracking lag (s)
   ImuParams imu;
 
   template <class A> void visit(A& a) {
@@ -69,8 +69,8 @@ struct UgvParams {
 /// Planar state. Packed layout: [x, y, yaw, v, omega].
 struct UgvState {
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
-  double v_mps = 0.0;       // forward speed (m/s)
-  double omega_radps = 0.0; // yaw rate (rad/s)
+  double v_mps = 0.0;        // forward speed (m/s)
+  double omega_radps = 0.0;  // yaw rate (rad/s)
 
   using Packed = Eigen::Matrix<double, 5, 1>;
   Packed pack() const { return Packed(x_m, y_m, yaw_rad, v_mps, omega_radps); }
@@ -85,9 +85,9 @@ struct UgvCommand {
 
 /// 3D kinematics of frame N in W at one instant (what relative states and the IMU are made of).
 struct FrameKinematics {
-  Eigen::Vector3d p_WN_W, v_WN_W, a_WN_W;   // (m), (m/s), (m/s^2)
+  Eigen::Vector3d p_WN_W, v_WN_W, a_WN_W;  // (m), (m/s), (m/s^2)
   Eigen::Quaterniond q_WN;
-  Eigen::Vector3d omega_N, beta_N;          // body rate (rad/s) and angular acceleration (rad/s^2), in N
+  Eigen::Vector3d omega_N, beta_N;  // body rate (rad/s) and angular acceleration (rad/s^2), in N
 };
 
 class UgvModel {

@@ -16,9 +16,8 @@ namespace conisim::io {
 
 /// Calls on_row(const double (&v)[3], int line) for each data row. `what` names the file's kind
 /// in messages ("point-cloud file"), `expected` the row layout ("'x,y,z'").
-template <class F>
-void for_each_csv_row3(const std::filesystem::path& file, const char* what, const char* expected, bool extra_columns_ok,
-                       F&& on_row) {
+template <class F> void for_each_csv_row3(const std::filesystem::path& file, const char* what, const char* expected,
+                                          bool extra_columns_ok, F&& on_row) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open " + what);
   std::string line;

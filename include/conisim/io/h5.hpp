@@ -12,10 +12,10 @@ namespace conisim::io {
 
 /// Attributes every numeric dataset carries.
 struct DatasetInfo {
-  std::string units;        // "m", "m/s", "rad/s", "-" ...
-  std::string frame;        // "W", "N", "B", "W<-B" for rotations, "" when not a geometric quantity
+  std::string units;  // "m", "m/s", "rad/s", "-" ...
+  std::string frame;  // "W", "N", "B", "W<-B" for rotations, "" when not a geometric quantity
   std::string description;
-  std::string columns;      // comma-separated column names, e.g. "x,y,z" or "w,x,y,z"
+  std::string columns;  // comma-separated column names, e.g. "x,y,z" or "w,x,y,z"
 };
 
 class H5Writer {

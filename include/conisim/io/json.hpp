@@ -52,10 +52,7 @@ class JsonWriter {
   JsonWriter& null();
 
   /// key(name).value(v): one member of the current object.
-  template <class T>
-  JsonWriter& field(std::string_view name, const T& v) {
-    return key(name).value(v);
-  }
+  template <class T> JsonWriter& field(std::string_view name, const T& v) { return key(name).value(v); }
 
   /// True once the top-level value is complete.
   bool done() const { return stack_.empty() && wrote_top_; }

@@ -22,7 +22,8 @@ struct Quat4 {
 inline Quat4 nlerp(const Quat4& qa, const Quat4& dq, double dq2, double s) {
   Quat4 q{qa.x + s * dq.x, qa.y + s * dq.y, qa.z + s * dq.z, qa.w + s * dq.w};
   const double k = s * (1.0 - s) * dq2;
-  const double scale = k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  const double scale =
+      k < 1e-6 ? 1.0 + 0.5 * k + 0.375 * k * k : 1.0 / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   return {q.x * scale, q.y * scale, q.z * scale, q.w * scale};
 }
 inline Quat4 quat4(const Eigen::Vector4d& c) { return {c[0], c[1], c[2], c[3]}; }

@@ -50,7 +50,8 @@ class Rng {
     const std::uint64_t bits = next_u64();
     const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(bits));
     const int iz = static_cast<int>((bits >> 32) & 127);
-    const std::uint32_t mag = hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
+    const std::uint32_t mag =
+        hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
     if (mag < kZiggurat.kn[iz]) return hz * kZiggurat.wn[iz];  // inside the layer's rectangle: ~98 % of draws
     return normal_slow(hz, iz);
   }

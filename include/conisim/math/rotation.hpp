@@ -25,10 +25,9 @@ template <class S> Mat3<S> skew(const Vec3<S>& v) {
 
 /// Hamilton product a (x) b, both stored [w, x, y, z].
 template <class S> Vec4<S> quat_mul(const Vec4<S>& a, const Vec4<S>& b) {
-  return Vec4<S>(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                 a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                 a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                 a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+  return Vec4<S>(
+      a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+      a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
 }
 
 /// Left-multiplication matrix: quat_mul(a, b) = quat_left(a) * b.

@@ -17,7 +17,8 @@ inline std::span<const EnumLabel<ControllerType>> enum_labels(ControllerType) { 
 
 struct ControllerConfig {
   ControllerType type = ControllerType::open_loop;
-  CommandSchedule open_loop{Interpolation::hold, {{0.0, 9.81, 0.0, 0.0, 0.0}}};  // rows [t (s), T (m/s^2), Omega_B (rad/s)]; default hover
+  CommandSchedule open_loop{Interpolation::hold,
+                            {{0.0, 9.81, 0.0, 0.0, 0.0}}};  // rows [t (s), T (m/s^2), Omega_B (rad/s)]; default hover
   double budget_s = 0.0;  // wall-time budget per control tick (s); 0 = none, so results never depend on the machine
   NmpcParams mpc;
 

@@ -23,7 +23,8 @@ class MpcController final : public UavController {
  public:
   MpcController(const NmpcParams& params, double gravity_mps2);
   const char* name() const override { return "mpc"; }
-  ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s, ControlInput* u) override;
+  ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s,
+                        ControlInput* u) override;
   const ControlReport& report() const override { return report_; }
   bool tracks_reference() const override { return true; }
   const MpcCounters& counters() const { return counters_; }

@@ -43,21 +43,21 @@ inline std::span<const EnumLabel<MuStrategy>> enum_labels(MuStrategy) { return k
 /// Ipopt options, by Ipopt's own names (Ipopt 3.11 documentation). Defaults measured for this
 /// problem (docs/mpc.md).
 struct IpoptOptions {
-  double tol = 1e-4;                   // tol
-  double acceptable_tol = 1e-3;        // acceptable_tol
-  int acceptable_iter = 1;             // acceptable_iter
-  int max_iter = 3;                    // max_iter of warm-started solves: the real-time cap
-  int cold_max_iter = 100;             // max_iter of a cold start (the first solve, after a reset)
+  double tol = 1e-4;                              // tol
+  double acceptable_tol = 1e-3;                   // acceptable_tol
+  int acceptable_iter = 1;                        // acceptable_iter
+  int max_iter = 3;                               // max_iter of warm-started solves: the real-time cap
+  int cold_max_iter = 100;                        // max_iter of a cold start (the first solve, after a reset)
   MuStrategy mu_strategy = MuStrategy::monotone;  // mu_strategy
-  double mu_init = 1e-6;               // mu_init (a warm start is near the central path)
-  bool warm_start_init_point = true;   // warm_start_init_point
-  double warm_start_push = 1e-9;       // every warm_start_*_push and warm_start_*_frac
-  int mumps_scaling = 0;               // mumps_scaling (0: none; 77, MUMPS' default, costs ~30 % here)
-  int mumps_permuting_scaling = 0;     // mumps_permuting_scaling
-  double mumps_pivtol = 0.0;           // mumps_pivtol
-  int min_refinement_steps = 0;        // min_refinement_steps
-  int mumps_mem_percent = 1000;        // mumps_mem_percent (workspace headroom, %)
-  int print_level = 0;                 // print_level (0 silent .. 12)
+  double mu_init = 1e-6;                          // mu_init (a warm start is near the central path)
+  bool warm_start_init_point = true;              // warm_start_init_point
+  double warm_start_push = 1e-9;                  // every warm_start_*_push and warm_start_*_frac
+  int mumps_scaling = 0;                          // mumps_scaling (0: none; 77, MUMPS' default, costs ~30 % here)
+  int mumps_permuting_scaling = 0;                // mumps_permuting_scaling
+  double mumps_pivtol = 0.0;                      // mumps_pivtol
+  int min_refinement_steps = 0;                   // min_refinement_steps
+  int mumps_mem_percent = 1000;                   // mumps_mem_percent (workspace headroom, %)
+  int print_level = 0;                            // print_level (0 silent .. 12)
 
   template <class A> void visit(A& a) {
     a("tol", tol, "", Check::positive());
@@ -79,28 +79,28 @@ struct IpoptOptions {
 };
 
 struct NmpcParams {
-  int horizon = 20;                                  // H (-)
-  double dt_s = 0.1;                                 // shooting interval (s)
-  Eigen::Vector3d Q_p{500.0, 500.0, 500.0};          // position weight (1/m^2)
-  Eigen::Vector3d Q_v{10.0, 10.0, 10.0};             // velocity weight (s^2/m^2)
-  Eigen::Vector4d Q_q{50.0, 50.0, 50.0, 50.0};       // quaternion weight, all four components (-)
-  Eigen::Vector4d R{1.0, 10.0, 10.0, 10.0};          // input weight [T, Omega_B]
-  Eigen::Vector3d Q_final_p{500.0, 500.0, 500.0};    // terminal weights (the state block of Q)
+  int horizon = 20;                                // H (-)
+  double dt_s = 0.1;                               // shooting interval (s)
+  Eigen::Vector3d Q_p{500.0, 500.0, 500.0};        // position weight (1/m^2)
+  Eigen::Vector3d Q_v{10.0, 10.0, 10.0};           // velocity weight (s^2/m^2)
+  Eigen::Vector4d Q_q{50.0, 50.0, 50.0, 50.0};     // quaternion weight, all four components (-)
+  Eigen::Vector4d R{1.0, 10.0, 10.0, 10.0};        // input weight [T, Omega_B]
+  Eigen::Vector3d Q_final_p{500.0, 500.0, 500.0};  // terminal weights (the state block of Q)
   Eigen::Vector3d Q_final_v{10.0, 10.0, 10.0};
   Eigen::Vector4d Q_final_q{50.0, 50.0, 50.0, 50.0};
-  double thrust_min_mps2 = 2.0;                      // (m/s^2)
-  double thrust_max_mps2 = 20.0;                     // (m/s^2)
-  double rate_rp_max_radps = 3.14;                   // |Omega_x|, |Omega_y| (rad/s)
-  double rate_yaw_max_radps = 3.14;                  // |Omega_z| (rad/s)
-  double vz_max_mps = 1.0;                           // |v_z| bound on x_1..x_H (m/s); 0 = none
+  double thrust_min_mps2 = 2.0;      // (m/s^2)
+  double thrust_max_mps2 = 20.0;     // (m/s^2)
+  double rate_rp_max_radps = 3.14;   // |Omega_x|, |Omega_y| (rad/s)
+  double rate_yaw_max_radps = 3.14;  // |Omega_z| (rad/s)
+  double vz_max_mps = 1.0;           // |v_z| bound on x_1..x_H (m/s); 0 = none
   VzBound vz_bound = VzBound::soft;
-  double vz_soft_weight = 1e5;                       // w_vz of the soft bound (s^2/m^2)
-  bool use_beta = false;                             // the paper sets beta = 0 in the model
+  double vz_soft_weight = 1e5;  // w_vz of the soft bound (s^2/m^2)
+  bool use_beta = false;        // the paper sets beta = 0 in the model
   HessianKind hessian = HessianKind::gauss_newton;
-  bool shift_warm_start = false;                     // shift the previous solution by the elapsed time
-  bool fast_ipopt_clock = true;                      // Ipopt's CPU clock without a system call (docs/mpc.md)
-  bool keep_freed_memory = true;                     // malloc keeps MUMPS' freed blocks (docs/mpc.md)
-  int inject_failure_every = 0;                      // fault injection: every k-th solve fails (0: never)
+  bool shift_warm_start = false;  // shift the previous solution by the elapsed time
+  bool fast_ipopt_clock = true;   // Ipopt's CPU clock without a system call (docs/mpc.md)
+  bool keep_freed_memory = true;  // malloc keeps MUMPS' freed blocks (docs/mpc.md)
+  int inject_failure_every = 0;   // fault injection: every k-th solve fails (0: never)
   IpoptOptions ipopt;
 
   template <class A> void visit(A& a) {
@@ -144,12 +144,15 @@ enum class NmpcStatus {
   invalid_input,       // non-finite state, N or reference
   injected_failure     // NmpcParams::inject_failure_every
 };
-inline constexpr EnumLabel<NmpcStatus> kNmpcStatusLabels[] = {
-    {NmpcStatus::converged, "converged"},       {NmpcStatus::acceptable, "acceptable"},
-    {NmpcStatus::max_iterations, "max_iterations"}, {NmpcStatus::time_limit, "time_limit"},
-    {NmpcStatus::infeasible, "infeasible"},     {NmpcStatus::restoration_failed, "restoration_failed"},
-    {NmpcStatus::numerical_error, "numerical_error"}, {NmpcStatus::invalid_input, "invalid_input"},
-    {NmpcStatus::injected_failure, "injected_failure"}};
+inline constexpr EnumLabel<NmpcStatus> kNmpcStatusLabels[] = {{NmpcStatus::converged, "converged"},
+                                                              {NmpcStatus::acceptable, "acceptable"},
+                                                              {NmpcStatus::max_iterations, "max_iterations"},
+                                                              {NmpcStatus::time_limit, "time_limit"},
+                                                              {NmpcStatus::infeasible, "infeasible"},
+                                                              {NmpcStatus::restoration_failed, "restoration_failed"},
+                                                              {NmpcStatus::numerical_error, "numerical_error"},
+                                                              {NmpcStatus::invalid_input, "invalid_input"},
+                                                              {NmpcStatus::injected_failure, "injected_failure"}};
 inline std::span<const EnumLabel<NmpcStatus>> enum_labels(NmpcStatus) { return kNmpcStatusLabels; }
 
 struct NmpcSummary {
@@ -159,8 +162,8 @@ struct NmpcSummary {
   double cost = 0.0;
   double solve_time_s = 0.0;  // wall time of the solve (s)
   bool usable() const {
-    return status == NmpcStatus::converged || status == NmpcStatus::acceptable || status == NmpcStatus::max_iterations ||
-           status == NmpcStatus::time_limit;
+    return status == NmpcStatus::converged || status == NmpcStatus::acceptable ||
+           status == NmpcStatus::max_iterations || status == NmpcStatus::time_limit;
   }
 };
 
@@ -178,7 +181,8 @@ class CondensedProblem {
   int hessian_nonzeros() const { return num_inputs() * (num_inputs() + 1) / 2; }
 
   /// x0, N (beta zeroed unless use_beta) and the reference states r_1..r_H (10 x H).
-  void set_data(const StateVec<double>& x0, const NonInertialVec<double>& n, const Eigen::Matrix<double, kStateDim, Eigen::Dynamic>& ref);
+  void set_data(const StateVec<double>& x0, const NonInertialVec<double>& n,
+                const Eigen::Matrix<double, kStateDim, Eigen::Dynamic>& ref);
   const Eigen::Matrix<double, kStateDim, Eigen::Dynamic>& reference() const { return ref_; }
 
   double objective(const double* u);
@@ -211,18 +215,18 @@ class CondensedProblem {
   // Workspace.
   std::vector<double> u_cache_;
   bool have_states_ = false, have_jacobians_ = false, have_sens_ = false;
-  std::vector<StateVec<double>> x_;                                   // x_0..x_H
+  std::vector<StateVec<double>> x_;                                         // x_0..x_H
   std::vector<Eigen::Matrix<double, kStateDim, kStateDim + kInputDim>> J_;  // [A_k, B_k]
-  std::vector<Eigen::Matrix<double, kStateDim, Eigen::Dynamic>> S_;     // S_k (10 x 4H), k = 0..H
+  std::vector<Eigen::Matrix<double, kStateDim, Eigen::Dynamic>> S_;         // S_k (10 x 4H), k = 0..H
   Eigen::MatrixXd H_;
-  Eigen::Matrix<double, kStateDim, Eigen::Dynamic> WS_;               // sqrt(W) S_k
+  Eigen::Matrix<double, kStateDim, Eigen::Dynamic> WS_;                // sqrt(W) S_k
   Eigen::Matrix<double, kStateDim + kInputDim, Eigen::Dynamic> Sbar_;  // d(x_k, u_k)/du
 };
 
 /// The RK4 step of f_N over h and its Jacobian [d/dx, d/du] (10 x 14), templated on the scalar.
-template <class S>
-void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n, double h, StateVec<S>* x_next,
-                       Eigen::Matrix<S, kStateDim, kStateDim + kInputDim>* J);
+template <class S> void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S>& u, const NonInertialVec<S>& n,
+                                          double h, StateVec<S>* x_next,
+                                          Eigen::Matrix<S, kStateDim, kStateDim + kInputDim>* J);
 
 /// Warm-started Ipopt on the condensed problem. One instance per controller (not thread-safe);
 /// instances in different threads are independent.
@@ -235,8 +239,8 @@ class NmpcSolver {
 
   /// Solves from state x0 under N for the reference (its first H points; the last is repeated
   /// when shorter) at time t_s (used for the warm-start shift), within budget_s of wall time.
-  const NmpcSummary& solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n, const ReferenceTrajectory& ref,
-                    double budget_s);
+  const NmpcSummary& solve(double t_s, const StateVec<double>& x0, const NonInertialVec<double>& n,
+                           const ReferenceTrajectory& ref, double budget_s);
   /// The latest solve's summary (what solve() returned).
   const NmpcSummary& last_summary() const;
   /// The latest usable solution, u_0..u_{H-1} (hover before the first).

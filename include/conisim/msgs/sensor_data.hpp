@@ -10,12 +10,12 @@
 namespace conisim {
 
 struct SensorData {
-  double t_s = 0.0;                          // simulated time of the control tick (s)
-  RelativeState x_hat;                       // relative-state estimate of B in N (mocap-like)
-  Eigen::Matrix<double, 9, 1> n_hat =        // UGV IMU [a_IMU_N; Omega_N; beta_N] as received (m/s^2, rad/s,
-      Eigen::Matrix<double, 9, 1>::Zero();   // rad/s^2); may be non-finite when a driver fault is injected
-  const LidarScan* scan = nullptr;           // a LiDAR frame completed since the last tick, else null
-  std::int64_t scan_seq = 0;                 // frames completed so far (identifies `scan`)
+  double t_s = 0.0;                         // simulated time of the control tick (s)
+  RelativeState x_hat;                      // relative-state estimate of B in N (mocap-like)
+  Eigen::Matrix<double, 9, 1> n_hat =       // UGV IMU [a_IMU_N; Omega_N; beta_N] as received (m/s^2, rad/s,
+      Eigen::Matrix<double, 9, 1>::Zero();  // rad/s^2); may be non-finite when a driver fault is injected
+  const LidarScan* scan = nullptr;          // a LiDAR frame completed since the last tick, else null
+  std::int64_t scan_seq = 0;                // frames completed so far (identifies `scan`)
 };
 
 }  // namespace conisim

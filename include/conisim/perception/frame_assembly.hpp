@@ -16,12 +16,12 @@
 namespace conisim {
 
 struct PerceptionParams {
-  double voxel_size_m = 0.1;             // voxel-grid downsampling (centroid per voxel); 0 = off (m)
-  double self_filter_radius_m = 0.15;    // drop points within this distance of B's origin (m); below R = 0.2 m so
-                                         // obstacle points at the collision sphere are kept
-  bool filter_ugv_body = true;           // drop points inside the UGV's body box (known in N)
-  double ugv_filter_margin_m = 0.05;     // grow the box by this much for the filter (m)
-  bool deskew = false;                   // per-point pose from the estimate history, else the frame-end pose
+  double voxel_size_m = 0.1;           // voxel-grid downsampling (centroid per voxel); 0 = off (m)
+  double self_filter_radius_m = 0.15;  // drop points within this distance of B's origin (m); below R = 0.2 m so
+                                       // obstacle points at the collision sphere are kept
+  bool filter_ugv_body = true;         // drop points inside the UGV's body box (known in N)
+  double ugv_filter_margin_m = 0.05;   // grow the box by this much for the filter (m)
+  bool deskew = false;                 // per-point pose from the estimate history, else the frame-end pose
 
   template <class A> void visit(A& a) {
     a("voxel_size_m", voxel_size_m, "m", Check::non_negative());

@@ -12,16 +12,16 @@
 namespace conisim {
 
 struct ConiOaParams {
-  double d_scal_m = 0.1122;       // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
-  double power_s = 2.0;           // s of Eq. 7 (-)
-  double robot_radius_m = 0.2;    // R of Eq. 7: the UAV's collision sphere (m)
-  double w_max = 3.0;             // w_max of Eq. 6 (-); tuned (results/tuning/), calibrated 6.39 (docs/coni_oa.md)
-  double min_distance_m = 1e-3;   // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
-  double k_p = 5.0;               // proportional gain of Eq. 13 (1/s); tuned (results/tuning/)
-  double tail_power_c = 2.0;      // c of Eq. 12 (the paper: 2)
-  double theta_low_deg = 30.0;    // lowest elevation of the thrust axis above N's x-y plane (deg)
-  int horizon = 20;               // h of Algorithm 2 (matches the NMPC horizon)
-  double dt_s = 0.1;              // dt of Algorithm 2 (s)
+  double d_scal_m = 0.1122;      // D_scal of Eq. 7 (m); calibrated, docs/coni_oa.md
+  double power_s = 2.0;          // s of Eq. 7 (-)
+  double robot_radius_m = 0.2;   // R of Eq. 7: the UAV's collision sphere (m)
+  double w_max = 3.0;            // w_max of Eq. 6 (-); tuned (results/tuning/), calibrated 6.39 (docs/coni_oa.md)
+  double min_distance_m = 1e-3;  // D_o floor: all D_o are shifted so the least is this (FOA's rule) (m)
+  double k_p = 5.0;              // proportional gain of Eq. 13 (1/s); tuned (results/tuning/)
+  double tail_power_c = 2.0;     // c of Eq. 12 (the paper: 2)
+  double theta_low_deg = 30.0;   // lowest elevation of the thrust axis above N's x-y plane (deg)
+  int horizon = 20;              // h of Algorithm 2 (matches the NMPC horizon)
+  double dt_s = 0.1;             // dt of Algorithm 2 (s)
   // conisim's additions (docs/coni_oa.md, "Beyond the paper"); 0 / false gives Eq. 13 as printed.
   bool task_feedforward = true;   // v_init adds the task trajectory's velocity (no lag on moving goals)
   double escape_speed_mps = 0.0;  // v_init adds an escape along r: M v = 0 when v_init = 0 (m/s)
@@ -48,14 +48,14 @@ struct ConiOaParams {
 
 /// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N). `raw_weight_sum`,
 /// when given, receives the sum of the w_hat_o of Eq. 7 before Eq. 6's normalisation.
-Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi, std::span<const Eigen::Vector3f> points,
-                                    double* raw_weight_sum = nullptr);
+Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
+                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum = nullptr);
 /// Points as structure-of-arrays floats, the layout the vectorised kernel reads. Reused storage.
 struct PointsSoA {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
   std::vector<float> x, y, z;
-  std::span<const Eigen::Vector3f> source;          // the points themselves, for the exact near terms
-  std::vector<int> near_blocks;                     // workspace: 512-point blocks holding near points
+  std::span<const Eigen::Vector3f> source;  // the points themselves, for the exact near terms
+  std::vector<int> near_blocks;             // workspace: 512-point blocks holding near points
   void assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& origin);
   std::size_t size() const { return x.size(); }
 };

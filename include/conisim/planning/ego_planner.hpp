@@ -19,24 +19,25 @@ namespace conisim {
 
 struct EgoPlannerParams {
   // Defaults: the public ego-planner's launch/advanced_param.xml (manager, optimization, fsm).
-  double max_vel_mps = 2.0;            // manager/max_vel (m/s)
-  double max_acc_mps2 = 3.0;           // manager/max_acc (m/s^2)
-  double planning_horizon_m = 7.5;     // fsm/planning_horizon: the local goal at most this far (m)
-  double ctrl_pt_dist_m = 0.4;         // manager/control_points_distance (m)
-  double clearance_m = 0.5;            // optimization/dist0: s_f of the collision penalty (m)
-  double lambda_smooth = 1.0;          // optimization/lambda_smooth
-  double lambda_collision = 0.5;       // optimization/lambda_collision
-  double lambda_feasibility = 0.1;     // optimization/lambda_feasibility
-  double feasibility_tolerance = 0.05; // manager/feasibility_tolerance: stretch when limits are exceeded by more (-)
-  double replan_period_s = 1.0;        // fsm/thresh_replan_time: replan at least this often (s)
-  double no_replan_distance_m = 1.0;   // fsm/thresh_no_replan_meter: no timed replan this close to the goal (m)
-  double emergency_time_s = 1.0;       // fsm/emergency_time: stop when a collision is nearer than this and replanning fails (s)
+  double max_vel_mps = 2.0;             // manager/max_vel (m/s)
+  double max_acc_mps2 = 3.0;            // manager/max_acc (m/s^2)
+  double planning_horizon_m = 7.5;      // fsm/planning_horizon: the local goal at most this far (m)
+  double ctrl_pt_dist_m = 0.4;          // manager/control_points_distance (m)
+  double clearance_m = 0.5;             // optimization/dist0: s_f of the collision penalty (m)
+  double lambda_smooth = 1.0;           // optimization/lambda_smooth
+  double lambda_collision = 0.5;        // optimization/lambda_collision
+  double lambda_feasibility = 0.1;      // optimization/lambda_feasibility
+  double feasibility_tolerance = 0.05;  // manager/feasibility_tolerance: stretch when limits are exceeded by more (-)
+  double replan_period_s = 1.0;         // fsm/thresh_replan_time: replan at least this often (s)
+  double no_replan_distance_m = 1.0;    // fsm/thresh_no_replan_meter: no timed replan this close to the goal (m)
+  double emergency_time_s =
+      1.0;  // fsm/emergency_time: stop when a collision is nearer than this and replanning fails (s)
   // conisim's choices where the paper and the public defaults are silent (docs/baselines.md).
-  double goal_replan_distance_m = 0.3; // replan when the task goal left the plan's end by this much (m)
-  double deviation_replan_m = 0.5;     // replan from the measured state when the UAV is this far off the plan (m)
-  int max_rebounds = 20;               // rebound rounds per plan
-  int max_iterations = 200;            // L-BFGS iterations per round
-  int astar_max_expansions = 100000;   // A* node expansions per search
+  double goal_replan_distance_m = 0.3;  // replan when the task goal left the plan's end by this much (m)
+  double deviation_replan_m = 0.5;      // replan from the measured state when the UAV is this far off the plan (m)
+  int max_rebounds = 20;                // rebound rounds per plan
+  int max_iterations = 200;             // L-BFGS iterations per round
+  int astar_max_expansions = 100000;    // A* node expansions per search
 
   template <class A> void visit(A& a) {
     a("max_vel_mps", max_vel_mps, "m/s", Check::positive());
@@ -95,12 +96,12 @@ struct EgoReport {
   EgoOutcome outcome = EgoOutcome::ok;
   std::string message;
   double cost_initial = 0.0, cost_final = 0.0;  // total cost with the final anchors
-  int rounds = 0;          // optimisation rounds (1 + rebounds)
-  int rebounds = 0;        // rounds that found new collisions after an optimisation
-  int anchors = 0;         // {p, v} pairs at the end
+  int rounds = 0;                               // optimisation rounds (1 + rebounds)
+  int rebounds = 0;                             // rounds that found new collisions after an optimisation
+  int anchors = 0;                              // {p, v} pairs at the end
   int astar_searches = 0;
-  int reallocations = 0;   // time re-allocations
-  int lbfgs_status = 0;    // liblbfgs' last return code
+  int reallocations = 0;  // time re-allocations
+  int lbfgs_status = 0;   // liblbfgs' last return code
 };
 
 /// Planner-level counters over a run.
@@ -135,7 +136,8 @@ class EgoPlanner final : public LocalPlanner {
                                     const Eigen::Vector3d& goal, const Eigen::Vector3d& v1) const;
   /// Cost (smoothness + collision + feasibility, weighted) of control points at dt with the anchors;
   /// `grad` (same shape), when given, receives its gradient.
-  double cost(const Eigen::Matrix3Xd& ctrl, double dt, std::span<const EgoAnchor> anchors, Eigen::Matrix3Xd* grad) const;
+  double cost(const Eigen::Matrix3Xd& ctrl, double dt, std::span<const EgoAnchor> anchors,
+              Eigen::Matrix3Xd* grad) const;
   /// Rebound optimisation of traj on the map (its first and last three control points fixed),
   /// then time re-allocation when infeasible.
   EgoReport optimize(const LocalGridMap& map, UniformBspline* traj);
@@ -162,12 +164,12 @@ class EgoPlanner final : public LocalPlanner {
   GridAstar astar_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<EgoAnchor> anchors_;
-  UniformBspline traj_;          // the executing trajectory, in N
-  double traj_t0_ = 0.0;         // its start time (s, simulated)
+  UniformBspline traj_;   // the executing trajectory, in N
+  double traj_t0_ = 0.0;  // its start time (s, simulated)
   Eigen::Vector3d traj_goal_ = Eigen::Vector3d::Zero(), traj_goal_v_ = Eigen::Vector3d::Zero();
   bool has_traj_ = false;
-  bool traj_on_task_ = false;    // it ends on the task trajectory: past its end, follow the task
-  bool stopped_ = false;         // emergency stop: hold stop_p_
+  bool traj_on_task_ = false;  // it ends on the task trajectory: past its end, follow the task
+  bool stopped_ = false;       // emergency stop: hold stop_p_
   Eigen::Vector3d stop_p_ = Eigen::Vector3d::Zero();
   std::int64_t frame_seq_ = -1;
   EgoReport report_;

@@ -19,15 +19,16 @@ namespace conisim {
 /// the paper's baselines (docs/baselines.md), planning in N as if it were inertial.
 enum class PlannerType { coni_oa, foa_pointmass, none, ego_planner, vo, avo };
 inline constexpr EnumLabel<PlannerType> kPlannerTypeLabels[] = {
-    {PlannerType::coni_oa, "coni_oa"}, {PlannerType::foa_pointmass, "foa_pointmass"}, {PlannerType::none, "none"},
-    {PlannerType::ego_planner, "ego_planner"}, {PlannerType::vo, "vo"}, {PlannerType::avo, "avo"}};
+    {PlannerType::coni_oa, "coni_oa"}, {PlannerType::foa_pointmass, "foa_pointmass"},
+    {PlannerType::none, "none"},       {PlannerType::ego_planner, "ego_planner"},
+    {PlannerType::vo, "vo"},           {PlannerType::avo, "avo"}};
 inline std::span<const EnumLabel<PlannerType>> enum_labels(PlannerType) { return kPlannerTypeLabels; }
 
 struct PlannerConfig {
   PlannerType type = PlannerType::coni_oa;
-  ConiOaParams coni_oa;        // also used by foa_pointmass; horizon and dt also by none
-  ReferenceParams reference;   // the baselines' output grid and flatness step
-  GridMapParams grid_map;      // the baselines' local grid map
+  ConiOaParams coni_oa;       // also used by foa_pointmass; horizon and dt also by none
+  ReferenceParams reference;  // the baselines' output grid and flatness step
+  GridMapParams grid_map;     // the baselines' local grid map
   EgoPlannerParams ego_planner;
   VoParams vo;
   AvoParams avo;
@@ -43,7 +44,9 @@ struct PlannerConfig {
   }
   void validate() const;
   /// Whether the planner type is one of the baselines (which use `reference`).
-  bool baseline() const { return type == PlannerType::ego_planner || type == PlannerType::vo || type == PlannerType::avo; }
+  bool baseline() const {
+    return type == PlannerType::ego_planner || type == PlannerType::vo || type == PlannerType::avo;
+  }
   /// The points the planner returns: (horizon, dt, theta_low) of coni_oa or of reference.
   ReferenceParams output() const {
     return baseline() ? reference : ReferenceParams{coni_oa.horizon, coni_oa.dt_s, coni_oa.theta_low_deg};

@@ -35,7 +35,8 @@ struct GridMapParams {
     a("planar", planar, "", Check::any());
   }
   void validate() const {
-    if (!(z_max_m > z_min_m + resolution_m)) throw ValidationError("z_max_m", "must exceed z_min_m by more than one voxel");
+    if (!(z_max_m > z_min_m + resolution_m))
+      throw ValidationError("z_max_m", "must exceed z_min_m by more than one voxel");
   }
 };
 
@@ -73,9 +74,9 @@ class LocalGridMap {
   GridMapParams params_;
   Eigen::Vector3i dims_;
   Eigen::Vector3d origin_N_ = Eigen::Vector3d::Zero();  // corner of cell (0, 0, 0) (m)
-  std::vector<std::uint8_t> occ_;                       // 0 free, 1 inflated, 2 occupied (3D, or x-y columns when planar)
-  std::vector<std::int64_t> touched_;                   // cells set since the last clear
-  std::vector<Eigen::Vector3i> stencil_;                // inflation offsets
+  std::vector<std::uint8_t> occ_;         // 0 free, 1 inflated, 2 occupied (3D, or x-y columns when planar)
+  std::vector<std::int64_t> touched_;     // cells set since the last clear
+  std::vector<Eigen::Vector3i> stencil_;  // inflation offsets
   std::vector<Eigen::Vector3f> voxels_;
 };
 

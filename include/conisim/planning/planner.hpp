@@ -37,9 +37,9 @@ struct PlannerInput {
   // The task's own trajectory (the paper's "pre-computed task trajectory", Fig. 1) at the plan's
   // times t + (i + 1) dt; empty: the goal holds still.
   std::span<const ReferencePoint> task_N;
-  double task_dt_s = 0.1;                            // spacing of task_N (s)
-  double gravity_mps2 = 9.81;                        // for the hover reference input
-  double budget_s = 0.01;                            // compute budget (s)
+  double task_dt_s = 0.1;      // spacing of task_N (s)
+  double gravity_mps2 = 9.81;  // for the hover reference input
+  double budget_s = 0.01;      // compute budget (s)
 };
 
 class LocalPlanner {

@@ -24,8 +24,8 @@ struct ReferenceParams {
 /// The reference point for a planned position, velocity and acceleration in N (m, m/s, m/s^2):
 /// Eq. 15's attitude (thrust axis along a + fictitious terms + a_IMU from n_hat, x towards N's x,
 /// at least theta_low above N's x-y plane), its sign continued from q_prev, u = [|thrust|, 0, 0, 0].
-ReferencePoint flat_reference_point(double theta_low_deg, double t_s, const Eigen::Vector3d& p_N, const Eigen::Vector3d& v_N,
-                                    const Eigen::Vector3d& a_N, const Eigen::Matrix<double, 9, 1>& n_hat,
-                                    const Eigen::Quaterniond& q_prev);
+ReferencePoint flat_reference_point(double theta_low_deg, double t_s, const Eigen::Vector3d& p_N,
+                                    const Eigen::Vector3d& v_N, const Eigen::Vector3d& a_N,
+                                    const Eigen::Matrix<double, 9, 1>& n_hat, const Eigen::Quaterniond& q_prev);
 
 }  // namespace conisim

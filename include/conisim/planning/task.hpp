@@ -34,11 +34,12 @@ struct TaskParams {
   double approach_hold_s = 3.0;             // landing: time held at the approach point (s)
   double approach_speed_mps = 0.3;          // landing: horizontal speed onto the pad (m/s)
   double descent_speed_mps = 0.3;           // landing: descent speed (m/s)
-  double touchdown_target_z_m = -0.1;       // landing: the descent aims this far below the deck top, so it ends in contact (m)
-  double pad_tolerance_m = 0.1;             // landing success: horizontal distance from the pad centre (m)
-  double max_touchdown_speed_mps = 0.5;     // landing success: |relative velocity| at contact (m/s)
-  double max_touchdown_tilt_deg = 15.0;     // landing success: body z axis from N's z axis at contact (deg)
-  double goal_tolerance_m = 0.3;            // navigation success: distance to point_N (m)
+  double touchdown_target_z_m =
+      -0.1;                      // landing: the descent aims this far below the deck top, so it ends in contact (m)
+  double pad_tolerance_m = 0.1;  // landing success: horizontal distance from the pad centre (m)
+  double max_touchdown_speed_mps = 0.5;  // landing success: |relative velocity| at contact (m/s)
+  double max_touchdown_tilt_deg = 15.0;  // landing success: body z axis from N's z axis at contact (deg)
+  double goal_tolerance_m = 0.3;         // navigation success: distance to point_N (m)
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());

@@ -35,9 +35,9 @@ struct VelocityObstacleCommon {
   double association_radius_m = 0.5;  // nearest neighbour in the previous frame within this (m)
   // The association's estimates are noisy: a non-repeating scan samples other surface points each
   // frame, so a matched pair is ~0.05-0.2 m apart even on a still obstacle. Low-pass and clamp them.
-  double velocity_filter = 0.2;        // weight of the newest difference in the track's v and a (1: raw) (-)
-  double max_obstacle_speed_mps = 3.0; // |v| of a point clamped to this (m/s): fast UGV 1.5 m/s + yaw at 1 m
-  double max_obstacle_accel_mps2 = 3.0;// |a| of a point clamped to this (m/s^2)
+  double velocity_filter = 0.2;          // weight of the newest difference in the track's v and a (1: raw) (-)
+  double max_obstacle_speed_mps = 3.0;   // |v| of a point clamped to this (m/s): fast UGV 1.5 m/s + yaw at 1 m
+  double max_obstacle_accel_mps2 = 3.0;  // |a| of a point clamped to this (m/s^2)
   // Horizontal geometry only: each point stands for a vertical column, as CoNi-OA's planar field
   // (the Mid-360 sees the pillars from one side vertically; false: points as 3D spheres).
   bool planar = true;
@@ -73,8 +73,8 @@ struct VoParams : VelocityObstacleCommon {
 };
 
 struct AvoParams : VelocityObstacleCommon {
-  double delta_s = 0.2;       // control time constant delta (s): v converges to v_new as exp(-t / delta)
-  int time_samples = 16;      // spheres per AVO over (0, time_horizon]
+  double delta_s = 0.2;   // control time constant delta (s): v converges to v_new as exp(-t / delta)
+  int time_samples = 16;  // spheres per AVO over (0, time_horizon]
 
   template <class A> void visit(A& a) {
     VelocityObstacleCommon::visit(a);
@@ -94,11 +94,11 @@ struct PointTrack {
 class PointTracker {
  public:
   struct Options {
-    double range_m = 4.0;        // points within this of the centre become tracks (m)
-    double radius_m = 0.5;       // association radius (m)
-    double filter = 1.0;         // weight of the newest difference (1: raw backward differences)
-    double max_speed_mps = 1e9;  // clamp on |v| (m/s)
-    double max_accel_mps2 = 1e9; // clamp on |a| (m/s^2)
+    double range_m = 4.0;         // points within this of the centre become tracks (m)
+    double radius_m = 0.5;        // association radius (m)
+    double filter = 1.0;          // weight of the newest difference (1: raw backward differences)
+    double max_speed_mps = 1e9;   // clamp on |v| (m/s)
+    double max_accel_mps2 = 1e9;  // clamp on |a| (m/s^2)
   };
   /// Points near the centre become tracks; each takes its nearest neighbour of the previous
   /// frame within the radius as its past: v = dp / dt, a = dv / dt, low-passed and clamped.
@@ -116,7 +116,8 @@ class PointTracker {
 /// Shared part of both planners: the tracker, neighbour selection and the output.
 class VelocityObstaclePlanner : public LocalPlanner {
  public:
-  VelocityObstaclePlanner(const VelocityObstacleCommon& common, const ReferenceParams& ref) : common_(common), ref_(ref) {}
+  VelocityObstaclePlanner(const VelocityObstacleCommon& common, const ReferenceParams& ref)
+      : common_(common), ref_(ref) {}
   PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) final;
 
  protected:
@@ -156,11 +157,12 @@ class VoPlanner final : public VelocityObstaclePlanner {
   const char* name() const override { return "vo"; }
 
  private:
-  Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) override;
+  Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
+                         double t_s) override;
   Eigen::Vector3d advance(const Eigen::Vector3d& v_new, double dt, Eigen::Vector3d* p, Eigen::Vector3d* v) override;
   void load_neighbours(const Eigen::Vector3d& p, double t_s);
   VoParams params_;
-  std::vector<Eigen::Vector3d> ball_;  // unit-ball samples (deterministic)
+  std::vector<Eigen::Vector3d> ball_;               // unit-ball samples (deterministic)
   std::vector<float> rx_, ry_, rz_, vx_, vy_, vz_;  // neighbours relative to p at t_s (SoA)
 };
 
@@ -184,7 +186,8 @@ class AvoPlanner final : public VelocityObstaclePlanner {
                   const Eigen::Vector3d& v_A, VelocityHalfSpace* h) const;
 
  private:
-  Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref, double t_s) override;
+  Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
+                         double t_s) override;
   Eigen::Vector3d advance(const Eigen::Vector3d& v_new, double dt, Eigen::Vector3d* p, Eigen::Vector3d* v) override;
   AvoParams params_;
   struct TimeSample {

@@ -18,12 +18,12 @@
 namespace conisim {
 
 struct FaultParams {
-  double point_nonfinite_probability = 0.0;  // per LiDAR point: a coordinate becomes NaN, +Inf or -Inf (-)
-  double empty_frame_probability = 0.0;      // per LiDAR frame: it arrives with no points (-)
+  double point_nonfinite_probability = 0.0;            // per LiDAR point: a coordinate becomes NaN, +Inf or -Inf (-)
+  double empty_frame_probability = 0.0;                // per LiDAR frame: it arrives with no points (-)
   std::vector<std::vector<double>> lidar_blackouts_s;  // rows [start, duration] (s): frames ending inside arrive empty
-  double imu_nonfinite_probability = 0.0;    // per IMU sample the stack reads: a component becomes NaN or Inf (-)
-  double imu_spike_probability = 0.0;        // per IMU sample: a_IMU gets a spike of imu_spike_mps2 in a random direction (-)
-  double imu_spike_mps2 = 30.0;              // (m/s^2)
+  double imu_nonfinite_probability = 0.0;  // per IMU sample the stack reads: a component becomes NaN or Inf (-)
+  double imu_spike_probability = 0.0;  // per IMU sample: a_IMU gets a spike of imu_spike_mps2 in a random direction (-)
+  double imu_spike_mps2 = 30.0;        // (m/s^2)
 
   template <class A> void visit(A& a) {
     a("point_nonfinite_probability", point_nonfinite_probability, "-", Check{0.0, 1.0, false, false});

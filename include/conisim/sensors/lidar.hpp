@@ -21,17 +21,17 @@ namespace conisim {
 struct LidarParams {
   bool enabled = true;
   ScanPatternParams pattern;
-  double frame_rate_hz = 10.0;                 // frames per second (Hz)
-  double min_range_m = 0.1;                    // blind zone (m)
-  double max_range_m = 40.0;                   // at 10 % reflectivity (m)
-  double range_noise_sigma_m = 0.02;           // (m), Mid-360: <= 2 cm 1 sigma
-  double angular_noise_sigma_deg = 0.15;       // per axis (deg), Mid-360: < 0.15 deg
-  double dropout_probability = 0.0;            // chance that a ray returns nothing (-)
-  Eigen::Vector3d mount_xyz_B_m{0.0, 0.0, -0.08};  // sensor origin in B (m): under the frame
-  Eigen::Vector3d mount_rpy_B_deg{180.0, 0.0, 0.0};  // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
+  double frame_rate_hz = 10.0;                         // frames per second (Hz)
+  double min_range_m = 0.1;                            // blind zone (m)
+  double max_range_m = 40.0;                           // at 10 % reflectivity (m)
+  double range_noise_sigma_m = 0.02;                   // (m), Mid-360: <= 2 cm 1 sigma
+  double angular_noise_sigma_deg = 0.15;               // per axis (deg), Mid-360: < 0.15 deg
+  double dropout_probability = 0.0;                    // chance that a ray returns nothing (-)
+  Eigen::Vector3d mount_xyz_B_m{0.0, 0.0, -0.08};      // sensor origin in B (m): under the frame
+  Eigen::Vector3d mount_rpy_B_deg{180.0, 0.0, 0.0};    // Z-Y-X; [180, 0, 0] mounts it inverted (deg)
   RaycastBackend backend = RaycastBackend::automatic;  // auto: analytic for primitives, octomap for OctoMap worlds
-  double grid_cell_m = 1.0;                    // analytic tracer's x-y grid cell (m)
-  bool record_truth = false;                   // also keep each return's true hit point and obstacle
+  double grid_cell_m = 1.0;                            // analytic tracer's x-y grid cell (m)
+  bool record_truth = false;                           // also keep each return's true hit point and obstacle
 
   template <class A> void visit(A& a) {
     a("enabled", enabled, "", Check::any());
@@ -52,7 +52,6 @@ struct LidarParams {
   /// Pose of S in B.
   Eigen::Isometry3d T_BS() const;
 };
-
 
 /// Per-return truth of a frame, index for index with its LidarScan's points (filled with
 /// lidar.record_truth): for tests, plots and exports. It never reaches the UAV stack.
@@ -106,6 +105,5 @@ class LidarSensor {
   std::unique_ptr<RayBatch> batch_ = std::make_unique<RayBatch>();
   std::vector<RayHit> hits_ = std::vector<RayHit>(RayBatch::kCapacity);
 };
-
 
 }  // namespace conisim

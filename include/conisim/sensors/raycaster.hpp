@@ -20,7 +20,7 @@ inline std::span<const EnumLabel<RaycastBackend>> enum_labels(RaycastBackend) { 
 
 struct RayHit {
   double t = std::numeric_limits<double>::infinity();  // distance along the unit direction (m)
-  int obstacle = -1;                                     // -1: none, -2: ground, -3: OctoMap voxel
+  int obstacle = -1;                                   // -1: none, -2: ground, -3: OctoMap voxel
 };
 
 /// Up to kCapacity rays, structure of arrays (what a LiDAR fires in one physics step), so a
@@ -61,7 +61,7 @@ class GridRayTracer final : public RayTracer {
   Eigen::Vector3d lo_, hi_;
   std::vector<int> cyl_start_, other_start_;  // CSR offsets per cell
   std::vector<CylinderRecord> cyl_items_;
-  std::vector<int> other_items_;              // indices into world.primitives()
+  std::vector<int> other_items_;  // indices into world.primitives()
   bool empty_ = true;
 };
 
@@ -93,7 +93,7 @@ class PolarRayTracer final : public RayTracer {
   struct Record {
     double cx, cy, r2, z_lo, z_hi;  // cylinder data (prim < 0)
     int obstacle;
-    int prim;                       // index of a non-cylinder primitive, or -1
+    int prim;  // index of a non-cylinder primitive, or -1
   };
   struct Entry {
     double key;  // lower bound of the horizontal distance from any origin in reach (m)
@@ -111,10 +111,10 @@ class PolarRayTracer final : public RayTracer {
   double z_lo_ = 0, z_hi_ = 0;
   bool empty_ = true;
   mutable Eigen::Vector3d ref_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  mutable std::vector<int> start_;       // CSR per bucket, plus the near list at the end
+  mutable std::vector<int> start_;  // CSR per bucket, plus the near list at the end
   mutable std::vector<Entry> entries_;
   mutable std::vector<Record> records_;
-  mutable std::vector<int> near_;        // records whose grown circle holds the reference point
+  mutable std::vector<int> near_;  // records whose grown circle holds the reference point
   mutable std::vector<Span> spans_;
   mutable std::vector<int> fill_;
   mutable std::int64_t rebuilds_ = 0;

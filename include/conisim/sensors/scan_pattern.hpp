@@ -13,30 +13,31 @@
 namespace conisim {
 
 enum class ScanPatternType { livox_synthetic, csv, spinning };
-inline constexpr EnumLabel<ScanPatternType> kScanPatternTypeLabels[] = {{ScanPatternType::livox_synthetic, "livox_synthetic"},
-                                                                        {ScanPatternType::csv, "csv"},
-                                                                        {ScanPatternType::spinning, "spinning"}};
+inline constexpr EnumLabel<ScanPatternType> kScanPatternTypeLabels[] = {
+    {ScanPatternType::livox_synthetic, "livox_synthetic"},
+    {ScanPatternType::csv, "csv"},
+    {ScanPatternType::spinning, "spinning"}};
 inline std::span<const EnumLabel<ScanPatternType>> enum_labels(ScanPatternType) { return kScanPatternTypeLabels; }
 
 /// Parameters of the three pattern kinds (see docs/lidar.md for their construction).
 struct ScanPatternParams {
   ScanPatternType type = ScanPatternType::livox_synthetic;
-  double point_rate_hz = 200000.0;          // rays per second (livox_synthetic, csv) (Hz)
+  double point_rate_hz = 200000.0;  // rays per second (livox_synthetic, csv) (Hz)
   // livox_synthetic: 4 beams, fast azimuth spin, slow triangular elevation sweep, incommensurate
   // rates so successive frames never repeat.
-  double elevation_min_deg = -7.0;          // FOV bottom (deg)
-  double elevation_max_deg = 52.0;          // FOV top (deg)
-  double azimuth_rate_hz = 182.3;           // revolutions per second of the beam head (Hz)
-  double elevation_sweep_hz = 9.7;          // full down-and-up sweeps per second (Hz)
+  double elevation_min_deg = -7.0;  // FOV bottom (deg)
+  double elevation_max_deg = 52.0;  // FOV top (deg)
+  double azimuth_rate_hz = 182.3;   // revolutions per second of the beam head (Hz)
+  double elevation_sweep_hz = 9.7;  // full down-and-up sweeps per second (Hz)
   // csv: Livox scan-mode file, columns time, azimuth (deg), zenith (deg), header line optional;
   // rows are fired in order at point_rate_hz (as Livox's simulation plugin does) and repeat.
   std::string csv_file;
   // spinning: multi-channel rotating sensor (e.g. a 16-channel 10 Hz unit).
   int channels = 16;
-  double channel_elevation_min_deg = -15.0; // (deg)
-  double channel_elevation_max_deg = 15.0;  // (deg)
-  double azimuth_resolution_deg = 0.2;      // (deg)
-  double spin_rate_hz = 10.0;               // (Hz)
+  double channel_elevation_min_deg = -15.0;  // (deg)
+  double channel_elevation_max_deg = 15.0;   // (deg)
+  double azimuth_resolution_deg = 0.2;       // (deg)
+  double spin_rate_hz = 10.0;                // (Hz)
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());

@@ -14,25 +14,25 @@ namespace conisim {
 struct RunSummary {
   TrialOutcome outcome = TrialOutcome::completed;
   std::string message;
-  double outcome_time_s = 0.0;   // when the run ended (s, simulated)
-  double sim_time_s = 0.0;       // simulated time covered (s)
-  double wall_time_s = 0.0;      // (s)
-  double real_time_factor = 0.0; // sim_time / wall_time
+  double outcome_time_s = 0.0;    // when the run ended (s, simulated)
+  double sim_time_s = 0.0;        // simulated time covered (s)
+  double wall_time_s = 0.0;       // (s)
+  double real_time_factor = 0.0;  // sim_time / wall_time
   std::int64_t physics_ticks = 0;
-  std::int64_t samples = 0;      // recorded rows
+  std::int64_t samples = 0;  // recorded rows
   std::int64_t controller_failures = 0;
   std::uint64_t seed = 0;
-  double min_clearance_m = 0.0;        // minimum signed clearance of the UAV sphere over the run (m)
-  double min_clearance_time_s = 0.0;   // when it occurred (s)
+  double min_clearance_m = 0.0;       // minimum signed clearance of the UAV sphere over the run (m)
+  double min_clearance_time_s = 0.0;  // when it occurred (s)
   std::int64_t lidar_frames = 0;
   std::int64_t obstacles = 0;
-  std::string output;            // file written ("" when none)
+  std::string output;  // file written ("" when none)
   TrialMetrics metrics;
 };
 
 /// Time series sampled at sim.record_rate_hz: one row per sample, row-major, fixed width.
 struct RecordedChannel {
-  std::string path;   // HDF5 dataset path
+  std::string path;  // HDF5 dataset path
   int width;
   std::string units, frame, description, columns;
   std::vector<double> data;
@@ -49,10 +49,10 @@ class RunRecorder {
   const std::vector<RecordedChannel>& channels() const { return channels_; }
   std::int64_t rows() const { return rows_; }
   // Stored LiDAR frames, ragged: frame k's points are rows [frame_offsets[k], frame_offsets[k+1]).
-  std::vector<double> frame_points;   // (total, 3) row-major, m, in N
+  std::vector<double> frame_points;  // (total, 3) row-major, m, in N
   std::vector<double> frame_offsets{0.0};
-  std::vector<double> frame_times;    // frame end (s)
-  std::vector<double> frame_p_NB_N;   // (frames, 3): the estimate the points were placed with, m
+  std::vector<double> frame_times;   // frame end (s)
+  std::vector<double> frame_p_NB_N;  // (frames, 3): the estimate the points were placed with, m
 
  private:
   std::vector<RecordedChannel> channels_;

@@ -25,7 +25,7 @@ struct ComponentTimes {
   double clearance_s = 0.0;   // FCL clearance and the UGV body checks
   double perception_s = 0.0;  // frame assembly into points in N
   double planner_s = 0.0;
-  double control_s = 0.0;     // the controller (NMPC)
+  double control_s = 0.0;  // the controller (NMPC)
 };
 
 /// The UAV stack's configuration from a scenario: its own sections and what a UAV knows of its

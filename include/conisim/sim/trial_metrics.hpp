@@ -27,14 +27,26 @@ namespace conisim {
 /// map had no free, reachable goal for the UGV; landing_failed: touched the deck off the pad, too
 /// fast or tilted. The landing and navigation tasks succeed by completing (touchdown on the pad,
 /// the goal reached) rather than by the UGV's arrival.
-enum class TrialOutcome { completed, diverged, success, timeout, collision, ugv_collision, ground_contact, no_ugv_goal,
-                          landing_failed };
-inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {
-    {TrialOutcome::completed, "completed"},        {TrialOutcome::diverged, "diverged"},
-    {TrialOutcome::success, "success"},            {TrialOutcome::timeout, "timeout"},
-    {TrialOutcome::collision, "collision"},        {TrialOutcome::ugv_collision, "ugv_collision"},
-    {TrialOutcome::ground_contact, "ground_contact"}, {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
-    {TrialOutcome::landing_failed, "landing_failed"}};
+enum class TrialOutcome {
+  completed,
+  diverged,
+  success,
+  timeout,
+  collision,
+  ugv_collision,
+  ground_contact,
+  no_ugv_goal,
+  landing_failed
+};
+inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome::completed, "completed"},
+                                                                  {TrialOutcome::diverged, "diverged"},
+                                                                  {TrialOutcome::success, "success"},
+                                                                  {TrialOutcome::timeout, "timeout"},
+                                                                  {TrialOutcome::collision, "collision"},
+                                                                  {TrialOutcome::ugv_collision, "ugv_collision"},
+                                                                  {TrialOutcome::ground_contact, "ground_contact"},
+                                                                  {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
+                                                                  {TrialOutcome::landing_failed, "landing_failed"}};
 inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
 
 /// Where a declared metric goes. run: metric_values() only (`conisim run --json`, run files);
@@ -65,7 +77,7 @@ struct TrialMetrics {
   Eigen::Vector3d min_clearance_p_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // where (m)
   int min_clearance_obstacle = -1;
   double min_ugv_clearance_m = std::numeric_limits<double>::infinity();  // UAV sphere to the UGV body (m)
-  double tracking_rmse_m = 0.0;        // true relative position vs the task's goal, at control ticks (m)
+  double tracking_rmse_m = 0.0;               // true relative position vs the task's goal, at control ticks (m)
   double uav_path_m = 0.0, ugv_path_m = 0.0;  // distance travelled in W (m)
   double planner_median_ms = 0.0, planner_p99_ms = 0.0;  // planner wall time per control tick (0: none ran)
   double control_median_ms = 0.0, control_p99_ms = 0.0;  // controller wall time per control tick
@@ -75,9 +87,9 @@ struct TrialMetrics {
   std::int64_t lidar_frames = 0;
   double ugv_goal_distance_m = std::numeric_limits<double>::quiet_NaN();  // start to goal (random_goal)
   double ugv_planned_path_m = std::numeric_limits<double>::quiet_NaN();   // A* path length (random_goal)
-  FaultCounts faults;                    // what the `faults` section injected
-  std::int64_t rejected_points = 0;      // non-finite LiDAR points the perception dropped
-  std::int64_t rejected_imu = 0;         // non-finite IMU samples replaced by the last good one
+  FaultCounts faults;                                                     // what the `faults` section injected
+  std::int64_t rejected_points = 0;  // non-finite LiDAR points the perception dropped
+  std::int64_t rejected_imu = 0;     // non-finite IMU samples replaced by the last good one
 
   /// The declaration: a(info, value) for every metric, in a fixed order. metric_values() keeps the
   /// order of the run metrics, campaign records the order of the record metrics. A new metric is
@@ -109,7 +121,8 @@ struct TrialMetrics {
     a({"controller_failures", "-", "ticks answered by a fallback", U::both, count}, n(controller_failures));
     a({"lidar_frames", "-", "LiDAR frames the stack received", U::run, count}, n(lidar_frames));
     a({"lidar_points_per_frame", "-", "mean points per frame the stack received", U::run}, lidar_points_per_frame);
-    a({"faults_injected", "-", "faults injected by the scenario's `faults` section", U::both, count}, n(faults.total()));
+    a({"faults_injected", "-", "faults injected by the scenario's `faults` section", U::both, count},
+      n(faults.total()));
     a({"faults_nonfinite_points", "-", "non-finite LiDAR points injected", U::run, count}, n(faults.nonfinite_points));
     a({"faults_empty_frames", "-", "empty or blacked-out LiDAR frames injected", U::run, count},
       n(faults.empty_frames + faults.blackout_frames));

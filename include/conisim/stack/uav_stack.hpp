@@ -23,7 +23,7 @@ namespace conisim {
 /// Everything the stack is configured by: what a UAV's own software would be given.
 struct UavStackConfig {
   PerceptionParams perception;
-  Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();  // the LiDAR's mounting in B
+  Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();   // the LiDAR's mounting in B
   Eigen::Vector3d ugv_box_min_N = Eigen::Vector3d::Zero();  // the UGV's body box in N, corners (m): known, for the
   Eigen::Vector3d ugv_box_max_N = Eigen::Vector3d::Zero();  // self-filter
   PlannerConfig planner;
@@ -34,9 +34,9 @@ struct UavStackConfig {
 
 /// What the latest step() did, for the trial monitor and recording.
 struct StackTick {
-  bool new_frame = false;        // a LiDAR frame was assembled into points in N
-  bool planned = false;          // the planner ran (it runs when the controller tracks references)
-  double plan_time_s = 0.0;      // its wall time (s)
+  bool new_frame = false;    // a LiDAR frame was assembled into points in N
+  bool planned = false;      // the planner ran (it runs when the controller tracks references)
+  double plan_time_s = 0.0;  // its wall time (s)
   ControlStatus control = ControlStatus::ok;
 };
 
@@ -44,7 +44,7 @@ struct StackTick {
 struct StackTimes {
   double perception_s = 0.0;  // frame assembly into points in N
   double planner_s = 0.0;
-  double control_s = 0.0;     // the controller (NMPC)
+  double control_s = 0.0;  // the controller (NMPC)
 };
 
 class UavStack {

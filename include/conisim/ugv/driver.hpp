@@ -19,14 +19,14 @@ namespace conisim {
 
 struct RandomGoalParams {
   Eigen::Vector4d area_xy_m{-12.0, 12.0, -9.0, 9.0};  // goals drawn in [x_min, x_max] x [y_min, y_max] (m)
-  double min_goal_distance_m = 8.0;                  // goal at least this far from the start (m)
-  double grid_resolution_m = 0.1;                    // occupancy grid cell (m)
-  double inflation_margin_m = 0.15;                  // added to the UGV's half diagonal when inflating (m)
-  double grid_margin_m = 2.0;                        // the grid extends this far beyond area and start (m)
-  double lookahead_m = 0.8;                          // pure-pursuit lookahead (m)
-  double goal_tolerance_m = 0.3;                     // the goal is reached within this distance (m)
-  double turn_in_place_deg = 60.0;                   // heading error above which the UGV turns on the spot (deg)
-  int max_goal_draws = 1000;                         // draws before the map is declared to have no goal
+  double min_goal_distance_m = 8.0;                   // goal at least this far from the start (m)
+  double grid_resolution_m = 0.1;                     // occupancy grid cell (m)
+  double inflation_margin_m = 0.15;                   // added to the UGV's half diagonal when inflating (m)
+  double grid_margin_m = 2.0;                         // the grid extends this far beyond area and start (m)
+  double lookahead_m = 0.8;                           // pure-pursuit lookahead (m)
+  double goal_tolerance_m = 0.3;                      // the goal is reached within this distance (m)
+  double turn_in_place_deg = 60.0;                    // heading error above which the UGV turns on the spot (deg)
+  int max_goal_draws = 1000;                          // draws before the map is declared to have no goal
 
   template <class A> void visit(A& a) {
     a("area_xy_m", area_xy_m, "m", Check::any());
@@ -74,7 +74,8 @@ enum class UgvDriverStatus { driving, reached, no_goal };
 /// Draws a goal and plans once at construction; command() tracks the path every driver tick.
 class RandomGoalDriver {
  public:
-  RandomGoalDriver(const RandomGoalParams& params, const UgvParams& ugv, const World& world, const UgvState& start, Rng rng);
+  RandomGoalDriver(const RandomGoalParams& params, const UgvParams& ugv, const World& world, const UgvState& start,
+                   Rng rng);
   UgvCommand command(const UgvState& s);
   UgvDriverStatus status() const { return status_; }
   const std::string& message() const { return message_; }
@@ -101,7 +102,8 @@ inline std::span<const EnumLabel<UgvDriverType>> enum_labels(UgvDriverType) { re
 
 struct UgvDriverConfig {
   UgvDriverType type = UgvDriverType::open_loop;
-  CommandSchedule open_loop{Interpolation::hold, {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
+  CommandSchedule open_loop{Interpolation::hold,
+                            {{0.0, 0.0, 0.0}}};  // rows [t (s), v (m/s), omega (rad/s)]; default at rest
   RandomGoalParams random_goal;
 
   template <class A> void visit(A& a) {

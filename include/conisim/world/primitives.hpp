@@ -12,8 +12,10 @@
 namespace conisim {
 
 enum class ShapeType { cylinder, box, sphere, capsule };
-inline constexpr EnumLabel<ShapeType> kShapeTypeLabels[] = {
-    {ShapeType::cylinder, "cylinder"}, {ShapeType::box, "box"}, {ShapeType::sphere, "sphere"}, {ShapeType::capsule, "capsule"}};
+inline constexpr EnumLabel<ShapeType> kShapeTypeLabels[] = {{ShapeType::cylinder, "cylinder"},
+                                                            {ShapeType::box, "box"},
+                                                            {ShapeType::sphere, "sphere"},
+                                                            {ShapeType::capsule, "capsule"}};
 inline std::span<const EnumLabel<ShapeType>> enum_labels(ShapeType) { return kShapeTypeLabels; }
 
 struct Aabb {

@@ -30,21 +30,21 @@ inline std::span<const EnumLabel<WorldSource>> enum_labels(WorldSource) { return
 /// follow FAST-Lab's public random-forest generator (ego-planner-swarm, single_run_in_sim), whose
 /// map size the paper uses; unlike that generator, the seed is honoured.
 struct RandomForestParams {
-  Eigen::Vector2d size_xy_m{26.0, 20.0};          // map extent (m), centred on centre_xy_m
-  Eigen::Vector2d centre_xy_m{0.0, 0.0};          // (m)
-  double height_m = 3.0;                          // map height (m)
-  int pillars = 150;                              // number of pillars
-  Eigen::Vector2d diameter_base_m{0.5, 0.7};      // diameter = U[base] * U[scale] (m)
-  Eigen::Vector2d diameter_scale{0.5, 1.5};       // (-)
-  double min_centre_spacing_m = 0.8;              // between pillar centres (m)
-  bool full_height = true;                        // pillars from 0 to height_m, else a random top
-  Eigen::Vector2d top_range_m{1.0, 3.0};          // pillar top when not full height (m)
-  std::vector<std::vector<double>> keep_out;      // rows [x, y, radius] (m): no pillar surface inside
-  int rings = 0;                                  // optional elliptical rings (vertical plane, random yaw)
-  Eigen::Vector2d ring_centre_z_m{1.0, 2.0};      // (m)
-  Eigen::Vector2d ring_semi_axis_m{0.5, 0.9};     // both semi-axes drawn from this range (m)
-  double ring_tube_radius_m = 0.05;               // (m)
-  int max_attempts = 200000;                      // placement attempts before giving up
+  Eigen::Vector2d size_xy_m{26.0, 20.0};       // map extent (m), centred on centre_xy_m
+  Eigen::Vector2d centre_xy_m{0.0, 0.0};       // (m)
+  double height_m = 3.0;                       // map height (m)
+  int pillars = 150;                           // number of pillars
+  Eigen::Vector2d diameter_base_m{0.5, 0.7};   // diameter = U[base] * U[scale] (m)
+  Eigen::Vector2d diameter_scale{0.5, 1.5};    // (-)
+  double min_centre_spacing_m = 0.8;           // between pillar centres (m)
+  bool full_height = true;                     // pillars from 0 to height_m, else a random top
+  Eigen::Vector2d top_range_m{1.0, 3.0};       // pillar top when not full height (m)
+  std::vector<std::vector<double>> keep_out;   // rows [x, y, radius] (m): no pillar surface inside
+  int rings = 0;                               // optional elliptical rings (vertical plane, random yaw)
+  Eigen::Vector2d ring_centre_z_m{1.0, 2.0};   // (m)
+  Eigen::Vector2d ring_semi_axis_m{0.5, 0.9};  // both semi-axes drawn from this range (m)
+  double ring_tube_radius_m = 0.05;            // (m)
+  int max_attempts = 200000;                   // placement attempts before giving up
 
   template <class A> void visit(A& a) {
     a("size_xy_m", size_xy_m, "m", Check::positive());
@@ -71,8 +71,9 @@ struct PrimitiveListParams {
   std::vector<std::vector<double>> cylinders;  // [x, y, z_lo, z_hi, radius] (m), vertical
   std::vector<std::vector<double>> boxes;      // [cx, cy, cz, size_x, size_y, size_z, yaw_deg]
   std::vector<std::vector<double>> spheres;    // [x, y, z, radius]
-  std::vector<std::vector<double>> rings;      // [cx, cy, cz, yaw_deg, semi_axis_horizontal, semi_axis_vertical, tube_radius]
-  std::vector<std::vector<double>> capsules;   // [ax, ay, az, bx, by, bz, radius]
+  std::vector<std::vector<double>>
+      rings;  // [cx, cy, cz, yaw_deg, semi_axis_horizontal, semi_axis_vertical, tube_radius]
+  std::vector<std::vector<double>> capsules;  // [ax, ay, az, bx, by, bz, radius]
 
   template <class A> void visit(A& a) {
     a("cylinders", cylinders, "[x, y, z_lo, z_hi, r] m", Check::any());
@@ -88,9 +89,9 @@ struct WorldParams {
   WorldSource source = WorldSource::none;
   RandomForestParams random_forest;
   PrimitiveListParams primitives;
-  std::string octomap_file;              // .bt or .ot, for source: octomap (relative to the working directory)
-  bool ground_in_lidar = false;          // LiDAR returns from the ground plane z = 0 (the paper's comparison had none)
-  int ring_segments = 24;                // capsules per ring (chord error r (1 - cos(pi/n)))
+  std::string octomap_file;      // .bt or .ot, for source: octomap (relative to the working directory)
+  bool ground_in_lidar = false;  // LiDAR returns from the ground plane z = 0 (the paper's comparison had none)
+  int ring_segments = 24;        // capsules per ring (chord error r (1 - cos(pi/n)))
 
   template <class A> void visit(A& a) {
     a("source", source, "", Check::any());
