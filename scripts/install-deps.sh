@@ -11,6 +11,8 @@ build_pkgs=(
   # alternatives make it libblas.so.3 on install; serial, so no threads compete with campaigns.
   # Measured: 2.0 -> 1.2 ms median per NMPC solve (docs/mpc.md).
   libopenblas0-serial
+  # The style check (ctest Style.CodeFollowsClangFormat; .clang-format names clang-format 14).
+  clang-format-14
 )
 plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib)
 

@@ -86,3 +86,12 @@ conisim_test(sim/faults_test.cpp LIBS conisim::sim)
 # kept crashers as a regression test.
 add_subdirectory(fuzz)
 conisim_test(wall/truth_wall_test.cpp)
+
+# The code follows .clang-format (scripts/install-deps.sh installs clang-format 14).
+find_program(CONISIM_CLANG_FORMAT NAMES clang-format-14)
+if(CONISIM_CLANG_FORMAT)
+  add_test(NAME Style.CodeFollowsClangFormat
+           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CONISIM_CLANG_FORMAT} -DROOT=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+  set_tests_properties(Style.CodeFollowsClangFormat PROPERTIES LABELS style)
+endif()
