@@ -8,6 +8,7 @@
 
 #include "conisim/core/fields.hpp"
 #include "conisim/campaign/campaign_file.hpp"
+#include "conisim/io/json.hpp"
 #include "conisim/sim/trial_metrics.hpp"
 
 namespace conisim {
@@ -215,26 +216,27 @@ void print_table_csv(const CampaignTable& t, std::ostream& out) {
 }
 
 void print_table_json(const CampaignTable& t, std::ostream& out) {
-  out << "{\"trials_per_cell\":" << t.trials_per_cell << ",\"row_axes\":[";
-  for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << (a ? "," : "") << "\"" << t.row_axes[a] << "\"";
-  out << "],\"cells\":[";
-  for (std::size_t i = 0; i < t.cells.size(); ++i) {
-    const TableCell& c = t.cells[i];
-    out << (i ? "," : "") << "{";
-    for (std::size_t a = 0; a < t.row_axes.size(); ++a) out << "\"" << t.row_axes[a] << "\":\"" << c.row[a] << "\",";
-    out << "\"speed\":\"" << c.speed << "\",\"planner\":\"" << c.planner << "\",\"successes\":" << c.successes
-        << ",\"trials\":" << c.trials << ",\"missing\":" << c.missing << ",\"excluded\":" << c.excluded
-        << ",\"ci_low\":" << c.ci.low << ",\"ci_high\":" << c.ci.high;
-    if (c.paper_percent >= 0.0) out << ",\"paper_percent\":" << c.paper_percent;
+  // Six significant digits, as this table always printed them.
+  io::JsonWriter w(out, io::JsonNumberFormat{6});
+  w.begin_object().field("trials_per_cell", t.trials_per_cell).key("row_axes").begin_array();
+  for (const std::string& axis : t.row_axes) w.value(axis);
+  w.end_array().key("cells").begin_array();
+  for (const TableCell& c : t.cells) {
+    w.begin_object();
+    for (std::size_t a = 0; a < t.row_axes.size(); ++a) w.field(t.row_axes[a], c.row[a]);
+    w.field("speed", c.speed).field("planner", c.planner).field("successes", c.successes).field("trials", c.trials);
+    w.field("missing", c.missing).field("excluded", c.excluded).field("ci_low", c.ci.low).field("ci_high", c.ci.high);
+    if (c.paper_percent >= 0.0) w.field("paper_percent", c.paper_percent);
     if (c.mcnemar_p >= 0.0)
-      out << ",\"mcnemar_p\":" << c.mcnemar_p << ",\"coni_oa_only\":" << c.discordant_coni_only
-          << ",\"other_only\":" << c.discordant_other_only;
-    out << ",\"outcomes\":{";
-    bool first = true;
-    for (const auto& [k, v] : c.outcomes) out << (first ? "" : ",") << "\"" << k << "\":" << v, first = false;
-    out << "}}";
+      w.field("mcnemar_p", c.mcnemar_p)
+          .field("coni_oa_only", c.discordant_coni_only)
+          .field("other_only", c.discordant_other_only);
+    w.key("outcomes").begin_object();
+    for (const auto& [label, count] : c.outcomes) w.field(label, count);
+    w.end_object().end_object();
   }
-  out << "]}\n";
+  w.end_array().end_object();
+  out << "\n";
 }
 
 }  // namespace conisim
