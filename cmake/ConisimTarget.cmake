@@ -21,10 +21,10 @@ function(conisim_settings target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
-  if(CONISIM_FUZZ)
-    # Coverage feedback for libFuzzer in every library the harnesses call into.
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
-  endif()
+  # CONISIM_FUZZ: libFuzzer's coverage feedback is not set here for every target but per source
+  # file, on the readers the harnesses fuzz (src/CMakeLists.txt, CONISIM_FUZZ_READERS) and on the
+  # harnesses: in the closed loop it made the instrumented suite about a third slower
+  # (docs/robustness.md, "Measured").
 endfunction()
 
 # conisim_component(NAME SOURCES ... DEPENDS ...): one library target per component,

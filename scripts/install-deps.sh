@@ -16,8 +16,9 @@ build_pkgs=(
 )
 plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib)
 
-# scripts/sanitize.sh: clang with its sanitizer and libFuzzer runtimes, llvm-symbolizer for stacks.
-clang_pkgs=(clang-14 libclang-rt-14-dev llvm-14)
+# scripts/sanitize.sh: clang with its sanitizer and libFuzzer runtimes, llvm-symbolizer for stacks,
+# lld to link the instrumented executables.
+clang_pkgs=(clang-14 libclang-rt-14-dev llvm-14 lld-14)
 
 want=("${build_pkgs[@]}")
 if [[ "${CONISIM_SKIP_PLOT_DEPS:-0}" != 1 ]]; then want+=("${plot_pkgs[@]}"); fi

@@ -1,37 +1,45 @@
 #!/usr/bin/env bash
 # The hardening run (docs/robustness.md), after scripts/test.sh in CI:
 #  1. builds everything with clang, AddressSanitizer + UndefinedBehaviorSanitizer (any finding
-#     aborts) and libFuzzer coverage, into build-sanitize/;
+#     aborts), into build-sanitize/; libFuzzer's coverage feedback only on the readers the
+#     harnesses fuzz and on the harnesses (src/CMakeLists.txt, CONISIM_FUZZ_READERS), not on the
+#     closed loop, where it made the instrumented trials about a third slower;
 #  2. runs the test suite under the sanitizers (leak checking on), all but the success-rate
 #     regression campaign (see below);
-#  3. runs each fuzz harness (tests/fuzz/) for CONISIM_FUZZ_SECONDS (default 60) on a copy of
+#  3. runs each fuzz harness (tests/fuzz/) for CONISIM_FUZZ_SECONDS (default 45: seven harnesses,
+#     two at a time, in about 3 minutes of CI's 30-minute budget; docs/robustness.md) on a copy of
 #     its seed corpus and kept crashers. A crash, sanitizer report, leak, hang (> 25 s on one
 #     input) or out-of-memory (> 2 GiB) fails the run; the input is left in
 #     build-sanitize/fuzz-artifacts/<harness>/ -- fix the bug, then keep the input in
 #     tests/fuzz/crashers/<harness>/ as a regression input.
-# Usage: scripts/sanitize.sh [--no-tests] [--no-fuzz]
+# Usage: scripts/sanitize.sh [--no-build] [--no-tests] [--no-fuzz]  (.ci/run times each step as a
+# stage: --no-tests --no-fuzz, then --no-build --no-fuzz, then --no-build --no-tests)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${CONISIM_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
 JOBS="${CONISIM_JOBS:-2}"
-SECONDS_PER_HARNESS="${CONISIM_FUZZ_SECONDS:-60}"
-run_tests=1 run_fuzz=1
+SECONDS_PER_HARNESS="${CONISIM_FUZZ_SECONDS:-45}"
+run_build=1 run_tests=1 run_fuzz=1
 for a in "$@"; do
   case "$a" in
+    --no-build) run_build=0 ;;
     --no-tests) run_tests=0 ;;
     --no-fuzz) run_fuzz=0 ;;
-    *) echo "sanitize.sh: unknown argument '$a' (expected --no-tests, --no-fuzz)" >&2; exit 2 ;;
+    *) echo "sanitize.sh: unknown argument '$a' (expected --no-build, --no-tests, --no-fuzz)" >&2; exit 2 ;;
   esac
 done
 
-CONISIM_WITH_CLANG=1 "$ROOT/scripts/install-deps.sh"
-# -O2 with line tables: the closed-loop tests run about 27x slower at -O1 with Eigen's own
-# assertions (measured on the regression campaign), so those are off (EIGEN_NO_DEBUG); conisim's
-# assertions stay on (no NDEBUG).
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Sanitize \
-  -DCMAKE_CXX_FLAGS_SANITIZE="-O2 -g1 -DEIGEN_NO_DEBUG" -DCMAKE_C_FLAGS_SANITIZE="-O2 -g1" -DCONISIM_SANITIZE=ON -DCONISIM_FUZZ=ON \
-  -DCONISIM_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON >&2
-cmake --build "$BUILD" -j "$JOBS" >&2
+if ((run_build)); then
+  CONISIM_WITH_CLANG=1 "$ROOT/scripts/install-deps.sh"
+  # -O2 with line tables: the closed-loop tests run about 27x slower at -O1 with Eigen's own
+  # assertions (measured on the regression campaign), so those are off (EIGEN_NO_DEBUG); conisim's
+  # assertions stay on (no NDEBUG). lld links the ~60 instrumented executables in a fraction of
+  # the time of GNU ld (docs/robustness.md, "What CI pays").
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_CXX_FLAGS_SANITIZE="-O2 -g1 -DEIGEN_NO_DEBUG" -DCMAKE_C_FLAGS_SANITIZE="-O2 -g1" -DCONISIM_SANITIZE=ON -DCONISIM_FUZZ=ON \
+    -DCONISIM_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld-14 >&2
+  cmake --build "$BUILD" -j "$JOBS" >&2
+fi
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -59,6 +59,15 @@ conisim_component(campaign SOURCES campaign/spec.cpp campaign/records.cpp campai
                           campaign/worker_pool.cpp campaign/runner.cpp campaign/merge.cpp campaign/replay.cpp
                           campaign/table.cpp campaign/regression.cpp
                   DEPENDS conisim::sim conisim::io conisim::config conisim::math)
+# libFuzzer's coverage feedback (CONISIM_FUZZ) on the readers the tests/fuzz harnesses call, and
+# not on the rest: counters and comparison hooks in the closed loop (NMPC, planners, ray casting)
+# made the instrumented suite about a third slower (docs/robustness.md, "Measured").
+set(CONISIM_FUZZ_READERS core/fields.cpp config/loader.cpp config/scenario.cpp io/h5.cpp io/pointcloud.cpp io/json.cpp
+    sensors/scan_pattern.cpp world/world.cpp world/primitives.cpp campaign/spec.cpp campaign/records.cpp
+    campaign/journal.cpp campaign/campaign_file.cpp campaign/table.cpp)
+if(CONISIM_FUZZ)
+  set_source_files_properties(${CONISIM_FUZZ_READERS} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 conisim_component(deps SOURCES deps/libraries.cpp
                   PRIVATE_DEPENDS fcl ccd octomap octomath PkgConfig::IPOPT lbfgs::lbfgs yaml-cpp hdf5::hdf5 CLI11::CLI11
                                   Eigen3::Eigen)
@@ -75,6 +84,9 @@ add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_versi
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
+# CLI11 is header-only and its parsing was about half of each command file's compile time.
+target_precompile_headers(conisim_cli_lib PRIVATE <CLI/CLI.hpp> <Eigen/Dense> <filesystem> <iostream> <sstream> <string>
+                          <vector>)
 add_executable(conisim cli/main.cpp)
 target_link_libraries(conisim PRIVATE conisim_cli_lib)
 conisim_settings(conisim)

@@ -1,8 +1,14 @@
 include(GoogleTest)
 
-# conisim_test(<dir>/<unit>_test.cpp LIBS ...): one test executable per unit.
+# conisim_test(<dir>/<unit>_test.cpp [CLOSED_LOOP] LIBS ...): one test executable per unit.
+# CLOSED_LOOP: its tests fly trials; ctest -j starts them first (COST), so that on a fresh clone
+# (no timings from an earlier run) no minute-long instrumented trial starts last on one core.
 function(conisim_test source)
-  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "CLOSED_LOOP" "" "LIBS" ${ARGN})
+  set(cost 0)
+  if(T_CLOSED_LOOP)
+    set(cost 100)
+  endif()
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(dir ${source} DIRECTORY)
   set(target ${dir}_${name})
@@ -11,8 +17,18 @@ function(conisim_test source)
   target_compile_definitions(${target} PRIVATE CONISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              CONISIM_BINARY="$<TARGET_FILE:conisim>")
   conisim_settings(${target})
+  # One precompiled header for every test executable (GoogleTest, Eigen, the standard library),
+  # parsed once by the first test target instead of once per test file (docs/building.md).
+  get_property(pch_host GLOBAL PROPERTY CONISIM_TEST_PCH_HOST)
+  if(pch_host)
+    target_precompile_headers(${target} REUSE_FROM ${pch_host})
+  else()
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry> <filesystem> <fstream>
+                              <sstream> <string> <vector>)
+    set_property(GLOBAL PROPERTY CONISIM_TEST_PCH_HOST ${target})
+  endif()
   gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${dir})
+                       PROPERTIES LABELS ${dir} COST ${cost})
 endfunction()
 
 conisim_test(math/rotation_test.cpp LIBS conisim::math)
@@ -37,16 +53,16 @@ conisim_test(sensors/lidar_test.cpp LIBS conisim::sensors)
 conisim_test(perception/frame_assembly_test.cpp LIBS conisim::perception)
 conisim_test(planning/coni_oa_test.cpp LIBS conisim::planning)
 conisim_test(planning/coni_oa_calibration_test.cpp LIBS conisim::planning)
-conisim_test(sim/simulation_test.cpp LIBS conisim::sim)
-conisim_test(sim/run_test.cpp LIBS conisim::sim)
+conisim_test(sim/simulation_test.cpp CLOSED_LOOP LIBS conisim::sim)
+conisim_test(sim/run_test.cpp CLOSED_LOOP LIBS conisim::sim)
 conisim_test(sim/trial_metrics_test.cpp LIBS conisim::sim)
 conisim_test(deps/libraries_test.cpp LIBS conisim::deps)
-conisim_test(cli/cli_test.cpp LIBS conisim::io)
+conisim_test(cli/cli_test.cpp CLOSED_LOOP LIBS conisim::io)
 add_dependencies(cli_cli_test conisim)
 conisim_test(mpc/nmpc_test.cpp LIBS conisim::mpc)
 conisim_test(mpc/ipopt_process_test.cpp LIBS conisim::mpc)
-conisim_test(mpc/mpc_controller_test.cpp LIBS conisim::sim conisim::mpc)
-conisim_test(ugv/driver_test.cpp LIBS conisim::sim)
+conisim_test(mpc/mpc_controller_test.cpp CLOSED_LOOP LIBS conisim::sim conisim::mpc)
+conisim_test(ugv/driver_test.cpp CLOSED_LOOP LIBS conisim::sim)
 conisim_test(planning/grid_map_test.cpp LIBS conisim::planning)
 conisim_test(planning/velocity_obstacles_test.cpp LIBS conisim::planning)
 conisim_test(planning/ego_planner_test.cpp LIBS conisim::planning)
@@ -55,11 +71,11 @@ conisim_test(campaign/spec_test.cpp LIBS conisim::campaign)
 conisim_test(campaign/records_test.cpp LIBS conisim::campaign)
 conisim_test(campaign/journal_test.cpp LIBS conisim::campaign)
 conisim_test(campaign/worker_pool_test.cpp LIBS conisim::campaign)
-conisim_test(campaign/campaign_file_test.cpp LIBS conisim::campaign conisim::io)
-conisim_test(campaign/runner_test.cpp LIBS conisim::campaign conisim::io)
+conisim_test(campaign/campaign_file_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::io)
+conisim_test(campaign/runner_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::io)
 add_dependencies(campaign_runner_test conisim)
-conisim_test(campaign/merge_test.cpp LIBS conisim::campaign conisim::io)
-conisim_test(campaign/replay_test.cpp LIBS conisim::campaign conisim::io)
+conisim_test(campaign/merge_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::io)
+conisim_test(campaign/replay_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::io)
 add_dependencies(campaign_replay_test conisim)
 conisim_test(campaign/table_test.cpp LIBS conisim::campaign conisim::io)
 conisim_test(campaign/regression_test.cpp LIBS conisim::campaign)
@@ -79,7 +95,7 @@ add_test(NAME Plots.CampaignPlotsAreWritten
                  --out ${CMAKE_CURRENT_BINARY_DIR}/../regression/plots --conisim $<TARGET_FILE:conisim>)
 set_tests_properties(Plots.CampaignPlotsAreWritten PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression
                      PASS_REGULAR_EXPRESSION "success_rates.png.*clearance.png.*compute_times.png")
-conisim_test(sim/faults_test.cpp LIBS conisim::sim)
+conisim_test(sim/faults_test.cpp CLOSED_LOOP LIBS conisim::sim)
 
 # Fuzz harnesses (tests/fuzz/README.md): with CONISIM_FUZZ they are libFuzzer binaries that
 # scripts/sanitize.sh runs for a bounded time; in every build each runs its seed corpus and its

@@ -13,6 +13,7 @@ foreach(h IN LISTS CONISIM_FUZZ_HARNESSES)
   set(target fuzz_${h})
   if(CONISIM_FUZZ)
     add_executable(${target} ${h}_fuzz.cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)  # the harness and the readers' inline code
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   else()
     add_executable(${target} ${h}_fuzz.cpp replay_main.cpp)
