@@ -7,6 +7,7 @@ option(CONISIM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON
 option(CONISIM_NATIVE "Compile for this machine's CPU (-march=native): faster, but the binary may not run on another node" OFF)
 set(CONISIM_ARCH "x86-64-v2" CACHE STRING "-march baseline when CONISIM_NATIVE is OFF: the binary runs on any x86-64 node of that level")
 option(CONISIM_WERROR "Treat warnings in conisim's own code as errors (CI)" OFF)
+option(CONISIM_UNITY_BUILD "Compile each library as a few unity sources: a fresh build in about half the CPU time (docs/building.md); OFF for quicker incremental rebuilds" ON)
 option(CONISIM_SANITIZE "Instrument every target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 option(CONISIM_FUZZ "Link the tests/fuzz harnesses with libFuzzer (needs clang; scripts/sanitize.sh)" OFF)
 if(CONISIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -27,6 +27,16 @@ function(conisim_settings target)
   # (docs/robustness.md, "Measured").
 endfunction()
 
+# CONISIM_UNITY_BUILD: a library's sources compiled in batches of 8 per translation unit, so
+# Eigen, CLI11 and the shared headers are parsed and instantiated once per batch. Numerics do not
+# move: the code is ISO C++ (no -ffp-contract=fast), so inlining across what were separate files
+# changes no floating-point result (checked with scripts/reference_sample.sh, docs/building.md).
+function(conisim_unity target)
+  if(CONISIM_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 # conisim_component(NAME SOURCES ... DEPENDS ...): one library target per component,
 # headers under include/conisim/<NAME>/, sources under src/<NAME>/.
 function(conisim_component name)
@@ -36,4 +46,5 @@ function(conisim_component name)
   target_include_directories(conisim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(conisim_${name} PUBLIC ${C_DEPENDS} PRIVATE ${C_PRIVATE_DEPENDS})
   conisim_settings(conisim_${name})
+  conisim_unity(conisim_${name})
 endfunction()

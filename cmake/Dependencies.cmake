@@ -7,6 +7,7 @@ find_package(octomap REQUIRED)                       # octomap octomath (plain n
 find_package(yaml-cpp REQUIRED)                      # yaml-cpp (no namespace in 0.7)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)         # hdf5::hdf5 hdf5::hdf5_cpp
 find_package(CLI11 REQUIRED)                         # CLI11::CLI11
+find_package(ZLIB REQUIRED)                          # ZLIB::ZLIB (the journal's line checksums, crc32)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # PkgConfig::IPOPT, carries -DHAVE_CSTDDEF
 

@@ -7,6 +7,7 @@ build_pkgs=(
   build-essential cmake pkg-config git
   libeigen3-dev libfcl-dev libccd-dev liboctomap-dev coinor-libipopt-dev
   libyaml-cpp-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev liblbfgs-dev
+  zlib1g-dev
   # Optimised BLAS for MUMPS' dense fronts (the condensed NMPC's KKT is dense): Debian's
   # alternatives make it libblas.so.3 on install; serial, so no threads compete with campaigns.
   # Measured: 2.0 -> 1.2 ms median per NMPC solve (docs/mpc.md).

@@ -51,7 +51,8 @@ if ((run_tests)); then
   # GCC Release build's numerics, which this clang build does not reproduce trajectory for
   # trajectory, and its 80 closed-loop trials take over an hour instrumented. The closed loop
   # still runs here, in the campaign, run, fault and controller tests.
-  (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" --timeout 1800 -LE regression)
+  # The style check (clang-format over the sources) runs no instrumented code: the Release suite has it.
+  (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" --timeout 1800 -LE "regression|style")
 fi
 
 if ((run_fuzz)); then

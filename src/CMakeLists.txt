@@ -33,6 +33,9 @@ conisim_component(planning SOURCES planning/coni_oa.cpp planning/coni_oa_calibra
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
+# Its Ipopt TNLP lives in an anonymous namespace and is a member of NmpcSolver::Impl: inside a
+# unity source GCC would warn (-Wsubobject-linkage), as if it came from a header.
+set_source_files_properties(mpc/nmpc_solver.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 conisim_component(stack SOURCES stack/uav_stack.cpp
                   DEPENDS conisim::perception conisim::planning conisim::control conisim::mpc)
 # Truth side.
@@ -47,7 +50,7 @@ conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/em
                   DEPENDS conisim::dynamics conisim::control conisim::world conisim::sensors conisim::perception
                           conisim::planning conisim::mpc conisim::ugv
                   PRIVATE_DEPENDS yaml-cpp)
-conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
+conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/output_file.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS conisim::core Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
 conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp
@@ -58,7 +61,7 @@ conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_moni
 conisim_component(campaign SOURCES campaign/spec.cpp campaign/records.cpp campaign/journal.cpp campaign/campaign_file.cpp
                           campaign/worker_pool.cpp campaign/runner.cpp campaign/merge.cpp campaign/replay.cpp
                           campaign/table.cpp campaign/regression.cpp
-                  DEPENDS conisim::sim conisim::io conisim::config conisim::math)
+                  DEPENDS conisim::sim conisim::io conisim::config conisim::math PRIVATE_DEPENDS ZLIB::ZLIB)
 # libFuzzer's coverage feedback (CONISIM_FUZZ) on the readers the tests/fuzz harnesses call, and
 # not on the rest: counters and comparison hooks in the closed loop (NMPC, planners, ray casting)
 # made the instrumented suite about a third slower (docs/robustness.md, "Measured").
@@ -84,6 +87,7 @@ add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_versi
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
+conisim_unity(conisim_cli_lib)
 # CLI11 is header-only and its parsing was about half of each command file's compile time.
 target_precompile_headers(conisim_cli_lib PRIVATE <CLI/CLI.hpp> <Eigen/Dense> <filesystem> <iostream> <sstream> <string>
                           <vector>)

@@ -44,6 +44,7 @@ conisim_test(config/configuration_docs_test.cpp LIBS conisim::config)
 conisim_test(io/h5_test.cpp LIBS conisim::io)
 conisim_test(io/pointcloud_test.cpp LIBS conisim::io)
 conisim_test(io/json_test.cpp LIBS conisim::io)
+conisim_test(io/output_file_test.cpp LIBS conisim::io)
 conisim_test(world/primitives_test.cpp LIBS conisim::world)
 conisim_test(world/world_test.cpp LIBS conisim::world conisim::config)
 conisim_test(world/clearance_test.cpp LIBS conisim::world)
@@ -102,6 +103,9 @@ conisim_test(sim/faults_test.cpp CLOSED_LOOP LIBS conisim::sim)
 # kept crashers as a regression test.
 add_subdirectory(fuzz)
 conisim_test(wall/truth_wall_test.cpp)
+# The hostile-input suite: the conisim binary against environments that break a promise (docs/robustness.md).
+conisim_test(hostile/hostile_test.cpp)
+add_dependencies(hostile_hostile_test conisim)
 
 # The code follows .clang-format (scripts/install-deps.sh installs clang-format 14).
 find_program(CONISIM_CLANG_FORMAT NAMES clang-format-14)

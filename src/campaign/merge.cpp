@@ -10,6 +10,7 @@
 #include "conisim/core/error.hpp"
 #include "conisim/core/fields.hpp"
 #include "conisim/io/h5.hpp"
+#include "conisim/io/output_file.hpp"
 
 namespace conisim {
 
@@ -35,7 +36,8 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
     if (!sh.h5->exists("/header/fingerprint"))
       throw InputError("merge: " + sh.path.string() + " is not a campaign file");
     const auto f = split_tabs(sh.h5->text("/header/fingerprint"));
-    if (f.size() != 4 || f[0] != kJournalMagic || std::sscanf(f[3].c_str(), "shard %d/%d", &sh.k, &sh.n) != 2)
+    if (f.size() != 4 || (f[0] != kJournalMagic && f[0] != kJournalMagicFormat1) ||
+        std::sscanf(f[3].c_str(), "shard %d/%d", &sh.k, &sh.n) != 2)
       throw InputError("merge: " + sh.path.string() + ": unreadable campaign fingerprint");
     const std::string id = f[0] + "\t" + f[1] + "\t" + f[2];
     if (identity.empty()) identity = id, n_shards = sh.n;
@@ -128,6 +130,8 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
   } catch (const InputError&) {
     throw;
   } catch (const ConfigError&) {
+    throw;
+  } catch (const io::WriteError&) {  // the output, not an input: exit 1
     throw;
   } catch (const std::exception& e) {
     // A shard's header lacking an attribute, or a dataset of the wrong type (H5Reader names it).

@@ -9,6 +9,7 @@
 #include "conisim/config/document.hpp"
 #include "conisim/core/error.hpp"
 #include "conisim/core/fields.hpp"
+#include "conisim/io/output_file.hpp"
 
 namespace conisim {
 
@@ -70,13 +71,7 @@ void save_floors(const FloorsFile& f, const std::filesystem::path& file, const s
   for (const auto& p : f.floors)
     o << "  " << p.planner << ": {floor: " << p.floor << ", measured: " << p.measured << ", trials: " << p.trials
       << "}\n";
-  const auto tmp = std::filesystem::path(file.string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    out << o.str();
-    if (!out) throw InputError("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
+  io::write_file_atomically(file, o.view());
 }
 
 bool RegressionReport::passed() const {

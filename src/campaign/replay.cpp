@@ -20,9 +20,7 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
     throw InputError("--replay: the campaign file '" + file.string() + "' named in " + campaign_h5.string() +
                      " is gone");
   const CampaignSpec spec = load_campaign(file);
-  const auto stored = split_tabs(d.fingerprint);
-  const auto now = split_tabs(campaign_fingerprint(spec, 1, 1));
-  if (stored.size() < 3 || stored[0] != now[0] || stored[1] != now[1] || stored[2] != now[2])
+  if (!same_campaign(d.fingerprint, campaign_fingerprint(spec, 1, 1)))
     throw InputError("--replay: " + file.string() + " no longer expands to the trials of " + campaign_h5.string() +
                      " (fingerprint differs)");
   const auto& keys = d.strings.at("key");

@@ -1,15 +1,21 @@
 #include "conisim/campaign/runner.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
-#include <map>
 
 #include "conisim/campaign/campaign_file.hpp"
 #include "conisim/campaign/worker_pool.hpp"
 #include "conisim/core/fields.hpp"
 #include "conisim/config/loader.hpp"
 #include "conisim/io/build_info.hpp"
+#include "conisim/io/output_file.hpp"
 #include "conisim/sim/run.hpp"
 #include "conisim/sim/simulation.hpp"
 
@@ -55,6 +61,8 @@ TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& tr
       r.outcome_time_s = s.outcome_time_s;
     }
     r.metrics = record_metric_values(m);
+  } catch (const io::WriteError&) {
+    throw;  // the disk, not the trial: no record (the trial runs again on resume)
   } catch (const std::exception& e) {
     // Trouble inside one trial is that trial's record, never the campaign's end.
     r.ran = false;
@@ -101,6 +109,49 @@ void report_progress(std::ostream& log, bool bar, std::int64_t done, std::int64_
 
 }  // namespace
 
+namespace {
+
+/// An exclusive lock on a campaign's output directory for the life of the run (flock on
+/// campaign.lock, which holds the PID): a second `conisim campaign` on the same directory is
+/// refused instead of running every trial again beside the first. The kernel drops the lock when
+/// the holder dies, however it dies; the file stays (removing it would race a waiting process).
+class OutputDirectoryLock {
+ public:
+  explicit OutputDirectoryLock(const std::filesystem::path& dir) {
+    const std::filesystem::path file = dir / "campaign.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd_ < 0) throw InputError("cannot lock " + dir.string() + ": " + file.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      ::close(fd_);
+      std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
+      pid.erase(std::remove_if(pid.begin(), pid.end(), [](char c) { return c < '0' || c > '9'; }), pid.end());
+      if (e == EWOULDBLOCK)
+        throw InputError("output directory " + dir.string() + " is in use by another conisim campaign (PID " +
+                         (pid.empty() ? "unknown" : pid) + "); wait for it to end or choose another --out");
+      throw InputError("cannot lock " + dir.string() + ": " + std::strerror(e));
+    }
+    const std::string me = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {
+      // The lock holds without the PID; only the message of a refused second process is poorer.
+    }
+  }
+  ~OutputDirectoryLock() { ::close(fd_); }
+  /// In a worker: its copy of the descriptor closed, so the lock is the parent's alone and goes
+  /// the moment the parent dies (the workers follow it, PR_SET_PDEATHSIG), not when the last
+  /// dying worker is reaped: a resume right after a kill is not refused.
+  void drop_in_worker() const { ::close(fd_); }
+  OutputDirectoryLock(const OutputDirectoryLock&) = delete;
+  OutputDirectoryLock& operator=(const OutputDirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
   if (opt.jobs < 1) throw InputError("-j must be at least 1");
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw InputError("--shard K/N needs 1 <= K <= N");
@@ -110,21 +161,31 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   facts.time_series =
       opt.time_series_override >= 0 ? static_cast<TimeSeriesMode>(opt.time_series_override) : spec.time_series;
   const auto wall0 = std::chrono::steady_clock::now();
+  // Everything this run will write is checked before a trial runs (exit 2), then locked.
+  io::check_output_directory(opt.out_dir);
+  const std::vector<std::filesystem::path> inputs = {spec.file, spec.base};
+  const std::filesystem::path journal = opt.out_dir / "journal.tsv";
+  if (std::filesystem::exists(opt.out_dir))
+    for (const char* name : {"journal.tsv", "campaign.h5", "campaign.lock"})
+      io::check_output_file(opt.out_dir / name, inputs, "--out " + opt.out_dir.string() + ":");
   std::filesystem::create_directories(opt.out_dir);
+  const OutputDirectoryLock lock(opt.out_dir);
   if (facts.time_series != TimeSeriesMode::none) {
     facts.series_dir = opt.out_dir / "series";
+    if (std::filesystem::is_symlink(facts.series_dir) ||
+        (std::filesystem::exists(facts.series_dir) && !std::filesystem::is_directory(facts.series_dir)))
+      throw InputError("--out " + opt.out_dir.string() + ": series exists and is not a directory");
     std::filesystem::create_directories(facts.series_dir);
   }
-  const std::filesystem::path journal = opt.out_dir / "journal.tsv";
   const std::string fp = campaign_fingerprint(spec, opt);
   const auto trials = expand_campaign(spec);
-  std::vector<TrialRecord> done = read_journal(journal, fp);  // throws for another campaign's journal
+  const JournalRead found = read_journal(journal, fp, trials, opt.shard, opt.shards);  // throws for another campaign's
   std::vector<bool> have(trials.size(), false);
-  for (const auto& r : done)
-    if (r.index >= 0 && static_cast<std::size_t>(r.index) < trials.size())
-      have[static_cast<std::size_t>(r.index)] = true;
+  for (const auto& r : found.records) have[static_cast<std::size_t>(r.index)] = true;
   std::vector<std::int64_t> pending;
   CampaignRunSummary s;
+  s.journal_discarded = found.total_discarded();
+  s.journal_legacy = found.legacy;
   for (const auto& t : trials) {
     if (t.index % opt.shards != opt.shard - 1) continue;
     ++s.selected;
@@ -134,12 +195,18 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
       pending.push_back(t.index);
   }
   open_journal(journal, fp);
+  if (!found.summary().empty()) log << "campaign " << spec.name << ": " << found.summary() << "\n";
+  if (found.legacy > 0)
+    log << "campaign " << spec.name << ": " << found.legacy
+        << " records from a format-1 journal (no line checksums) taken after checking their trial, key and seed\n";
   log << "campaign " << spec.name << ": " << s.selected << " trials in this shard, " << s.already_done
       << " already done, " << pending.size() << " to run with " << opt.jobs << " worker process(es)\n";
   log.flush();
   const auto to_run = static_cast<std::int64_t>(pending.size());
   WorkerPoolOptions pool;
   pool.jobs = opt.jobs;
+  pool.fork_process = opt.fork_process;
+  pool.in_worker = [&lock] { lock.drop_in_worker(); };
   pool.stop_requested = [&] {
     // The pool polls until the first true: this logs once.
     const bool stop = opt.stop_requested && opt.stop_requested();
@@ -158,9 +225,13 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
         // A series file is complete before its journal line: a resumed trial is never without it.
         const auto series =
             facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
-        const TrialRecord r =
-            run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
-        return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
+        try {
+          const TrialRecord r =
+              run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
+          return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
+        } catch (const io::WriteError&) {
+          return false;  // its series file could not be written: this worker stops (worker_failed)
+        }
       },
       pool);
   if (opt.progress_bar) {
@@ -168,15 +239,12 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), to_run);
     log << "\n";
   }
-  std::vector<TrialRecord> records = read_journal(journal, fp);
-  // Keep one record per trial (a resumed trial cannot repeat, but be strict) and only this shard's.
-  std::map<std::int64_t, TrialRecord> unique;
-  for (auto& r : records)
-    if (r.index % opt.shards == opt.shard - 1) unique.emplace(r.index, std::move(r));
-  records.clear();
-  for (auto& [i, r] : unique) records.push_back(std::move(r));
+  // The records as the journal now proves them: one per trial of this shard, in index order.
+  std::vector<TrialRecord> records = read_journal(journal, fp, trials, opt.shard, opt.shards).records;
   s.finished = static_cast<std::int64_t>(records.size());
-  s.interrupted = ran.stopped;
+  s.pool = ran.status;
+  s.pool_message = ran.message;
+  s.interrupted = ran.status == PoolStatus::stopped;
   s.h5 = opt.out_dir / "campaign.h5";
   facts.end_utc = utc_now_iso8601();
   facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -184,6 +252,9 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   s.series = write_campaign_file(s.h5, spec, trials, records, fp, s.finished == s.selected, facts);
   log << "campaign " << spec.name << ": " << s.finished << " of " << s.selected << " trials recorded in "
       << s.h5.string() << "\n";
+  if (ran.status == PoolStatus::fork_failed || ran.status == PoolStatus::worker_failed)
+    log << "campaign " << spec.name << ": " << ran.message << "; the journal keeps every finished trial: run the "
+        << "same command again to resume\n";
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include "conisim/campaign/worker_pool.hpp"
 
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,11 +31,24 @@ WorkerPoolSummary run_worker_pool(std::int64_t tasks, const std::function<bool(s
   if (shared == MAP_FAILED) throw InputError(std::string("mmap failed: ") + std::strerror(errno));
   auto* counters = new (shared) Shared();
   const int jobs = static_cast<int>(std::min<std::int64_t>(opt.jobs, std::max<std::int64_t>(1, tasks)));
+  const pid_t parent = ::getpid();
+  WorkerPoolSummary s;
   std::vector<pid_t> workers;
   for (int w = 0; w < jobs && tasks > 0; ++w) {
-    const pid_t pid = fork();
-    if (pid < 0) throw InputError(std::string("fork failed: ") + std::strerror(errno));
+    const pid_t pid = opt.fork_process ? opt.fork_process() : ::fork();
+    if (pid < 0) {
+      s.status = PoolStatus::fork_failed;
+      s.message = std::string("cannot start worker ") + std::to_string(w + 1) + " of " + std::to_string(jobs) +
+                  " (fork: " + std::strerror(errno) + ")";
+      for (pid_t started : workers) ::kill(started, SIGTERM);
+      break;
+    }
     if (pid == 0) {
+      // The worker dies with its parent, whatever kills the parent; if that already happened
+      // between fork and prctl, it ends now.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) _exit(3);
+      if (opt.in_worker) opt.in_worker();
       // A worker dies of SIGINT and SIGTERM (the parent's stop sends SIGTERM): whatever handler
       // the parent process installed is not the worker's.
       std::signal(SIGINT, SIG_DFL);
@@ -50,16 +64,28 @@ WorkerPoolSummary run_worker_pool(std::int64_t tasks, const std::function<bool(s
   const auto t0 = std::chrono::steady_clock::now();
   auto last_report = t0;
   std::size_t running = workers.size();
-  WorkerPoolSummary s;
   while (running > 0) {
     int status = 0;
     const pid_t p = ::waitpid(-1, &status, WNOHANG);
     if (p > 0) {
       --running;
+      const bool sent_term = s.status != PoolStatus::completed && WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM;
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !sent_term) {
+        ++s.failed_workers;
+        if (s.status == PoolStatus::completed) {
+          s.status = PoolStatus::worker_failed;
+          s.message = WIFSIGNALED(status)
+                          ? std::string("a worker died of signal ") + std::to_string(WTERMSIG(status))
+                          : "a worker exited with status " + std::to_string(WEXITSTATUS(status)) +
+                                (WEXITSTATUS(status) == 4 ? " (its trial's record could not be written)" : "");
+        }
+      }
       continue;
     }
-    if (!s.stopped && opt.stop_requested && opt.stop_requested()) {
-      s.stopped = true;
+    if (p < 0 && errno == ECHILD) break;  // nobody left to wait for
+    if (s.status == PoolStatus::completed && opt.stop_requested && opt.stop_requested()) {
+      s.status = PoolStatus::stopped;
+      s.message = "stop requested";
       for (pid_t w : workers) ::kill(w, SIGTERM);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -20,6 +20,7 @@ int cmd_calibrate(const CalibrateArgs& a, CliContext& ctx) {
   LoadedScenario loaded = load_any(a.scenario, a.common);
   Scenario sc = loaded.scenario;
   if (!(co.onset_m > co.reverse_m && co.reverse_m > 0.0)) throw InputError("--onset-m must exceed --reverse-m > 0");
+  if (!a.out.empty()) check_out(a.out, scenario_inputs(loaded, {a.scenario}));
   // One pillar at the origin of W (= N: a standing UGV there), no range or angular noise.
   sc.world = WorldParams{};
   sc.world.source = WorldSource::primitives;

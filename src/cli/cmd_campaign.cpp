@@ -36,8 +36,14 @@ int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
   io::JsonWriter w(ctx.out, kStreamNumbers);
   w.begin_object().field("campaign", spec.name).field("selected", s.selected).field("already_done", s.already_done);
   w.field("finished", s.finished).field("interrupted", s.interrupted).field("wall_time_s", s.wall_time_s);
-  w.field("time_series", s.series).field("output", s.h5.string()).end_object();
+  w.field("time_series", s.series).field("journal_lines_discarded", s.journal_discarded);
+  w.field("pool", to_string(s.pool)).field("output", s.h5.string()).end_object();
   ctx.out << "\n";
+  if (s.pool == PoolStatus::fork_failed || s.pool == PoolStatus::worker_failed) {
+    ctx.log << "error: " << s.pool_message << " (" << s.finished << " of " << s.selected
+            << " trials recorded; the same command resumes)\n";
+    return kExitFailed;
+  }
   return s.interrupted ? kExitInterrupted : kExitOk;
 }
 

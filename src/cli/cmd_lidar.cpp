@@ -5,6 +5,7 @@
 
 namespace conisim::cli {
 namespace {
+namespace fs = std::filesystem;
 
 struct LidarArgs {
   std::string scenario, out, frame = "N", pattern_out;
@@ -20,8 +21,12 @@ int cmd_lidar(const LidarArgs& a, CliContext& ctx) {
   const double time = a.time_s;
   LoadedScenario loaded = load_any(a.scenario, a.common);
   Scenario& sc = loaded.scenario;
+  const auto inputs = scenario_inputs(loaded, {a.scenario});
+  if (!out.empty()) check_out(out, inputs);
+  if (!pattern_out.empty()) check_out(pattern_out, inputs, "--pattern-out");
+  if (!out.empty() && !pattern_out.empty() && fs::weakly_canonical(out) == fs::weakly_canonical(pattern_out))
+    throw InputError("--out and --pattern-out name the same file " + out);
   if (!pattern_out.empty()) {
-    check_out_dir(pattern_out);
     const ScanPattern pattern = ScanPattern::build(sc.lidar.pattern);
     const auto n = static_cast<std::int64_t>(a.pattern_seconds * pattern.rate_hz());
     write_file_atomically(pattern_out, [&](std::ostream& f) {
@@ -35,7 +40,6 @@ int cmd_lidar(const LidarArgs& a, CliContext& ctx) {
     if (out.empty()) return kExitOk;
   }
   if (out.empty()) throw InputError("give --out FRAME.pcd (and/or --pattern-out FILE.csv)");
-  check_out_dir(out);
   if (!sc.lidar.enabled) throw InputError("lidar.enabled is false in this scenario");
   if (frame_name != "N" && frame_name != "S" && frame_name != "W")
     throw InputError("--frame must be N (what the UAV stack sees), S (raw sensor frame) or W (true hits)");

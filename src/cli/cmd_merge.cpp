@@ -12,6 +12,9 @@ struct MergeArgs {
 
 int cmd_merge(const MergeArgs& a, CliContext& ctx) {
   const std::vector<std::filesystem::path> in(a.inputs.begin(), a.inputs.end());
+  std::vector<std::filesystem::path> files;
+  for (const auto& p : in) files.push_back(std::filesystem::is_directory(p) ? p / "campaign.h5" : p);
+  check_out(a.out, files);
   const MergeSummary m = merge_campaign_files(in, a.out);
   io::JsonWriter w(ctx.out, kStreamNumbers);
   w.begin_object().field("merged_shards", m.shards).field("of", m.of).field("trials", m.trials);

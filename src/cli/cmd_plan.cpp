@@ -81,6 +81,7 @@ int cmd_plan(const PlanArgs& a, CliContext& ctx) {
   const bool from_run = pts.extension() == ".h5";
   if (a.points.empty() || (a.position.empty() && !from_run) || a.goal.empty() || a.out.empty())
     throw InputError("plan needs --points FILE, --position x,y,z (optional for .h5), --goal x,y,z and --out traj.csv");
+  check_out(a.out, scenario_inputs(loaded, {a.scenario, pts}));
   Observation obs;
   if (pts.extension() == ".pcd")
     obs.points_N = io::read_pcd(pts);

@@ -14,6 +14,7 @@ struct RegressArgs {
 };
 
 int cmd_regress(const RegressArgs& a, CliContext& ctx) {
+  if (a.write) check_out(a.floors, {a.file}, "--floors");
   const CampaignTable t = build_campaign_table(a.file);
   if (a.write) {
     const FloorsFile f = floors_from(t, "", a.slack);

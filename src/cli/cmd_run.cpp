@@ -14,14 +14,17 @@ struct RunArgs {
 };
 
 int cmd_run(const std::string& scenario_path, const std::string& out, bool print_config, const CommonOptions& o,
-            CliContext& ctx) {
+            std::vector<fs::path> inputs, CliContext& ctx) {
+  inputs.emplace_back(scenario_path);
   const LoadedScenario loaded = load_any(scenario_path, o);
   if (print_config) {
     ctx.out << loaded.resolved_yaml;
     return kExitOk;
   }
+  // The default name comes from the scenario file: it may only name a file in the working directory.
+  if (out.empty()) io::check_file_name(loaded.scenario.name, "scenario name (the default --out <name>.h5)");
   const fs::path out_path = out.empty() ? fs::path(loaded.scenario.name + ".h5") : fs::path(out);
-  check_out_dir(out_path);
+  check_out(out_path, scenario_inputs(loaded, inputs));
   ctx.log << "conisim run: scenario '" << loaded.scenario.name << "' (" << loaded.sources.front() << "), "
           << loaded.scenario.sim.duration_s << " s simulated, seed " << loaded.scenario.sim.seed << "\n";
   const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, out_path);
@@ -51,7 +54,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
 
 int run_or_replay(const RunArgs& a, CliContext& ctx) {
   if (a.replay_file.empty() != a.replay_trial.empty()) throw InputError("--replay and --trial go together");
-  if (a.replay_file.empty()) return cmd_run(a.scenario, a.out, a.print_config, a.common, ctx);
+  if (a.replay_file.empty()) return cmd_run(a.scenario, a.out, a.print_config, a.common, {}, ctx);
   // The trial's own scenario: the base and its overrides, then any --set given here.
   const ReplaySpec r = replay_spec(a.replay_file, a.replay_trial);
   ctx.log << "conisim run: replaying " << r.record.key << " (seed " << r.record.seed << "; recorded outcome "
@@ -59,7 +62,7 @@ int run_or_replay(const RunArgs& a, CliContext& ctx) {
   CommonOptions replay = a.common;
   replay.overrides = r.overrides;
   replay.overrides.insert(replay.overrides.end(), a.common.overrides.begin(), a.common.overrides.end());
-  return cmd_run(r.base.string(), a.out, a.print_config, replay, ctx);
+  return cmd_run(r.base.string(), a.out, a.print_config, replay, {a.replay_file}, ctx);
 }
 
 }  // namespace

@@ -20,12 +20,16 @@ int cmd_world(const WorldArgs& a, CliContext& ctx) {
   const LoadedScenario loaded = load_any(a.scenario, a.common);
   if (out.empty() && dump.empty())
     throw InputError("nothing to write: give --out MAP.bt|MAP.ot and/or --dump FILE.yaml");
+  const auto inputs = scenario_inputs(loaded, {a.scenario});
+  if (!out.empty()) check_out(out, inputs);
+  if (!dump.empty()) check_out(dump, inputs, "--dump");
+  if (!out.empty() && !dump.empty() && fs::weakly_canonical(out) == fs::weakly_canonical(dump))
+    throw InputError("--out and --dump name the same file " + out);
   Rng map_rng(loaded.scenario.sim.seed, "map");
   const World world = build_world(loaded.scenario.world, map_rng);
   std::size_t voxels = 0;
   if (!out.empty()) {
     const fs::path p(out);
-    check_out_dir(p);
     if (p.extension() != ".bt" && p.extension() != ".ot")
       throw InputError(out + ": the map file must end in .bt or .ot");
     std::unique_ptr<octomap::OcTree> owned;
@@ -35,10 +39,10 @@ int cmd_world(const WorldArgs& a, CliContext& ctx) {
       tree = owned.get();
     }
     voxels = tree->getNumLeafNodes();
-    const std::string tmp = out + ".tmp";
-    const bool ok = p.extension() == ".bt" ? const_cast<octomap::OcTree*>(tree)->writeBinary(tmp) : tree->write(tmp);
-    if (!ok) throw InputError("cannot write " + out);
-    fs::rename(tmp, p);
+    write_file_atomically(p, [&](std::ostream& f) {
+      const bool ok = p.extension() == ".bt" ? const_cast<octomap::OcTree*>(tree)->writeBinary(f) : tree->write(f);
+      if (!ok) f.setstate(std::ios::failbit);
+    });
   }
   if (!dump.empty()) write_file_atomically(dump, [&](std::ostream& f) { f << primitives_yaml(world); });
   const Aabb& b = world.bounds();

@@ -6,6 +6,7 @@
 #include "conisim/core/error.hpp"
 #include "conisim/core/fields.hpp"
 #include "conisim/io/build_info.hpp"
+#include "conisim/io/output_file.hpp"
 #include "subcommands.hpp"
 
 namespace conisim {
@@ -41,6 +42,9 @@ int cli_main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const io::WriteError& e) {  // the input was fine; the system refused the output
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return kExitFailed;

@@ -1,7 +1,5 @@
 #include "common.hpp"
 
-#include <fstream>
-
 #include "conisim/io/h5.hpp"
 
 namespace conisim::cli {
@@ -33,18 +31,15 @@ LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
   return load_scenario(path, opts);
 }
 
-void check_out_dir(const fs::path& out) {
-  if (out.has_parent_path() && !fs::is_directory(out.parent_path()))
-    throw InputError("output directory " + out.parent_path().string() + " does not exist");
+std::vector<fs::path> scenario_inputs(const LoadedScenario& loaded, std::vector<fs::path> extra) {
+  for (const auto& s : loaded.sources) extra.emplace_back(s);
+  if (!loaded.scenario.world.octomap_file.empty()) extra.emplace_back(loaded.scenario.world.octomap_file);
+  if (!loaded.scenario.lidar.pattern.csv_file.empty()) extra.emplace_back(loaded.scenario.lidar.pattern.csv_file);
+  return extra;
 }
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  check_out_dir(path);
-  std::ofstream f(path + ".tmp");
-  write(f);
-  f.close();
-  if (!f) throw InputError("cannot write " + path);
-  fs::rename(path + ".tmp", path);
+void check_out(const fs::path& out, const std::vector<fs::path>& inputs, const std::string& option) {
+  io::check_output_file(out, inputs, option);
 }
 
 }  // namespace conisim::cli

@@ -12,6 +12,7 @@
 
 #include "conisim/config/loader.hpp"
 #include "conisim/io/json.hpp"
+#include "conisim/io/output_file.hpp"
 
 namespace conisim::cli {
 
@@ -69,11 +70,16 @@ void add_common(CLI::App* cmd, CommonOptions& o);
 /// the embedded default, with the overrides of `o`.
 LoadedScenario load_any(const std::string& path, const CommonOptions& o);
 
-/// An output file's directory must exist (InputError otherwise): nothing creates it silently.
-void check_out_dir(const std::filesystem::path& out);
+/// The files a command read for `loaded` (its YAML files, the OctoMap and scan-pattern files it
+/// names) and `extra` (the scenario argument itself, a replayed campaign.h5): what no output may be.
+std::vector<std::filesystem::path> scenario_inputs(const LoadedScenario& loaded,
+                                                   std::vector<std::filesystem::path> extra);
 
-/// Writes a text file whole or not at all: check_out_dir, `write` into path + ".tmp", then a
-/// rename over path, so a reader never sees half a file. InputError when the stream failed.
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+/// io::check_output_file: `out` is a regular file or a new name in a writable directory, and none
+/// of `inputs` (InputError, exit 2, before any work).
+void check_out(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
+               const std::string& option = "--out");
+
+using io::write_file_atomically;
 
 }  // namespace conisim::cli

@@ -1,10 +1,12 @@
 #include "conisim/io/h5.hpp"
 
 #include <H5Cpp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <stdexcept>
+#include <string_view>
+
+#include "conisim/io/output_file.hpp"
 
 namespace conisim::io {
 namespace fs = std::filesystem;
@@ -42,7 +44,7 @@ void write_string_attr(H5::H5Object& obj, const std::string& key, const std::str
 }  // namespace
 
 struct H5Writer::Impl {
-  fs::path final_path, temp_path;
+  fs::path final_path;
   H5::H5File file;
   bool committed = false;
 
@@ -74,23 +76,22 @@ struct H5Writer::Impl {
 H5Writer::H5Writer(fs::path final_path) : impl_(std::make_unique<Impl>()) {
   H5::Exception::dontPrint();
   impl_->final_path = std::move(final_path);
-  impl_->temp_path = impl_->final_path;
-  impl_->temp_path += ".tmp-" + std::to_string(::getpid());
+  // The file is built in memory (the core driver, no backing store) and reaches the disk only in
+  // commit(), through write_file_atomically: HDF5 never meets a full disk or an I/O error, whose
+  // paths in libhdf5 1.10 could crash while closing (docs/robustness.md, "Outputs").
   try {
-    impl_->file = H5::H5File(impl_->temp_path.string(), H5F_ACC_TRUNC);
+    H5::FileAccPropList access;
+    access.setCore(1 << 20, false);
+    impl_->file = H5::H5File(impl_->final_path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error("cannot create " + impl_->final_path.string() + ": " + e.getDetailMsg());
+    throw std::runtime_error("cannot create " + impl_->final_path.string() + " in memory: " + e.getDetailMsg());
   }
 }
 
 H5Writer::~H5Writer() {
-  if (!impl_->committed) {
-    try {
-      impl_->file.close();
-    } catch (...) {
-    }
-    std::error_code ec;
-    fs::remove(impl_->temp_path, ec);
+  try {
+    if (!impl_->committed) impl_->file.close();
+  } catch (...) {
   }
 }
 
@@ -167,10 +168,20 @@ void H5Writer::copy_from(const fs::path& source, const std::string& source_objec
 }
 
 void H5Writer::commit() {
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
-  impl_->file.close();
-  fs::rename(impl_->temp_path, impl_->final_path);
-  impl_->committed = true;
+  std::vector<char> image;
+  try {
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t bytes = H5Fget_file_image(impl_->file.getId(), nullptr, 0);
+    if (bytes < 0) throw std::runtime_error("cannot take the file image of " + impl_->final_path.string());
+    image.resize(static_cast<std::size_t>(bytes));
+    if (H5Fget_file_image(impl_->file.getId(), image.data(), image.size()) != bytes)
+      throw std::runtime_error("cannot take the file image of " + impl_->final_path.string());
+    impl_->file.close();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot finish " + impl_->final_path.string() + ": " + e.getDetailMsg());
+  }
+  impl_->committed = true;  // closed: the destructor has nothing left to do
+  write_file_atomically(impl_->final_path, std::string_view(image.data(), image.size()));
 }
 
 // -----------------------------------------------------------------------------------------------

@@ -1,6 +1,7 @@
 #include "conisim/io/pointcloud.hpp"
 
 #include "conisim/io/csv.hpp"
+#include "conisim/io/output_file.hpp"
 
 #include "conisim/core/fields.hpp"
 
@@ -36,10 +37,7 @@ bool parse_float(const char*& p, const char* end, double* out) {
 }  // namespace
 
 void write_pcd(const fs::path& file, const std::vector<Eigen::Vector3f>& points, bool binary) {
-  const fs::path tmp = fs::path(file.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError("cannot create " + file.string());
+  write_file_atomically(file, [&](std::ostream& out) {
     out << "# .PCD v0.7 - Point Cloud Data file format (written by conisim)\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
         << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << points.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
         << points.size() << "\nDATA " << (binary ? "binary" : "ascii") << "\n";
@@ -49,9 +47,7 @@ void write_pcd(const fs::path& file, const std::vector<Eigen::Vector3f>& points,
       out.precision(9);
       for (const auto& p : points) out << p.x() << " " << p.y() << " " << p.z() << "\n";
     }
-    if (!out) throw InputError("cannot write " + file.string());
-  }
-  fs::rename(tmp, file);
+  });
 }
 
 std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {

@@ -51,11 +51,7 @@ class CampaignRun : public ::testing::Test {
     std::ostringstream log;
     const CampaignRunSummary s = run_campaign(spec, o, log);
     if (summary) *summary = s;
-    return sorted(read_journal(out / "journal.tsv", campaign_fingerprint(spec, o)));
-  }
-  static std::vector<TrialRecord> sorted(std::vector<TrialRecord> r) {
-    std::sort(r.begin(), r.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
-    return r;
+    return read_journal(out / "journal.tsv", campaign_fingerprint(spec, o), expand_campaign(spec)).records;
   }
   /// Every field but the measured compute times (wall clock), in the journal's exact text form.
   static std::string without_timings(const TrialRecord& r) { return journal_line(without_wall_clock(r)); }
@@ -87,7 +83,7 @@ class CampaignRun : public ::testing::Test {
     std::string line;
     int n = 0;
     while (std::getline(in, line))
-      if (line.rfind("R\t", 0) == 0 && line.size() > 4 && line.substr(line.size() - 3) == "END") ++n;
+      if (line.rfind("R\t", 0) == 0 && line.find("\tEND\t") != std::string::npos) ++n;
     return n;
   }
   static void wait_for_records(const fs::path& journal, int n) {

@@ -1,6 +1,11 @@
 #include "conisim/campaign/campaign.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <cstring>
 #include <fstream>
@@ -55,7 +60,9 @@ TEST_F(CampaignRun, TheSameSeedGivesBitIdenticalRecordsAcrossRunsJobsAndShards) 
   std::ostringstream log;
   for (int k = 1; k <= 3; ++k) {  // 3 shards of 4 trials: uneven slices
     CampaignRunOptions o;
-    o.out_dir = dir_ / ("s" + std::to_string(k));
+    std::string name = "s";  // not "s" + std::to_string(k): GCC 12's -Wstringop-overflow false positive (bug 105329)
+    name += std::to_string(k);
+    o.out_dir = dir_ / name;
     o.shard = k, o.shards = 3, o.jobs = 2;
     run_campaign(spec, o, log);
   }
@@ -199,6 +206,89 @@ TEST_F(CampaignRun, InjectedFaultsAreCountedInTheRecordsAndTheCampaignGoesOn) {
   std::size_t rows = 0, cols = 0;
   EXPECT_EQ(h5.matrix("/trials/faults_injected", &rows, &cols)[1],
             static_cast<double>(records[1].metric("faults_injected")));
+}
+
+// One campaign per output directory: while one holds the directory's lock, a second is refused
+// before it runs or writes anything, and the message names the holder's PID.
+TEST_F(CampaignRun, ASecondCampaignOnTheSameDirectoryIsRefusedWithTheHoldersPid) {
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  const fs::path out = dir_ / "busy";
+  fs::create_directories(out);
+  // The holder: another open file description with the lock, as another process has it.
+  const int fd = ::open((out / "campaign.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string holder = "4242\n";
+  ASSERT_EQ(::write(fd, holder.data(), holder.size()), static_cast<ssize_t>(holder.size()));
+  CampaignRunOptions o;
+  o.out_dir = out;
+  std::ostringstream log;
+  try {
+    run_campaign(spec, o, log);
+    ADD_FAILURE() << "a locked directory was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("PID 4242"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "journal.tsv"));
+  EXPECT_FALSE(fs::exists(out / "campaign.h5"));
+  ::close(fd);  // released: the directory is usable again
+  EXPECT_EQ(run_campaign(spec, o, log).finished, 2);
+}
+
+// A fork that fails stops the pool cleanly: the summary says so (the CLI exits 1), the journal
+// keeps the trials finished before, and running again completes the campaign.
+TEST_F(CampaignRun, AFailedForkStopsCleanlyAndAResumeCompletesTheCampaign) {
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  const auto reference = run(spec_file, dir_ / "reference", 1);
+  CampaignRunOptions o;
+  o.out_dir = dir_ / "forkless";
+  o.jobs = 2;
+  o.fork_process = []() -> pid_t {
+    errno = EAGAIN;
+    return -1;
+  };
+  std::ostringstream log;
+  const CampaignRunSummary failed = run_campaign(spec, o, log);
+  EXPECT_EQ(failed.pool, PoolStatus::fork_failed);
+  EXPECT_EQ(failed.finished, 0);
+  EXPECT_TRUE(fs::exists(o.out_dir / "campaign.h5"));  // the (empty, incomplete) file of what finished
+  EXPECT_NE(log.str().find("resume"), std::string::npos) << log.str();
+  o.fork_process = nullptr;
+  const CampaignRunSummary resumed = run_campaign(spec, o, log);
+  EXPECT_EQ(resumed.pool, PoolStatus::completed);
+  EXPECT_EQ(resumed.finished, 2);
+  expect_same_records(
+      reference, read_journal(o.out_dir / "journal.tsv", campaign_fingerprint(spec, o), expand_campaign(spec)).records);
+}
+
+// What the campaign will write is checked before a trial runs: an output directory that is a
+// file, and journal.tsv or campaign.h5 that are directories or the campaign's own input.
+TEST_F(CampaignRun, AnUnusableOutputIsRefusedBeforeAnyTrialRuns) {
+  const fs::path spec_file = write_tiny(dir_, 1);
+  const CampaignSpec spec = load_campaign(spec_file);
+  CampaignRunOptions o;
+  std::ostringstream log;
+  std::ofstream(dir_ / "a_file") << "x";
+  o.out_dir = dir_ / "a_file";
+  EXPECT_THROW(run_campaign(spec, o, log), InputError);
+  o.out_dir = dir_ / "h5_is_dir";
+  fs::create_directories(o.out_dir / "campaign.h5");
+  EXPECT_THROW(run_campaign(spec, o, log), InputError);
+  EXPECT_FALSE(fs::exists(o.out_dir / "journal.tsv"));
+  // --out the directory holding the campaign file, whose name is journal.tsv.
+  const fs::path odd = dir_ / "odd";
+  fs::create_directories(odd);
+  fs::copy_file(spec_file, odd / "journal.tsv");
+  const CampaignSpec odd_spec = load_campaign(odd / "journal.tsv");
+  o.out_dir = odd;
+  try {
+    run_campaign(odd_spec, o, log);
+    ADD_FAILURE() << "the campaign file was accepted as its own journal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is the input"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

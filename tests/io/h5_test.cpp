@@ -2,8 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
+
+#include "../support/small_disk.hpp"
+#include "conisim/io/output_file.hpp"
 
 namespace conisim::io {
 namespace {
@@ -51,6 +59,36 @@ TEST(H5, UncommittedWriterLeavesNoFileBehind) {
   EXPECT_FALSE(fs::exists(p));
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().filename().string().find("conisim_h5_aborted.h5.tmp"), std::string::npos);
+}
+
+// A full disk (libhdf5 1.10 crashed while closing a file written to one): the writer builds the
+// file in memory, so the error is a WriteError with the system's reason, the earlier file stays
+// and nothing else is left on the disk.
+TEST(H5, AFullDiskIsAWriteErrorNotACrashAndKeepsTheEarlierFile) {
+  const test::SmallDisk disk(256 * 1024, "h5");
+  if (!disk.mounted()) GTEST_SKIP() << disk.why_not();
+  const fs::path p = disk.dir() / "run.h5";
+  {
+    H5Writer w(p);
+    w.text("/note", "the earlier file");
+    w.commit();
+  }
+  disk.fill();
+  std::vector<double> big(100000, 1.5);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<double>(i) * 0.37;  // little to compress
+  try {
+    H5Writer w(p);
+    w.matrix("/big", big.data(), big.size(), 1, {});
+    w.commit();
+    FAIL() << "no error on a full disk";
+  } catch (const WriteError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(H5Reader(p).text("/note"), "the earlier file");
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(disk.dir())) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"fill", "run.h5"}));
 }
 
 TEST(H5, ReaderRejectsNonHdf5FilesClearly) {

@@ -11,6 +11,7 @@
 #include "conisim/campaign/journal.hpp"
 #include "conisim/campaign/records.hpp"
 #include "conisim/campaign/spec.hpp"
+#include "conisim/campaign/worker_pool.hpp"
 
 namespace conisim {
 
@@ -24,15 +25,21 @@ struct CampaignRunOptions {
   /// Polled while the trials run (the CLI's SIGINT/SIGTERM flag): true stops the workers, and the
   /// file holds the trials finished so far. Empty: never.
   std::function<bool()> stop_requested;
+  /// How workers are started (WorkerPoolOptions::fork_process); empty: ::fork. Tests inject failures.
+  std::function<pid_t()> fork_process;
 };
 
 struct CampaignRunSummary {
-  std::int64_t selected = 0;      // trials of this shard
-  std::int64_t already_done = 0;  // found in the journal at the start
-  std::int64_t finished = 0;      // in the journal at the end
-  bool interrupted = false;       // stop requested: the file holds the trials finished so far
-  double wall_time_s = 0.0;       // of this invocation
-  std::int64_t series = 0;        // trials with their time series in the file
+  std::int64_t selected = 0;                // trials of this shard
+  std::int64_t already_done = 0;            // found in the journal at the start
+  std::int64_t finished = 0;                // in the journal at the end
+  bool interrupted = false;                 // stop requested: the file holds the trials finished so far
+  PoolStatus pool = PoolStatus::completed;  // fork_failed, worker_failed: the CLI exits 1 (resumable)
+  std::string pool_message;                 // why, for every pool status but completed
+  std::int64_t journal_discarded = 0;       // journal lines not trusted at the start (JournalRead)
+  std::int64_t journal_legacy = 0;          // format-1 lines taken without a checksum
+  double wall_time_s = 0.0;                 // of this invocation
+  std::int64_t series = 0;                  // trials with their time series in the file
   std::filesystem::path h5;
 };
 
@@ -44,13 +51,17 @@ inline std::string campaign_fingerprint(const CampaignSpec& spec, const Campaign
   return campaign_fingerprint(spec, options.shard, options.shards);
 }
 
-/// Runs (or resumes) the campaign. Throws InputError for an unusable output directory or a
-/// journal of a different campaign.
+/// Runs (or resumes) the campaign. Before any trial: InputError for an unusable output directory
+/// (io::check_output_directory, and journal.tsv, campaign.h5 and campaign.lock inside it must be
+/// regular files or new, and none of the campaign's inputs), one locked by another campaign, or a
+/// journal of a different campaign. io::WriteError when campaign.h5 cannot be written.
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& options, std::ostream& log);
 
 /// One trial in this process (what each worker does). With a non-empty `series_h5` and a
 /// `mode` other than none, the trial's full time series go there (`conisim run`'s layout) when
-/// the mode keeps the trial (failures: every outcome but success).
+/// the mode keeps the trial (failures: every outcome but success). Anything going wrong inside the
+/// trial is its record (ran = 0 and the message), except io::WriteError for its series file: the
+/// disk, not the trial, so it throws and the trial gets no record.
 TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial,
                                const std::filesystem::path& series_h5 = {}, TimeSeriesMode mode = TimeSeriesMode::none);
 

@@ -1,7 +1,7 @@
 #pragma once
-// Thin HDF5 writer and reader for conisim's output files. Files are written under a temporary
-// name beside the target and renamed into place by commit(), so a crash or an error never leaves
-// a half-written file under the final name.
+// Thin HDF5 writer and reader for conisim's output files. A file is built in memory and written
+// by commit() through write_file_atomically (output_file.hpp), so a crash, a full disk or an I/O
+// error never leaves a half-written file under the final name, and libhdf5 never sees a disk error.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -21,7 +21,7 @@ struct DatasetInfo {
 class H5Writer {
  public:
   explicit H5Writer(std::filesystem::path final_path);
-  ~H5Writer();  // without commit(): closes and deletes the temporary file
+  ~H5Writer();  // without commit(): nothing is written
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
 
@@ -37,7 +37,7 @@ class H5Writer {
   /// Copies object `source_object` ("/" for the whole file, with its attributes) of the HDF5
   /// file `source` to `path` in this file (H5Ocopy; groups above it are created).
   void copy_from(const std::filesystem::path& source, const std::string& source_object, const std::string& path);
-  /// Flush, close and rename into place.
+  /// Writes the file (write_file_atomically: WriteError when the system refuses).
   void commit();
 
  private:

@@ -36,9 +36,9 @@ BenchResult bench_campaign(const BenchOptions& o, std::ostream& log) {
     ro.progress_period_s = 30.0;
     const CampaignRunSummary s = run_campaign(spec, ro, log);
     runs.push_back({j, s.wall_time_s, s.finished});
-    records.push_back(read_journal(ro.out_dir / "journal.tsv", campaign_fingerprint(spec, ro)));
-    std::sort(records.back().begin(), records.back().end(),
-              [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+    records.push_back(read_journal(ro.out_dir / "journal.tsv", campaign_fingerprint(spec, ro), expand_campaign(spec),
+                                   ro.shard, ro.shards)
+                          .records);
   }
   // Every field but the wall and compute times must agree between worker counts.
   auto same = [](const TrialRecord& a, const TrialRecord& b) {
