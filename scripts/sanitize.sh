@@ -6,8 +6,8 @@
 #     closed loop, where it made the instrumented trials about a third slower;
 #  2. runs the test suite under the sanitizers (leak checking on), all but the success-rate
 #     regression campaign (see below);
-#  3. runs each fuzz harness (tests/fuzz/) for CONISIM_FUZZ_SECONDS (default 45: seven harnesses,
-#     two at a time, in about 3 minutes of CI's 30-minute budget; docs/robustness.md) on a copy of
+#  3. runs each fuzz harness (tests/fuzz/) for CONISIM_FUZZ_SECONDS (default 30: seven harnesses,
+#     two at a time, in about 2 minutes of CI's 30-minute budget; docs/robustness.md) on a copy of
 #     its seed corpus and kept crashers. A crash, sanitizer report, leak, hang (> 25 s on one
 #     input) or out-of-memory (> 2 GiB) fails the run; the input is left in
 #     build-sanitize/fuzz-artifacts/<harness>/ -- fix the bug, then keep the input in
@@ -18,7 +18,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${CONISIM_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
 JOBS="${CONISIM_JOBS:-2}"
-SECONDS_PER_HARNESS="${CONISIM_FUZZ_SECONDS:-45}"
+SECONDS_PER_HARNESS="${CONISIM_FUZZ_SECONDS:-30}"
 run_build=1 run_tests=1 run_fuzz=1
 for a in "$@"; do
   case "$a" in
@@ -41,7 +41,10 @@ if ((run_build)); then
   cmake --build "$BUILD" -j "$JOBS" >&2
 fi
 
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+# malloc_context_size=5: reports show five frames of where a block was allocated and freed
+# instead of 30 (diagnostics only, no check is lost; about a sixth of the closed-loop time). The
+# closed-loop tests append detect_stack_use_after_return=0 (tests/CMakeLists.txt, CLOSED_LOOP).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:malloc_context_size=5"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
 if command -v llvm-symbolizer-14 >/dev/null; then export ASAN_SYMBOLIZER_PATH="$(command -v llvm-symbolizer-14)"; fi

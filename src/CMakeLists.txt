@@ -19,7 +19,7 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
 # stack) never links the truth side (world, sensors, ugv, sim) or the YAML loader (config):
 # conisim_check_truth_wall below and the Wall.* ctest enforce it.
 # The shared vocabulary: field visitors, enum label tables, error types.
-conisim_component(core SOURCES core/fields.cpp core/error.cpp)
+conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp)
 conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS conisim::core Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)

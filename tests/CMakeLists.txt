@@ -6,8 +6,13 @@ include(GoogleTest)
 function(conisim_test source)
   cmake_parse_arguments(T "CLOSED_LOOP" "" "LIBS" ${ARGN})
   set(cost 0)
+  set(env "")
   if(T_CLOSED_LOOP)
     set(cost 100)
+    # Under ASan (scripts/sanitize.sh), the closed-loop trials run without use-after-return
+    # detection: its fake stacks made them about 30 % slower (docs/robustness.md, "What CI pays"),
+    # and every function they run is checked with it by the unit tests and the fuzzers.
+    set(env "ASAN_OPTIONS=string_append::detect_stack_use_after_return=0")
   endif()
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(dir ${source} DIRECTORY)
@@ -28,7 +33,7 @@ function(conisim_test source)
     set_property(GLOBAL PROPERTY CONISIM_TEST_PCH_HOST ${target})
   endif()
   gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${dir} COST ${cost})
+                       PROPERTIES LABELS ${dir} COST ${cost} ENVIRONMENT_MODIFICATION "${env}")
 endfunction()
 
 conisim_test(math/rotation_test.cpp LIBS conisim::math)

@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 
 #include "conisim/campaign/campaign_file.hpp"
 #include "conisim/campaign/worker_pool.hpp"
 #include "conisim/core/fields.hpp"
+#include "conisim/core/input_file.hpp"
 #include "conisim/config/loader.hpp"
 #include "conisim/io/build_info.hpp"
 #include "conisim/io/output_file.hpp"
@@ -22,10 +24,18 @@
 namespace conisim {
 
 void parse_shard(const std::string& text, CampaignRunOptions& options) {
+  // from_chars: digits only, and a number past int's range is an error, not a wrap-around.
   int k = 0, n = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError("--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+  const char* p = text.data();
+  const char* end = p + text.size();
+  const auto rk = std::from_chars(p, end, k);
+  bool ok = rk.ec == std::errc() && rk.ptr != p && rk.ptr < end && *rk.ptr == '/';
+  if (ok) {
+    const auto rn = std::from_chars(rk.ptr + 1, end, n);
+    ok = rn.ec == std::errc() && rn.ptr == end && rn.ptr != rk.ptr + 1;
+  }
+  if (!ok || n < 1 || k < 1 || k > n)
+    throw InputError("--shard: expected K/N with 1 <= K <= N (integers), got '" + printable(text) + "'");
   options.shard = k, options.shards = n;
 }
 

@@ -1,6 +1,7 @@
 #include "conisim/campaign/spec.hpp"
 
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include "conisim/config/document.hpp"
@@ -179,11 +180,21 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
   if (const ConfigNode* m = c->find("matrix")) {
     if (m->type != ConfigNode::Type::sequence) config_type_error(*m, "campaign.matrix", "a list of axes");
     std::set<std::string> names;
+    std::map<std::string, std::string> key_axis;  // a key an axis sets -> that axis
     for (std::size_t i = 0; i < m->items.size(); ++i) {
       const std::string path = "campaign.matrix[" + std::to_string(i) + "]";
       CampaignAxis axis = read_axis(m->items[i], path);
       if (!names.insert(axis.name).second)
         fail(Kind::invalid, *m->items[i].find("axis"), path + ".axis", "duplicate axis '" + axis.name + "'");
+      // Two axes setting one key: the later would override the earlier in every cell, and half
+      // the matrix would be the same trials under other names.
+      std::set<std::string> keys;
+      for (const auto& l : axis.levels)
+        for (const auto& o : l.overrides) keys.insert(o.substr(0, o.find('=')));
+      for (const auto& k : keys)
+        if (const auto [it, fresh] = key_axis.emplace(k, axis.name); !fresh)
+          fail(Kind::invalid, m->items[i], path,
+               "axes '" + it->second + "' and '" + axis.name + "' both set " + k + ": one would override the other");
       spec.axes.push_back(std::move(axis));
     }
   }

@@ -4,6 +4,7 @@
 #include "conisim/config/loader.hpp"
 
 #include "conisim/config/document.hpp"
+#include "conisim/core/input_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -55,9 +56,26 @@ SourceMark mark_of(const YAML::Mark& m, const std::string& file, int line_offset
   return {file, m.line + 1 + line_offset, m.column + 1 + col_offset};
 }
 
-Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
+/// Limits on one YAML document as conisim expands it (docs/robustness.md, "Inputs are bounded"):
+/// yaml-cpp shares an aliased node, but the tree below expands every alias, so "billion laughs"
+/// (aliases of aliases) would take memory exponential in the file's size.
+constexpr std::size_t kMaxYamlNodes = 1'000'000;
+constexpr int kMaxYamlDepth = 64;
+
+struct ConvertBudget {
+  std::size_t nodes = 0;
+};
+
+Node convert(const YAML::Node& y, const std::string& file, int col_offset, ConvertBudget& budget, int depth) {
   Node n;
   n.mark = mark_of(y.Mark(), file, 0, col_offset);
+  if (++budget.nodes > kMaxYamlNodes)
+    throw ConfigError(Kind::malformed_yaml, n.mark, "",
+                      "the document expands to more than " + std::to_string(kMaxYamlNodes) +
+                          " values (aliases of aliases?); conisim refuses it");
+  if (depth > kMaxYamlDepth)
+    throw ConfigError(Kind::malformed_yaml, n.mark, "",
+                      "values nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -69,7 +87,7 @@ Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
       break;
     case YAML::NodeType::Sequence:
       n.type = Node::Type::sequence;
-      for (const auto& item : y) n.items.push_back(convert(item, file, col_offset));
+      for (const auto& item : y) n.items.push_back(convert(item, file, col_offset, budget, depth + 1));
       break;
     case YAML::NodeType::Map:
       n.type = Node::Type::map;
@@ -78,7 +96,7 @@ Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
         if (!kv.first.IsScalar()) throw ConfigError(Kind::malformed_yaml, km, "", "mapping keys must be plain names");
         const std::string key = kv.first.Scalar();
         if (n.find(key)) throw ConfigError(Kind::malformed_yaml, km, key, "duplicate key");
-        Node child = convert(kv.second, file, col_offset);
+        Node child = convert(kv.second, file, col_offset, budget, depth + 1);
         child.key_mark = km;
         if (child.mark.line == 0) child.mark = km;  // a null value has no mark of its own
         n.entries.emplace_back(key, std::move(child));
@@ -88,9 +106,32 @@ Node convert(const YAML::Node& y, const std::string& file, int col_offset = 0) {
   return n;
 }
 
+/// Line ends: LF or CRLF. A CR alone (old Mac line ends) would make yaml-cpp and a reader disagree
+/// on lines; a NUL is no text; a byte-order mark past the start is two files pasted together.
+void check_text(const std::string& text, const std::string& file) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))
+      throw ConfigError(Kind::malformed_yaml, {file, line, 1}, "",
+                        "a line ends in a bare carriage return (\\r, old Mac line ends); use LF or CRLF");
+    if (text[i] == '\0')
+      throw ConfigError(Kind::malformed_yaml, {file, line, 1}, "", "a NUL byte (\\x00): not a text file");
+    if (i > 0 && text.compare(i, 3, "\xEF\xBB\xBF") == 0)
+      throw ConfigError(Kind::malformed_yaml, {file, line, 1}, "",
+                        "a byte-order mark (\\xef\\xbb\\xbf) inside the file: two files pasted together?");
+  }
+}
+
 Node parse_yaml(const std::string& text, const std::string& file) {
+  check_text(text, file);
   try {
-    return convert(YAML::Load(text), file);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1)
+      throw ConfigError(Kind::malformed_yaml, mark_of(docs[1].Mark(), file), "",
+                        "a second YAML document ('---'): conisim reads one document per file");
+    ConvertBudget budget;
+    return docs.empty() ? Node{} : convert(docs.front(), file, 0, budget, 0);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
@@ -375,13 +416,15 @@ const std::string* find_embedded(const std::string& name) {
   return nullptr;
 }
 
-bool read_file(const fs::path& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return true;
+/// A YAML file's text (core/input_file.hpp: a regular file of at most kMaxYamlFileBytes);
+/// ConfigError missing_file naming the file and why it cannot be read: at `mark` (an include)
+/// with "<kind> <path>: <reason>", or at the file itself with "cannot read the <kind>: <reason>".
+std::string read_yaml_file(const fs::path& path, const std::string& kind, const SourceMark* mark = nullptr) {
+  std::string text;
+  const InputFileCheck c = try_read_input_file(path, kind.c_str(), kMaxYamlFileBytes, &text);
+  if (c.problem == InputFileProblem::none) return text;
+  if (mark) throw ConfigError(Kind::missing_file, *mark, "include", kind + " " + path.string() + ": " + c.reason);
+  throw ConfigError(Kind::missing_file, {path.string()}, "", "cannot read the " + kind + ": " + c.reason);
 }
 
 Source resolve_include(const std::string& name, const Source& from, const SourceMark& mark,
@@ -405,9 +448,14 @@ Source resolve_include(const std::string& name, const Source& from, const Source
       candidates.push_back(from.dir / file);
     }
     for (const auto& c : candidates) {
-      std::string text;
-      if (read_file(c, &text)) return {c.lexically_normal().string(), text, c.parent_path(), false};
-      tried.push_back(c.lexically_normal().string());
+      // The first candidate that exists is the one: one that exists but cannot be read (a
+      // directory, a device, too large, no permission) is an error here, not skipped.
+      const InputFileCheck check = check_input_file(c, "parameter set", kMaxYamlFileBytes);
+      if (check.problem == InputFileProblem::not_found) {
+        tried.push_back(c.lexically_normal().string());
+        continue;
+      }
+      return {c.lexically_normal().string(), read_yaml_file(c, "parameter set", &mark), c.parent_path(), false};
     }
     if (!is_path) {
       const std::string key = "configs/" + name + ".yaml";
@@ -541,10 +589,7 @@ LoadedScenario load(const Source& src, const LoadOptions& options) {
 ConfigNode parse_config_yaml(const std::string& text, const std::string& file) { return parse_yaml(text, file); }
 
 ConfigNode read_config_file(const fs::path& file, const std::string& what) {
-  std::string text;
-  if (!read_file(file, &text))
-    throw ConfigError(Kind::missing_file, {file.string(), 0, 0}, "", "cannot read the " + what);
-  return parse_yaml(text, file.string());
+  return parse_yaml(read_yaml_file(file, what), file.string());
 }
 
 namespace {
@@ -616,11 +661,7 @@ std::string dump_yaml(const Scenario& scenario) {
 LoadedScenario load_scenario(const fs::path& file, const LoadOptions& options) {
   Source src;
   src.display = file.string();
-  if (!read_file(file, &src.text)) {
-    std::error_code ec;
-    const std::string why = fs::exists(file, ec) ? "cannot be read" : "no such file";
-    throw ConfigError(Kind::missing_file, {file.string()}, "", "cannot open scenario file: " + why);
-  }
+  src.text = read_yaml_file(file, "scenario file");
   src.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   return load(src, options);
 }

@@ -26,6 +26,15 @@ void check_divides(double physics_hz, double rate_hz, const std::string& key) {
 
 void Scenario::validate() const {
   const double hz = sim.physics_rate_hz;
+  // What a trial holds in memory grows with these products (docs/robustness.md, "Inputs are bounded").
+  if (sim.duration_s * sim.record_rate_hz > kMaxRecordSamples)
+    throw ValidationError("sim.record_rate_hz",
+                          "duration_s x record_rate_hz = " + format_number(sim.duration_s * sim.record_rate_hz) +
+                              " samples, more than the " + format_number(kMaxRecordSamples) + " a run records");
+  if (sim.duration_s * sim.control_rate_hz > kMaxControlTicks)
+    throw ValidationError("sim.control_rate_hz",
+                          "duration_s x control_rate_hz = " + format_number(sim.duration_s * sim.control_rate_hz) +
+                              " control ticks, more than " + format_number(kMaxControlTicks));
   check_divides(hz, sim.control_rate_hz, "sim.control_rate_hz");
   check_divides(hz, sim.ugv_control_rate_hz, "sim.ugv_control_rate_hz");
   check_divides(hz, sim.record_rate_hz, "sim.record_rate_hz");

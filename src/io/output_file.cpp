@@ -9,22 +9,12 @@
 #include <sstream>
 
 #include "conisim/core/fields.hpp"
+#include "conisim/core/input_file.hpp"
 
 namespace conisim::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* file_kind(mode_t mode) {
-  if (S_ISREG(mode)) return "a regular file";
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  if (S_ISLNK(mode)) return "a symbolic link";
-  return "of an unknown kind";
-}
 
 std::string reason(int err) { return std::strerror(err); }
 
@@ -39,7 +29,7 @@ void check_writable_directory(const fs::path& dir, const std::string& what) {
     throw InputError(what + ": directory " + dir.string() + ": " + reason(e));
   }
   if (!S_ISDIR(st.st_mode))
-    throw InputError(what + ": " + dir.string() + " is " + file_kind(st.st_mode) + ", not a directory");
+    throw InputError(what + ": " + dir.string() + " is " + file_type_name(st.st_mode) + ", not a directory");
   // access() also answers EROFS for a read-only file system, for root too.
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw InputError(what + ": directory " + dir.string() + " is not writable (" + reason(errno) + ")");
@@ -67,7 +57,7 @@ void check_output_file(const fs::path& out, const std::vector<fs::path>& inputs,
   struct stat st {};
   if (::lstat(out.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
-      throw InputError(what + " " + out.string() + " is " + file_kind(st.st_mode) +
+      throw InputError(what + " " + out.string() + " is " + file_type_name(st.st_mode) +
                        "; an output must be a regular file or a new name");
     for (const auto& in : inputs) {
       struct stat is {};
@@ -129,7 +119,7 @@ void write_file_atomically(const fs::path& target, std::string_view bytes) {
   // The target may have been replaced since check_output_file: never rename over a non-regular file.
   struct stat st {};
   if (::lstat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw WriteError("cannot write " + target.string() + ": it is now " + file_kind(st.st_mode));
+    throw WriteError("cannot write " + target.string() + ": it is now " + file_type_name(st.st_mode));
   if (::rename(tmp.path.c_str(), target.c_str()) != 0) fail(target, "rename", errno);
   tmp.renamed = true;
   // The rename itself durable: best effort (the target is complete either way).

@@ -4,6 +4,7 @@
 #include "conisim/io/output_file.hpp"
 
 #include "conisim/core/fields.hpp"
+#include "conisim/core/input_file.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -51,6 +52,7 @@ void write_pcd(const fs::path& file, const std::vector<Eigen::Vector3f>& points,
 }
 
 std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
+  require_input_file(file, "point-cloud file", kMaxPointCloudFileBytes);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open point-cloud file");
   std::vector<std::string> fields;
@@ -61,7 +63,11 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
   int lineno = 0;
   while (data.empty() && std::getline(in, line)) {
     ++lineno;
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find('\r') != std::string::npos)
+      fail(file, std::to_string(lineno),
+           "a line ends in a bare carriage return (\\r, old Mac line ends); use LF or CRLF");
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     std::istringstream ls(line);
     std::string key;
@@ -69,7 +75,11 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
     const std::string where = std::to_string(lineno);
     if (key == "VERSION") continue;
     if (key == "FIELDS") {
-      for (std::string f; ls >> f;) fields.push_back(f);
+      for (std::string f; ls >> f;) {
+        if (std::find(fields.begin(), fields.end(), f) != fields.end())
+          fail(file, where, "FIELDS names '" + printable(f) + "' twice: which column is it?");
+        fields.push_back(f);
+      }
     } else if (key == "SIZE") {
       for (int s; ls >> s;) sizes.push_back(s);
     } else if (key == "TYPE") {
@@ -90,7 +100,7 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
         fail(file, where,
              "DATA '" + data + "' is not supported (expected ascii or binary; binary_compressed is not read)");
     } else {
-      fail(file, where, "unknown PCD header line '" + line.substr(0, 60) + "'");
+      fail(file, where, "unknown PCD header line '" + printable(line) + "'");
     }
   }
   if (data.empty()) fail(file, std::to_string(lineno), "no DATA line: not a PCD file");
@@ -233,13 +243,15 @@ std::vector<Eigen::Vector3f> read_pcd(const fs::path& file) {
 
 std::vector<Eigen::Vector3f> read_xyz_csv(const fs::path& file) {
   std::vector<Eigen::Vector3f> out;
-  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, [&](const double(&v)[3], int line) {
-    // Points are floats: a finite double beyond float's range would become Inf (found by tests/fuzz).
-    for (const double x : v)
-      if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max()))
-        fail(file, std::to_string(line), "coordinate " + std::to_string(x) + " is beyond the float range of a point");
-    out.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
-  });
+  for_each_csv_row3(file, "point-cloud file", "'x,y,z' numbers", true, kMaxPointCloudFileBytes,
+                    [&](const double(&v)[3], int line) {
+                      // Points are floats: a finite double beyond float's range would become Inf (found by tests/fuzz).
+                      for (const double x : v)
+                        if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max()))
+                          fail(file, std::to_string(line),
+                               "coordinate " + std::to_string(x) + " is beyond the float range of a point");
+                      out.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
+                    });
   return out;
 }
 

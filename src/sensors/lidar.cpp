@@ -14,6 +14,14 @@ void LidarParams::validate() const {
     throw ValidationError("pattern." + e.key, e.what());
   }
   if (!(max_range_m > min_range_m)) throw ValidationError("max_range_m", "must exceed min_range_m");
+  // A frame's buffers are reserved for rate / frame_rate rays (a CSV pattern fires at point_rate_hz).
+  const double rate = pattern.type == ScanPatternType::spinning
+                          ? pattern.channels * (360.0 / pattern.azimuth_resolution_deg) * pattern.spin_rate_hz
+                          : pattern.point_rate_hz;
+  if (rate / frame_rate_hz > kMaxPatternRays)
+    throw ValidationError("frame_rate_hz", "the pattern's " + format_number(rate) + " rays/s at " +
+                                               format_number(frame_rate_hz) + " frames/s are more than " +
+                                               format_number(kMaxPatternRays) + " rays a frame");
 }
 
 Eigen::Isometry3d LidarParams::T_BS() const {

@@ -248,7 +248,7 @@ inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy,
   r.A = dx * dx + dy * dy;
   r.inv_dz = dz != 0.0 ? 1.0 / dz : inf;
   const double t_ground = -oz * r.inv_dz;
-  r.ground = ground_in_lidar & (dz < 0.0) & (oz > 0.0) & (t_ground < t_max) ? t_ground : inf;
+  r.ground = (ground_in_lidar & (dz < 0.0) & (oz > 0.0) & (t_ground < t_max)) ? t_ground : inf;
   const double t_slab = ((dz > 0.0 ? z_hi : z_lo) - oz) * r.inv_dz;  // leaving the obstacles' heights
   double limit = t_max < r.ground ? t_max : r.ground;
   limit = dz != 0.0 && t_slab < limit ? t_slab : limit;

@@ -18,6 +18,12 @@ void ScanPatternParams::validate() const {
     throw ValidationError("channel_elevation_max_deg", "must be >= channel_elevation_min_deg");
   if (type == ScanPatternType::csv && csv_file.empty())
     throw ValidationError("csv_file", "type: csv needs a pattern file");
+  // The spinning table holds channels x 360 / azimuth_resolution_deg rays (24 bytes each).
+  if (type == ScanPatternType::spinning && channels * (360.0 / azimuth_resolution_deg) > kMaxPatternRays)
+    throw ValidationError(
+        "azimuth_resolution_deg",
+        "channels x 360 / azimuth_resolution_deg = " + format_number(channels * (360.0 / azimuth_resolution_deg)) +
+            " rays, more than the " + format_number(kMaxPatternRays) + " a pattern table holds");
 }
 
 ScanPattern ScanPattern::from_angles(std::span<const double> az, std::span<const double> el, double rate) {
@@ -81,10 +87,13 @@ ScanPattern ScanPattern::build(const ScanPatternParams& p) {
 ScanPattern ScanPattern::from_csv(const std::filesystem::path& file, double rate) {
   std::vector<double> az, el;
   io::for_each_csv_row3(file, "scan-pattern file", "three numbers 'time,azimuth_deg,zenith_deg'", false,
-                        [&](const double(&v)[3], int line) {
+                        kMaxScanPatternFileBytes, [&](const double(&v)[3], int line) {
                           if (v[2] < 0.0 || v[2] > 180.0)
                             throw InputError(file.string() + ":" + std::to_string(line) + ": zenith " +
                                              format_number(v[2]) + " deg outside [0, 180]");
+                          if (static_cast<double>(az.size()) >= kMaxPatternRays)
+                            throw InputError(file.string() + ":" + std::to_string(line) + ": more than " +
+                                             format_number(kMaxPatternRays) + " pattern rows");
                           az.push_back(v[1]);
                           el.push_back(90.0 - v[2]);  // Livox files give zenith; elevation = 90 - zenith
                         });

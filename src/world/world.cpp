@@ -3,9 +3,13 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
+#include "conisim/core/input_file.hpp"
 #include "conisim/math/rotation.hpp"
 
 namespace conisim {
@@ -129,6 +133,16 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
   };
   std::vector<Disc> placed;
   const double x0 = p.centre_xy_m.x() - 0.5 * p.size_xy_m.x(), y0 = p.centre_xy_m.y() - 0.5 * p.size_xy_m.y();
+  // The placed centres in a spatial hash of cells a hair wider than the spacing: every centre
+  // closer than the spacing to a candidate is in the candidate's 3x3 cells (the margin covers
+  // rounding at cell borders), so the accept decisions, and the forest, are exactly those of
+  // comparing with every centre, in expected linear instead of quadratic time.
+  const double spacing = p.min_centre_spacing_m, cell = spacing * (1.0 + 1e-9);
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+  auto cell_of = [&](double v, double v0) { return static_cast<std::int64_t>(std::floor((v - v0) / cell)); };
+  auto key = [](std::int64_t i, std::int64_t j) {
+    return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(j));
+  };
   int attempts = 0;
   while (static_cast<int>(placed.size()) < p.pillars) {
     if (++attempts > p.max_attempts)
@@ -141,8 +155,14 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
     const double top = p.full_height ? p.height_m : rng.uniform(p.top_range_m.x(), p.top_range_m.y());
     bool ok = true;
     for (const auto& k : p.keep_out) ok = ok && std::hypot(x - k[0], y - k[1]) >= k[2] + 0.5 * d;
-    for (const Disc& q : placed) ok = ok && std::hypot(x - q.x, y - q.y) >= p.min_centre_spacing_m;
+    const std::int64_t ci = spacing > 0.0 ? cell_of(x, x0) : 0, cj = spacing > 0.0 ? cell_of(y, y0) : 0;
+    if (spacing > 0.0)
+      for (std::int64_t di = -1; di <= 1 && ok; ++di)
+        for (std::int64_t dj = -1; dj <= 1 && ok; ++dj)
+          if (const auto it = grid.find(key(ci + di, cj + dj)); it != grid.end())
+            for (const std::size_t k : it->second) ok = ok && std::hypot(x - placed[k].x, y - placed[k].y) >= spacing;
     if (!ok) continue;
+    if (spacing > 0.0) grid[key(ci, cj)].push_back(placed.size());
     placed.push_back({x, y, 0.5 * d});
     w.add(Primitive::cylinder(x, y, 0.0, top, 0.5 * d, w.add_obstacle(ShapeType::cylinder, false)));
   }
@@ -183,6 +203,7 @@ World build_world(const WorldParams& params, Rng& rng) {
     }
     case WorldSource::octomap: {
       const std::string& f = params.octomap_file;
+      require_input_file(f, "OctoMap file", kMaxOctomapFileBytes);  // octomap itself would read /dev/zero forever
       std::shared_ptr<octomap::OcTree> tree;
       if (f.ends_with(".bt")) {
         tree = std::make_shared<octomap::OcTree>(0.1);

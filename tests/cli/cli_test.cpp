@@ -222,10 +222,10 @@ TEST_F(Cli, BadInputClassesExit2WithLocationAndLeaveNoFile) {
   expect_rejected(write("unknown.yaml", "include: [sim]\nuav:\n  mas_kg: 1\n"),
                   "unknown.yaml:3:3: uav.mas_kg: unknown key; did you mean 'mass_kg'?");
   expect_rejected(write("type.yaml", "sim:\n  duration_s: long\n"),
-                  "type.yaml:2:15: sim.duration_s: expected a number > 0 (s), got 'long'");
+                  "type.yaml:2:15: sim.duration_s: expected a number in (0, 86400] (s), got 'long'");
   expect_rejected(write("range.yaml", "uav:\n  thrust_to_weight: 0.5\n"),
                   "range.yaml:2:21: uav.thrust_to_weight: value 0.5 is out of range");
-  expect_rejected((dir_ / "missing.yaml").string(), "missing.yaml: cannot open scenario file: no such file");
+  expect_rejected((dir_ / "missing.yaml").string(), "missing.yaml: cannot read the scenario file: no such file");
   expect_rejected(write("inc.yaml", "include: [nope]\n"), "inc.yaml:1:11: include: parameter set 'nope' not found");
   expect_rejected(ok + " --set uav.mass_kg=-3", "--set #1 'uav.mass_kg=-3'");
   expect_rejected(ok + " --set sim.control_rate_hz=300", "sim.control_rate_hz: rate 300");

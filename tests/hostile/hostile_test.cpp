@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -425,9 +426,376 @@ std::vector<Case> campaign_output_cases() {
   return cases;
 }
 
+/// A refusal of an input: exit 2 within the time limit, the message naming it, nothing touched.
+Case refusal(const std::string& klass, const std::string& name, Setup setup, std::vector<std::string> args,
+             const std::string& message, double limit_s = 3.0) {
+  Case k;
+  k.klass = klass;
+  k.name = klass + "_" + name;
+  // `regress` reads its campaign.h5 before the floors file: the floors cases need a real one.
+  const bool real_campaign = args.size() > 1 && args[0] == "regress";
+  k.setup = [setup, real_campaign](const fs::path& d) {
+    base_files(d, real_campaign);
+    setup(d);
+  };
+  k.args = std::move(args);
+  k.message = message;
+  k.time_limit_s = limit_s;
+  return k;
+}
+
+std::string scenario_with(const std::string& extra) { return std::string(kScenario) + extra; }
+
+/// Inputs that are not regular files, or too large, for every kind of input conisim reads.
+std::vector<Case> input_cases() {
+  std::vector<Case> cases;
+  // How each input is named on the command line, with "@" for the bad file.
+  struct Input {
+    std::string name;
+    std::function<void(const fs::path& d, const std::string& bad)> setup;  // files naming the bad one
+    std::vector<std::string> args;
+  };
+  const std::vector<Input> inputs = {
+      {"scenario", [](const fs::path&, const std::string&) {}, {"run", "@", "--out", "{d}/o.h5"}},
+      {"include",
+       [](const fs::path& d, const std::string& bad) {
+         write_file(d / "i.yaml",
+                    scenario_with("# x\n").replace(std::string(kScenario).find("trial]"), 6, "trial, " + bad + "]"));
+       },
+       {"run", "{d}/i.yaml", "--out", "{d}/o.h5"}},
+      {"campaign_file", [](const fs::path&, const std::string&) {}, {"campaign", "@", "--out", "{d}/o"}},
+      {"base_scenario",
+       [](const fs::path& d, const std::string& bad) {
+         std::string c = kCampaign;
+         c.replace(c.find("base: s.yaml"), 12, "base: " + bad);
+         write_file(d / "c.yaml", c);
+       },
+       {"campaign", "{d}/c.yaml", "--out", "{d}/o"}},
+      {"floors", [](const fs::path&, const std::string&) {}, {"regress", "{d}/shard/campaign.h5", "--floors", "@"}},
+      {"point_cloud_csv",
+       [](const fs::path&, const std::string&) {},
+       {"plan", "--points", "@.csv", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"}},
+      {"point_cloud_pcd",
+       [](const fs::path&, const std::string&) {},
+       {"plan", "--points", "@.pcd", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"}},
+      {"scan_pattern",
+       [](const fs::path&, const std::string&) {},
+       {"lidar", "{d}/s.yaml", "--set", "lidar.pattern.type=csv", "--set", "lidar.pattern.csv_file=@", "--out",
+        "{d}/f.pcd"}},
+      {"octomap",
+       [](const fs::path&, const std::string&) {},
+       {"world", "{d}/s.yaml", "--set", "world.source=octomap", "--set", "world.octomap_file=@.bt", "--dump",
+        "{d}/w.yaml"}},
+  };
+  struct Bad {
+    std::string name;
+    std::function<void(const fs::path& p)> make;  // makes the bad file at p
+    std::string reason;
+    bool root = false;
+  };
+  const std::vector<Bad> bads = {
+      {"a_device", [](const fs::path& p) { ::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 5)); },  // /dev/zero's numbers
+       "is a character device, not a regular file", true},
+      {"a_fifo", [](const fs::path& p) { ::mkfifo(p.c_str(), 0644); }, "is a FIFO, not a regular file"},
+      {"a_directory", [](const fs::path& p) { fs::create_directories(p); }, "is a directory, not a regular file"},
+  };
+  for (const auto& in : inputs) {
+    for (const auto& bad : bads) {
+      const bool pcd = in.args.size() > 2 && std::find(in.args.begin(), in.args.end(), "@.pcd") != in.args.end();
+      const bool csv = std::find(in.args.begin(), in.args.end(), "@.csv") != in.args.end();
+      const bool bt = std::find(in.args.begin(), in.args.end(), "world.octomap_file=@.bt") != in.args.end();
+      const std::string file = std::string("bad") + (pcd ? ".pcd" : csv ? ".csv" : bt ? ".bt" : ".yaml");
+      std::vector<std::string> args;
+      for (std::string a : in.args) {
+        for (const char* pattern : {"@.pcd", "@.csv", "@.bt", "@"})
+          if (const auto at = a.find(pattern); at != std::string::npos) {
+            a.replace(at, std::strlen(pattern), "{d}/" + file);
+            break;
+          }
+        args.push_back(a);
+      }
+      const auto setup = in.setup;
+      const auto make = bad.make;
+      Case k = refusal(
+          "input_kind", in.name + "_" + bad.name,
+          [setup, make, file](const fs::path& d) {
+            make(d / file);
+            setup(d, (d / file).string());
+          },
+          args, bad.reason);
+      k.root = bad.root;
+      cases.push_back(std::move(k));
+    }
+  }
+  // Too large: a sparse file past the 16 MiB a YAML file may have.
+  for (const auto& [name, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"scenario", {"run", "{d}/big.yaml", "--out", "{d}/o.h5"}},
+           {"campaign_file", {"campaign", "{d}/big.yaml", "--out", "{d}/o"}},
+           {"floors", {"regress", "{d}/shard/campaign.h5", "--floors", "{d}/big.yaml"}}}) {
+    cases.push_back(refusal(
+        "input_size", name + "_over_16_MiB",
+        [](const fs::path& d) {
+          write_file(d / "big.yaml", "name: big\n");
+          fs::resize_file(d / "big.yaml", (17u << 20));
+        },
+        args, "more than the 16.0 MiB"));
+  }
+  cases.push_back(refusal(
+      "input_size", "missing_scenario_is_not_found", [](const fs::path&) {},
+      {"run", "{d}/none.yaml", "--out", "{d}/o.h5"}, "no such file"));
+  return cases;
+}
+
+/// Numbers and documents that would exhaust memory or time: refused, at their key, at once.
+std::vector<Case> bomb_cases() {
+  std::vector<Case> cases;
+  // "Billion laughs": nine levels of ten aliases each, 10^9 values once expanded.
+  std::string laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) laughs += std::string(j ? ", " : "") + "*a" + std::to_string(i - 1);
+    laughs += "]\n";
+  }
+  cases.push_back(refusal(
+      "bomb", "yaml_alias_expansion", [laughs](const fs::path& d) { write_file(d / "b.yaml", scenario_with(laughs)); },
+      {"run", "{d}/b.yaml", "--out", "{d}/o.h5"}, "expands to more than"));
+  cases.push_back(refusal(
+      "bomb", "yaml_alias_expansion_in_a_campaign",
+      [laughs](const fs::path& d) { write_file(d / "c.yaml", std::string(kCampaign) + laughs); },
+      {"campaign", "{d}/c.yaml", "--out", "{d}/o"}, "expands to more than"));
+  cases.push_back(refusal(
+      "bomb", "yaml_nested_deeply",
+      [](const fs::path& d) {
+        write_file(d / "b.yaml", scenario_with("deep: " + std::string(200, '[') + std::string(200, ']') + "\n"));
+      },
+      {"run", "{d}/b.yaml", "--out", "{d}/o.h5"}, "nested deeper than"));
+  const std::vector<std::pair<std::string, std::string>> numbers = {
+      {"sim.duration_s=1e300", "sim.duration_s"},
+      {"sim.duration_s=inf", "sim.duration_s"},
+      {"sim.duration_s=nan", "sim.duration_s"},
+      {"sim.record_rate_hz=1e300", "sim.record_rate_hz"},
+      {"world.random_forest.pillars=100000000", "world.random_forest.pillars"},
+      {"world.random_forest.size_xy_m=[1e300, 1e300]", "world.random_forest.size_xy_m"},
+      {"world.random_forest.rings=1000000000", "world.random_forest.rings"},
+      {"lidar.pattern.point_rate_hz=1e12", "lidar.pattern.point_rate_hz"},
+      {"lidar.frame_rate_hz=1e-9", "lidar.frame_rate_hz"},
+      {"uav_controller.mpc.horizon=1000000", "uav_controller.mpc.horizon"},
+      {"planner.coni_oa.horizon=100000000", "planner.coni_oa.horizon"},
+      {"world.random_forest.max_attempts=99999999999", "world.random_forest.max_attempts"},
+  };
+  for (std::size_t i = 0; i < numbers.size(); ++i)
+    cases.push_back(refusal(
+        "bomb", "number_" + std::to_string(i), [](const fs::path&) {},
+        {"run", "{d}/s.yaml", "--set", numbers[i].first, "--out", "{d}/o.h5"}, numbers[i].second));
+  // A day at the default record rate is more samples than a run records: refused before it starts.
+  cases.push_back(refusal(
+      "bomb", "a_day_recorded_at_100_hz", [](const fs::path&) {},
+      {"run", "{d}/s.yaml", "--set", "sim.duration_s=86400", "--set", "sim.record_rate_hz=1000", "--out", "{d}/o.h5"},
+      "samples, more than"));
+  return cases;
+}
+
+/// Input that is half-accepted elsewhere: refused whole, with the place.
+std::vector<Case> strict_cases() {
+  std::vector<Case> cases;
+  cases.push_back(refusal(
+      "strict", "two_yaml_documents_in_a_scenario",
+      [](const fs::path& d) { write_file(d / "m.yaml", std::string(kScenario) + "---\nname: other\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "a second YAML document"));
+  cases.push_back(refusal(
+      "strict", "two_yaml_documents_in_a_campaign",
+      [](const fs::path& d) { write_file(d / "c.yaml", std::string(kCampaign) + "---\ncampaign: {}\n"); },
+      {"campaign", "{d}/c.yaml", "--out", "{d}/o"}, "a second YAML document"));
+  cases.push_back(refusal(
+      "strict", "two_yaml_documents_in_a_floors_file",
+      [](const fs::path& d) { write_file(d / "f.yaml", "campaign: x\n---\nslack: 1\n"); },
+      {"regress", "{d}/shard/campaign.h5", "--floors", "{d}/f.yaml"}, "a second YAML document"));
+  cases.push_back(refusal(
+      "strict", "duplicate_key_in_a_campaign",
+      [](const fs::path& d) {
+        std::string c = kCampaign;
+        c.replace(c.find("  seed: 3\n"), 10, "  seed: 3\n  seed: 4\n");
+        write_file(d / "c.yaml", c);
+      },
+      {"campaign", "{d}/c.yaml", "--out", "{d}/o"}, "c.yaml:5:3: seed: duplicate key"));
+  cases.push_back(refusal(
+      "strict", "duplicate_key_in_a_scenario",
+      [](const fs::path& d) { write_file(d / "m.yaml", std::string(kScenario) + "name: again\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "name: duplicate key"));
+  cases.push_back(refusal(
+      "strict", "two_axes_on_one_key",
+      [](const fs::path& d) {
+        write_file(d / "c.yaml",
+                   std::string(kCampaign) + "    - {axis: again, key: planner.type, values: [coni_oa]}\n");
+      },
+      {"campaign", "{d}/c.yaml", "--out", "{d}/o"}, "both set planner.type"));
+  cases.push_back(refusal(
+      "strict", "cr_only_line_ends_in_a_scenario",
+      [](const fs::path& d) {
+        std::string t = kScenario;
+        for (char& c : t)
+          if (c == '\n') c = '\r';
+        write_file(d / "m.yaml", t);
+      },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "m.yaml:1:1: a line ends in a bare carriage return"));
+  cases.push_back(refusal(
+      "strict", "cr_only_line_ends_in_points",
+      [](const fs::path& d) { write_file(d / "p.csv", "x,y,z\r2,0,1\r2,0.1,1\r"); },
+      {"plan", "--points", "{d}/p.csv", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"},
+      "p.csv:1: a line ends in a bare carriage return"));
+  cases.push_back(refusal(
+      "strict", "a_nul_byte_in_a_scenario",
+      [](const fs::path& d) { write_file(d / "m.yaml", std::string(kScenario) + std::string("x: 1\0\n", 6)); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "a NUL byte"));
+  cases.push_back(refusal(
+      "strict", "a_bom_inside_a_scenario",
+      [](const fs::path& d) { write_file(d / "m.yaml", std::string(kScenario) + "\xEF\xBB\xBFsim: {}\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "a byte-order mark"));
+  cases.push_back(refusal(
+      "strict", "a_pcd_field_named_twice",
+      [](const fs::path& d) {
+        write_file(d / "p.pcd",
+                   "VERSION 0.7\nFIELDS x y x\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                   "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+      },
+      {"plan", "--points", "{d}/p.pcd", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"},
+      "p.pcd:2: FIELDS names 'x' twice"));
+  for (const auto& [name, shard] : std::vector<std::pair<std::string, std::string>>{{"overflowing_k", "99999999999/2"},
+                                                                                    {"overflowing_n", "1/99999999999"},
+                                                                                    {"zero_n", "1/0"},
+                                                                                    {"k_past_n", "3/2"},
+                                                                                    {"not_numbers", "a/b"},
+                                                                                    {"three_parts", "1/2/3"},
+                                                                                    {"trailing_text", "1/2x"},
+                                                                                    {"negative", "-1/2"}}) {
+    cases.push_back(refusal(
+        "strict", "shard_" + name, [](const fs::path& d) { write_file(d / "c.yaml", kCampaign); },
+        {"campaign", "{d}/c.yaml", "--out", "{d}/o", "--shard", shard}, "--shard: expected K/N"));
+  }
+  for (const auto& [name, jobs] :
+       std::vector<std::pair<std::string, std::string>>{{"overflowing", "99999999999"}, {"zero", "0"}, {"text", "two"}})
+    cases.push_back(refusal(
+        "strict", "jobs_" + name, [](const fs::path& d) { write_file(d / "c.yaml", kCampaign); },
+        {"campaign", "{d}/c.yaml", "--out", "{d}/o", "-j", jobs}, "-j"));
+  // The message quotes at most a little of the file, invisible characters escaped.
+  cases.push_back(refusal(
+      "strict", "a_bad_csv_row_is_quoted_escaped_and_short",
+      [](const fs::path& d) { write_file(d / "p.csv", "1,2,3\n4,\t5" + std::string(500, 'z') + "\n"); },
+      {"plan", "--points", "{d}/p.csv", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"},
+      "p.csv:2: expected 'x,y,z' numbers, got '4,\\t5zzz"));
+  return cases;
+}
+
+/// The first hardening pass's classes, kept: malformed values and files, located, exit 2.
+std::vector<Case> earlier_cases() {
+  std::vector<Case> cases;
+  cases.push_back(refusal(
+      "earlier", "a_word_for_a_number", [](const fs::path&) {},
+      {"run", "{d}/s.yaml", "--set", "sim.duration_s=long", "--out", "{d}/o.h5"}, "sim.duration_s: expected a number"));
+  cases.push_back(refusal(
+      "earlier", "an_unknown_key_with_a_suggestion",
+      [](const fs::path& d) { write_file(d / "m.yaml", std::string(kScenario) + "sim:\n  duraton_s: 3\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "did you mean 'duration_s'"));
+  cases.push_back(refusal(
+      "earlier", "a_missing_parameter_set",
+      [](const fs::path& d) { write_file(d / "m.yaml", "name: m\ninclude: [nope]\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "parameter set 'nope' not found"));
+  cases.push_back(refusal(
+      "earlier", "an_include_cycle",
+      [](const fs::path& d) {
+        write_file(d / "a.yaml", "name: a\ninclude: [b.yaml]\n");
+        write_file(d / "b.yaml", "include: [a.yaml]\n");
+      },
+      {"run", "{d}/a.yaml", "--out", "{d}/o.h5"}, "include cycle"));
+  cases.push_back(refusal(
+      "earlier", "malformed_yaml", [](const fs::path& d) { write_file(d / "m.yaml", "name: [unclosed\n"); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "malformed YAML"));
+  cases.push_back(refusal(
+      "earlier", "a_truncated_campaign_file_for_table",
+      [](const fs::path& d) { write_file(d / "t.h5", "\x89HDF\r\n\x1a\n truncated"); }, {"table", "{d}/t.h5"}, "t.h5"));
+  cases.push_back(refusal(
+      "earlier", "a_text_file_as_a_replay", [](const fs::path& d) { write_file(d / "t.h5", "not hdf5"); },
+      {"run", "--replay", "{d}/t.h5", "--trial", "0", "--out", "{d}/o.h5"}, "t.h5"));
+  cases.push_back(refusal(
+      "earlier", "a_pcd_cut_short",
+      [](const fs::path& d) {
+        write_file(d / "p.pcd",
+                   "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                   "WIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary\nabc");
+      },
+      {"plan", "--points", "{d}/p.pcd", "--position", "0,0,1", "--goal", "5,0,1", "--out", "{d}/t.csv"}, "p.pcd"));
+  cases.push_back(refusal(
+      "earlier", "an_octomap_of_garbage",
+      [](const fs::path& d) { write_file(d / "m.bt", "# Octomap OcTree binary file\ngarbage"); },
+      {"world", "{d}/s.yaml", "--set", "world.source=octomap", "--set", "world.octomap_file={d}/m.bt", "--dump",
+       "{d}/w.yaml"},
+      "m.bt"));
+  cases.push_back(refusal(
+      "earlier", "a_pattern_row_out_of_range",
+      [](const fs::path& d) { write_file(d / "p.csv", "Time/s,Azimuth/deg,Zenith/deg\n0,10,200\n"); },
+      {"lidar", "{d}/s.yaml", "--set", "lidar.pattern.type=csv", "--set", "lidar.pattern.csv_file={d}/p.csv", "--out",
+       "{d}/f.pcd"},
+      "p.csv:2: zenith 200 deg outside [0, 180]"));
+  return cases;
+}
+
+/// A damaged journal: the campaign resumes, re-runs what the journal cannot prove, and exits 0.
+std::vector<Case> journal_cases() {
+  std::vector<Case> cases;
+  // The fixture's journal: its fingerprint and two records (trials 0 and 1).
+  auto journal_lines = [] {
+    std::vector<std::string> lines;
+    std::istringstream in(read_file(campaign_fixture() / "out" / "journal.tsv"));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  };
+  const std::vector<std::pair<std::string, std::function<std::string(std::vector<std::string>)>>> damage = {
+      {"a_flipped_bit",
+       [](std::vector<std::string> l) {
+         l[1][l[1].size() / 2] ^= 0x04;
+         return l[0] + "\n" + l[1] + "\n";
+       }},
+      {"an_index_out_of_range",
+       [](std::vector<std::string> l) {  // index 99 with the line's own checksum: caught by the checksum
+         l[1].replace(2, 1, "99");
+         return l[0] + "\n" + l[1] + "\n";
+       }},
+      {"binary_garbage",
+       [](std::vector<std::string> l) { return l[0] + "\n" + std::string("\x00\xff\x01R\tEND\n", 9); }},
+      {"an_overlong_line", [](std::vector<std::string> l) { return l[0] + "\n" + std::string(100000, 'R') + "\n"; }},
+      {"a_repeated_record", [](std::vector<std::string> l) { return l[0] + "\n" + l[1] + "\n" + l[1] + "\n"; }},
+      {"a_torn_last_line", [](std::vector<std::string> l) { return l[0] + "\n" + l[1].substr(0, 30); }},
+  };
+  for (const auto& [name, make] : damage) {
+    Case k;
+    k.klass = "journal";
+    k.name = "journal_" + name;
+    const auto f = make;
+    k.setup = [f, journal_lines](const fs::path& d) {
+      base_files(d);
+      write_file(d / "c.yaml", kCampaign);
+      // The fixture's campaign, resumed here: the same campaign file and base, so the same fingerprint.
+      fs::copy_file(campaign_fixture() / "c.yaml", d / "c.yaml", fs::copy_options::overwrite_existing);
+      write_file(d / "o" / "journal.tsv", f(journal_lines()));
+    };
+    k.args = {"campaign", "{d}/c.yaml", "--out", "{d}/o"};
+    k.exit_status = 0;
+    k.message = name == "a_repeated_record" ? "1 journal line discarded (1 duplicate)" : "journal line";
+    k.time_limit_s = 60.0;
+    k.may_change = {"o/journal.tsv", "o/campaign.h5", "o/campaign.lock"};
+    k.check = [](const fs::path& d, const std::string& out, const std::string&) {
+      EXPECT_NE(out.find("\"finished\":2"), std::string::npos) << out;
+      EXPECT_TRUE(fs::exists(d / "o" / "campaign.h5"));
+    };
+    cases.push_back(std::move(k));
+  }
+  return cases;
+}
+
 std::vector<Case> all_cases() {
   std::vector<Case> all;
-  for (auto&& group : {output_cases(), name_cases(), campaign_output_cases()})
+  for (auto&& group : {output_cases(), name_cases(), campaign_output_cases(), input_cases(), bomb_cases(),
+                       strict_cases(), earlier_cases(), journal_cases()})
     for (const auto& c : group) all.push_back(c);
   return all;
 }

@@ -72,7 +72,7 @@ TEST(PointCloud, MalformedFilesNameFileAndLineOrByte) {
   EXPECT_NE(error_of(f).find(f.string() + ":1:"), std::string::npos) << error_of(f);
   std::ofstream(f) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n";
   EXPECT_NE(error_of(f).find("binary_compressed"), std::string::npos);
-  EXPECT_NE(error_of(temp("missing.pcd")).find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of(temp("missing.pcd")).find("missing.pcd: no such file"), std::string::npos);
   // A hostile header: a trillion points promised, a zero COUNT, an overflowing WIDTH x HEIGHT.
   std::ofstream(f)
       << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1000000000000\nDATA binary\n"

@@ -38,11 +38,11 @@ struct SimOptions {
   bool end_on_contact = true;          // collision, UGV collision and ground contact end the run (off: dynamics checks)
 
   template <class A> void visit(A& a) {
-    a("duration_s", duration_s, "s", Check::positive());
+    a("duration_s", duration_s, "s", Check{0.0, 86400.0, true, false});  // a simulated day
     a("physics_rate_hz", physics_rate_hz, "Hz", Check{100.0, 1.0e6, false, false});
-    a("control_rate_hz", control_rate_hz, "Hz", Check::positive());
-    a("ugv_control_rate_hz", ugv_control_rate_hz, "Hz", Check::positive());
-    a("record_rate_hz", record_rate_hz, "Hz", Check::positive());
+    a("control_rate_hz", control_rate_hz, "Hz", Check{0.0, 1.0e4, true, false});
+    a("ugv_control_rate_hz", ugv_control_rate_hz, "Hz", Check{0.0, 1.0e4, true, false});
+    a("record_rate_hz", record_rate_hz, "Hz", Check{0.0, 1.0e4, true, false});
     a("record_lidar_every", record_lidar_every, "", Check::non_negative());
     a("seed", seed, "", Check::any());
     a("gravity_mps2", gravity_mps2, "m/s^2", Check::positive());
@@ -75,6 +75,11 @@ struct InitialState {
     a("ugv_yaw_rate_radps", ugv_yaw_rate_radps, "rad/s", Check::any());
   }
 };
+
+/// Limits on what one trial holds in memory: recorded samples (duration_s x record_rate_hz) and
+/// control ticks (duration_s x control_rate_hz, two compute times each).
+inline constexpr double kMaxRecordSamples = 1.0e7;
+inline constexpr double kMaxControlTicks = 1.0e8;
 
 struct Scenario {
   std::string name = "unnamed";

@@ -36,7 +36,7 @@ struct LidarParams {
   template <class A> void visit(A& a) {
     a("enabled", enabled, "", Check::any());
     a("pattern", pattern);
-    a("frame_rate_hz", frame_rate_hz, "Hz", Check::positive());
+    a("frame_rate_hz", frame_rate_hz, "Hz", Check{0.0, 1.0e3, true, false});
     a("min_range_m", min_range_m, "m", Check::non_negative());
     a("max_range_m", max_range_m, "m", Check::positive());
     a("range_noise_sigma_m", range_noise_sigma_m, "m", Check::non_negative());

@@ -20,6 +20,9 @@ inline constexpr EnumLabel<ScanPatternType> kScanPatternTypeLabels[] = {
 inline std::span<const EnumLabel<ScanPatternType>> enum_labels(ScanPatternType) { return kScanPatternTypeLabels; }
 
 /// Parameters of the three pattern kinds (see docs/lidar.md for their construction).
+/// At most this many rays in a pattern table (a built-in pattern's, or a CSV's rows).
+inline constexpr double kMaxPatternRays = 1.0e7;
+
 struct ScanPatternParams {
   ScanPatternType type = ScanPatternType::livox_synthetic;
   double point_rate_hz = 200000.0;  // rays per second (livox_synthetic, csv) (Hz)
@@ -41,17 +44,17 @@ struct ScanPatternParams {
 
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());
-    a("point_rate_hz", point_rate_hz, "Hz", Check::positive());
+    a("point_rate_hz", point_rate_hz, "Hz", Check{0.0, 2.0e6, true, false});  // 10x the Mid-360
     a("elevation_min_deg", elevation_min_deg, "deg", Check::closed(-90.0, 90.0));
     a("elevation_max_deg", elevation_max_deg, "deg", Check::closed(-90.0, 90.0));
-    a("azimuth_rate_hz", azimuth_rate_hz, "Hz", Check::positive());
-    a("elevation_sweep_hz", elevation_sweep_hz, "Hz", Check::positive());
+    a("azimuth_rate_hz", azimuth_rate_hz, "Hz", Check{0.0, 1.0e3, true, false});
+    a("elevation_sweep_hz", elevation_sweep_hz, "Hz", Check{0.0, 1.0e3, true, false});
     a("csv_file", csv_file, "", Check::any());
     a("channels", channels, "", Check{1.0, 1024.0, false, false});
     a("channel_elevation_min_deg", channel_elevation_min_deg, "deg", Check::closed(-90.0, 90.0));
     a("channel_elevation_max_deg", channel_elevation_max_deg, "deg", Check::closed(-90.0, 90.0));
     a("azimuth_resolution_deg", azimuth_resolution_deg, "deg", Check{0.001, 90.0, false, false});
-    a("spin_rate_hz", spin_rate_hz, "Hz", Check::positive());
+    a("spin_rate_hz", spin_rate_hz, "Hz", Check{0.0, 1.0e3, true, false});
   }
   void validate() const;
 };

@@ -47,21 +47,21 @@ struct RandomForestParams {
   int max_attempts = 200000;                   // placement attempts before giving up
 
   template <class A> void visit(A& a) {
-    a("size_xy_m", size_xy_m, "m", Check::positive());
+    a("size_xy_m", size_xy_m, "m", Check{0.0, 1.0e5, true, false});  // limits: docs/robustness.md
     a("centre_xy_m", centre_xy_m, "m", Check::any());
-    a("height_m", height_m, "m", Check::positive());
-    a("pillars", pillars, "", Check::non_negative());
+    a("height_m", height_m, "m", Check{0.0, 1.0e3, true, false});
+    a("pillars", pillars, "", Check::closed(0.0, 1.0e6));
     a("diameter_base_m", diameter_base_m, "m", Check::positive());
     a("diameter_scale", diameter_scale, "-", Check::positive());
     a("min_centre_spacing_m", min_centre_spacing_m, "m", Check::non_negative());
     a("full_height", full_height, "", Check::any());
     a("top_range_m", top_range_m, "m", Check::positive());
     a("keep_out", keep_out, "[x, y, radius] m", Check::any());
-    a("rings", rings, "", Check::non_negative());
+    a("rings", rings, "", Check::closed(0.0, 1.0e5));
     a("ring_centre_z_m", ring_centre_z_m, "m", Check::any());
     a("ring_semi_axis_m", ring_semi_axis_m, "m", Check::positive());
     a("ring_tube_radius_m", ring_tube_radius_m, "m", Check::positive());
-    a("max_attempts", max_attempts, "", Check::positive());
+    a("max_attempts", max_attempts, "", Check::closed(1.0, 1.0e9));
   }
   void validate() const;
 };

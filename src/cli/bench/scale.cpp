@@ -97,19 +97,38 @@ BenchResult bench_scale(const BenchOptions&, std::ostream& log) {
   log << "bench scale: plan on 1M points: " << to_string(plan.status) << ", " << traj.points.size() << " steps\n";
   std::vector<Eigen::Vector3f>().swap(obs.points_N);
 
+  // A random forest of `pillars` in side x side m, built with its ray tracer and FCL objects, each
+  // step timed against its limit. The World lives on the heap: the tracer and FCL point into it.
+  struct TimedMap {
+    LoadedScenario loaded;
+    std::unique_ptr<World> world;
+    std::unique_ptr<RayTracer> tracer;
+    std::unique_ptr<ClearanceQuery> query;
+  };
+  auto timed_map = [&](int pillars, int side_m, const std::string& name, double build_limit_ms) {
+    LoadOptions o;
+    o.overrides = {"world.source=random_forest", "world.random_forest.pillars=" + std::to_string(pillars),
+                   "world.random_forest.size_xy_m=[" + std::to_string(side_m) + ", " + std::to_string(side_m) + "]",
+                   "world.random_forest.max_attempts=" + std::to_string(10 * pillars + 200000),
+                   "world.random_forest.keep_out=[[0, 0, 2.0]]"};
+    TimedMap m{load_default_scenario(o), nullptr, nullptr, nullptr};
+    Rng rng(m.loaded.scenario.sim.seed, "map");
+    auto t = std::chrono::steady_clock::now();
+    m.world = std::make_unique<World>(build_world(m.loaded.scenario.world, rng));
+    figure(("map_" + name + "_build_ms").c_str(), ms_since(t), build_limit_ms, "ms");
+    t = std::chrono::steady_clock::now();
+    m.tracer = make_ray_tracer(*m.world, m.loaded.scenario.lidar.backend, m.loaded.scenario.lidar.grid_cell_m);
+    m.query = std::make_unique<ClearanceQuery>(*m.world);
+    figure(("map_" + name + "_tracer_and_fcl_build_ms").c_str(), ms_since(t), 5000.0, "ms");
+    return m;
+  };
+
   // ---- 10,000 pillars in 300 x 300 m (the paper's density is 100-200 in 26 x 20 m).
-  LoadOptions opts;
-  opts.overrides = {"world.source=random_forest", "world.random_forest.pillars=10000",
-                    "world.random_forest.size_xy_m=[300, 300]", "world.random_forest.keep_out=[[0, 0, 2.0]]"};
-  const LoadedScenario big = load_default_scenario(opts);
-  Rng map_rng(big.scenario.sim.seed, "map");
-  t0 = std::chrono::steady_clock::now();
-  const World world = build_world(big.scenario.world, map_rng);
-  figure("map_10k_build_ms", ms_since(t0), 5000.0, "ms");
-  t0 = std::chrono::steady_clock::now();
-  const auto tracer = make_ray_tracer(world, big.scenario.lidar.backend, big.scenario.lidar.grid_cell_m);
-  ClearanceQuery query(world);
-  figure("map_10k_tracer_and_fcl_build_ms", ms_since(t0), 5000.0, "ms");
+  const TimedMap big_map = timed_map(10000, 300, "10k", 5000.0);
+  const LoadedScenario& big = big_map.loaded;
+  const World& world = *big_map.world;
+  const auto& tracer = big_map.tracer;
+  ClearanceQuery& query = *big_map.query;
   auto pattern = std::make_shared<const ScanPattern>(ScanPattern::build(big.scenario.lidar.pattern));
   LidarSensor lidar(big.scenario.lidar, pattern, *tracer, Rng(1, "bench_scale_lidar"));
   Pose pose;
@@ -134,15 +153,21 @@ BenchResult bench_scale(const BenchOptions&, std::ostream& log) {
     query_us.push_back(ms_since(t0) * 1e3 / 10000.0);
   }
   figure("map_10k_clearance_median_us", percentile(query_us, 0.5), 10.0, "us");
-  figure("peak_rss_total_mb", peak_rss_mb() - rss0, 1500.0, "MB");
   log << "bench scale: " << world.obstacles().size() << " obstacles, " << lidar.last_scan().points_S.size()
       << " returns per frame, clearance checksum " << sink << "\n";
 
-  bool ok = world.obstacles().size() == 10000;
+  // ---- 100,000 pillars in 1,000 x 1,000 m: the placement's spatial hash keeps it linear (it was
+  // quadratic: every candidate compared with every placed pillar, so this limit broke).
+  const TimedMap huge_map = timed_map(100000, 1000, "100k", 2000.0);
+  const World& huge_world = *huge_map.world;
+  figure("peak_rss_total_mb", peak_rss_mb() - rss0, 1500.0, "MB");
+
+  bool ok = world.obstacles().size() == 10000 && huge_world.obstacles().size() == 100000;
   for (const auto& f : figures) ok = ok && f.within_limit();
   BenchRecord rec;
   rec.add("benchmark", std::string("scale")).add("points", static_cast<std::int64_t>(kPoints));
   rec.add("obstacles", static_cast<std::int64_t>(world.obstacles().size()));
+  rec.add("obstacles_large_map", static_cast<std::int64_t>(huge_world.obstacles().size()));
   for (BenchFigure& f : figures) rec.add(std::move(f));
   rec.add("within_limits", ok);
   rec.text = ok ? "within every limit\n" : "a limit was broken\n";
