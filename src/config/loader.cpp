@@ -58,21 +58,24 @@ SourceMark mark_of(const YAML::Mark& m, const std::string& file, int line_offset
 
 /// Limits on one YAML document as conisim expands it (docs/robustness.md, "Inputs are bounded"):
 /// yaml-cpp shares an aliased node, but the tree below expands every alias, so "billion laughs"
-/// (aliases of aliases) would take memory exponential in the file's size.
-constexpr std::size_t kMaxYamlNodes = 1'000'000;
+/// (aliases of aliases) would take memory exponential in the file's size. A document without
+/// aliases has fewer values than bytes, so the budget is 100,000 values more than its bytes: a
+/// large primitives dump loads, an expansion is refused after at most that much work.
+constexpr std::size_t kYamlNodesBeyondBytes = 100'000;
 constexpr int kMaxYamlDepth = 64;
 
 struct ConvertBudget {
   std::size_t nodes = 0;
+  std::size_t limit = kYamlNodesBeyondBytes;
 };
 
 Node convert(const YAML::Node& y, const std::string& file, int col_offset, ConvertBudget& budget, int depth) {
   Node n;
   n.mark = mark_of(y.Mark(), file, 0, col_offset);
-  if (++budget.nodes > kMaxYamlNodes)
+  if (++budget.nodes > budget.limit)
     throw ConfigError(Kind::malformed_yaml, n.mark, "",
-                      "the document expands to more than " + std::to_string(kMaxYamlNodes) +
-                          " values (aliases of aliases?); conisim refuses it");
+                      "the document expands to more than " + std::to_string(budget.limit) +
+                          " values, more than its bytes allow without aliases; conisim refuses it");
   if (depth > kMaxYamlDepth)
     throw ConfigError(Kind::malformed_yaml, n.mark, "",
                       "values nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
@@ -131,6 +134,7 @@ Node parse_yaml(const std::string& text, const std::string& file) {
       throw ConfigError(Kind::malformed_yaml, mark_of(docs[1].Mark(), file), "",
                         "a second YAML document ('---'): conisim reads one document per file");
     ConvertBudget budget;
+    budget.limit = kYamlNodesBeyondBytes + text.size();
     return docs.empty() ? Node{} : convert(docs.front(), file, 0, budget, 0);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
