@@ -201,7 +201,6 @@ JournalRead read_journal(const std::filesystem::path& journal, const std::string
   JournalRead out;
   std::ifstream in(journal, std::ios::binary);
   if (!in) return out;
-  std::vector<TrialRecord> by_index;
   std::vector<bool> have(expansion.size(), false);
   std::vector<TrialRecord> taken;
   bool header = true;
