@@ -68,8 +68,15 @@ if ((run_fuzz)); then
     rm -rf "$work" && mkdir -p "$work" "$art"
     cp "$ROOT/tests/fuzz/corpus/$h/"* "$work/"
     if [[ -d "$ROOT/tests/fuzz/crashers/$h" ]]; then cp "$ROOT/tests/fuzz/crashers/$h/"* "$work/" 2>/dev/null || true; fi
-    "$BUILD/fuzz/fuzz_$h" "$work" -max_total_time="$SECONDS_PER_HARNESS" -timeout=25 -rss_limit_mb=2048 -max_len=131072 \
-      -print_final_stats=1 -artifact_prefix="$art" >"$BUILD/fuzz-artifacts/$h.log" 2>&1
+    # timeout bounds the harness itself: libFuzzer's out-of-memory report under ASan prints a heap
+    # profile that once ran for over an hour (tests/fuzz/README.md, crashers kept).
+    timeout -k 10 $((SECONDS_PER_HARNESS + 90)) \
+      "$BUILD/fuzz/fuzz_$h" "$work" -max_total_time="$SECONDS_PER_HARNESS" -timeout=25 -rss_limit_mb=2048 -max_len=131072 \
+      -print_final_stats=1 -artifact_prefix="$art" >"$BUILD/fuzz-artifacts/$h.log" 2>&1 || {
+      local rc=$?
+      if ((rc == 124 || rc == 137)); then echo "(stopped by timeout after $((SECONDS_PER_HARNESS + 90)) s)" >>"$BUILD/fuzz-artifacts/$h.log"; fi
+      return "$rc"
+    }
   }
   # Two at a time on the two cores.
   for ((i = 0; i < ${#harnesses[@]}; i += JOBS)); do

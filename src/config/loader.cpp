@@ -6,6 +6,7 @@
 #include "conisim/config/document.hpp"
 #include "conisim/core/input_file.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -126,19 +127,51 @@ void check_text(const std::string& text, const std::string& file) {
   }
 }
 
+/// Where each document of a stream starts, up to the second. yaml-cpp 0.7's own LoadAll never
+/// returns on a token no value can start with at the top level (a stray ',' before anything
+/// else): its parser reports an empty document there without consuming the token, again and
+/// again, until memory runs out (the scenario and campaign fuzzers found it). Counting with
+/// the event interface and stopping at the third document bounds that; two starts at one place
+/// tell the stuck parser from a real second document.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 Node parse_yaml(const std::string& text, const std::string& file) {
   check_text(text, file);
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1)
-      throw ConfigError(Kind::malformed_yaml, mark_of(docs[1].Mark(), file), "",
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts docs;
+    while (docs.starts.size() < 3 && parser.HandleNextDocument(docs)) {
+    }
+    for (std::size_t i = 0; i + 1 < docs.starts.size(); ++i) {
+      const YAML::Mark& at = docs.starts[i];
+      if (at.pos != docs.starts[i + 1].pos) continue;
+      const std::string token = at.pos >= 0 && static_cast<std::size_t>(at.pos) < text.size()
+                                    ? "'" + printable(text.substr(static_cast<std::size_t>(at.pos), 1)) + "'"
+                                    : "this token";
+      throw ConfigError(Kind::malformed_yaml, mark_of(at, file), "",
+                        "malformed YAML: " + token + " where no value can start");
+    }
+    if (docs.starts.size() > 1)
+      throw ConfigError(Kind::malformed_yaml, mark_of(docs.starts[1], file), "",
                         "a second YAML document ('---'): conisim reads one document per file");
+    if (docs.starts.empty()) return Node{};
     ConvertBudget budget;
     budget.limit = kYamlNodesBeyondBytes + text.size();
-    return docs.empty() ? Node{} : convert(docs.front(), file, 0, budget, 0);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
+    return convert(YAML::Load(text), file, 0, budget, 0);
+  } catch (const YAML::Exception& e) {  // ParserException and the representation errors alike
     throw ConfigError(Kind::malformed_yaml, mark_of(e.mark, file), "", "malformed YAML: " + e.msg);
   }
 }

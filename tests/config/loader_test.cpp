@@ -93,6 +93,25 @@ TEST_F(Loader, MalformedYamlNamesFileLineAndColumn) {
   EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos);
 }
 
+// yaml-cpp 0.7's LoadAll loops without end on these (found by the scenario fuzzer): each must be
+// one bounded refusal at the token, and a real second document stays one too.
+TEST_F(Loader, AStrayTokenWhereNoValueCanStartIsRefusedAtItsPlace) {
+  const struct {
+    const char* text;
+    int line, column;
+  } cases[] = {{", a]\nuav:\n  mass_kg: 1\n", 1, 1}, {",", 1, 1}, {"--- ,\n", 1, 5}, {"\n\n  , x\n", 3, 3}};
+  for (const auto& c : cases) {
+    const ConfigError e = expect_error(write("scenarios/stray.yaml", c.text), ConfigError::Kind::malformed_yaml);
+    EXPECT_EQ(e.mark().line, c.line) << c.text;
+    EXPECT_EQ(e.mark().column, c.column) << c.text;
+    EXPECT_NE(std::string(e.what()).find("',' where no value can start"), std::string::npos) << e.what();
+  }
+  const ConfigError two = expect_error(write("scenarios/two.yaml", "name: a\n---\nname: b\n---\nname: c\n"),
+                                       ConfigError::Kind::malformed_yaml);
+  EXPECT_EQ(two.mark().line, 2);
+  EXPECT_NE(std::string(two.what()).find("a second YAML document"), std::string::npos) << two.what();
+}
+
 TEST_F(Loader, DuplicateKeyIsMalformed) {
   const ConfigError e = expect_error(write("scenarios/dup.yaml", "uav:\n  mass_kg: 1\n  mass_kg: 2\n"),
                                      ConfigError::Kind::malformed_yaml);

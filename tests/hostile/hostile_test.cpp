@@ -610,6 +610,15 @@ std::vector<Case> strict_cases() {
       "strict", "two_yaml_documents_in_a_floors_file",
       [](const fs::path& d) { write_file(d / "f.yaml", "campaign: x\n---\nslack: 1\n"); },
       {"regress", "{d}/shard/campaign.h5", "--floors", "{d}/f.yaml"}, "a second YAML document"));
+  // yaml-cpp's own LoadAll never returns on these (found by the fuzzers; memory grows until killed).
+  cases.push_back(refusal(
+      "strict", "a_stray_comma_before_a_scenario",
+      [](const fs::path& d) { write_file(d / "m.yaml", ", a]\n" + std::string(kScenario)); },
+      {"run", "{d}/m.yaml", "--out", "{d}/o.h5"}, "m.yaml:1:1: malformed YAML: ',' where no value can start"));
+  cases.push_back(refusal(
+      "strict", "a_stray_comma_before_a_campaign",
+      [](const fs::path& d) { write_file(d / "c.yaml", ",\n" + std::string(kCampaign)); },
+      {"campaign", "{d}/c.yaml", "--out", "{d}/o"}, "c.yaml:1:1: malformed YAML: ',' where no value can start"));
   cases.push_back(refusal(
       "strict", "duplicate_key_in_a_campaign",
       [](const fs::path& d) {

@@ -1,0 +1,3 @@
+, task]
+campaign:
+  trials: 2
