@@ -28,6 +28,7 @@ uav_controller:
     fast_ipopt_clock: true            # Ipopt's CPU clock without a system call, process-wide (docs/mpc.md)
     keep_freed_memory: true           # malloc keeps MUMPS' freed work arrays, process-wide (docs/mpc.md)
     inject_failure_every: 0           # fault injection: every k-th solve fails (0: never)
+    linear_solver: dense              # dense (Bunch-Kaufman behind MA27's interface, thread-safe) | mumps (docs/mpc.md)
     ipopt:
       tol: 0.0001
       acceptable_tol: 0.001
@@ -38,7 +39,7 @@ uav_controller:
       mu_init: 1.0e-06                # for warm starts (cold starts use 0.1)
       warm_start_init_point: true
       warm_start_push: 1.0e-09        # every warm_start_*_push and _frac
-      mumps_scaling: 0                # MUMPS' default scaling (77) costs ~30 % here
+      mumps_scaling: 0                # (linear_solver: mumps) MUMPS' default scaling (77) costs ~30 % here
       mumps_permuting_scaling: 0
       mumps_pivtol: 0.0
       min_refinement_steps: 0

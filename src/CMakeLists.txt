@@ -20,7 +20,7 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
 # conisim_check_truth_wall below and the Wall.* ctest enforce it.
 # The shared vocabulary: field visitors, enum label tables, error types.
 conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp)
-conisim_component(math SOURCES math/rng.cpp math/stats.cpp DEPENDS conisim::core Eigen3::Eigen)
+conisim_component(math SOURCES math/rng.cpp math/stats.cpp math/bunch_kaufman.cpp DEPENDS conisim::core Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
 # UAV side.
@@ -31,7 +31,7 @@ conisim_component(planning SOURCES planning/coni_oa.cpp planning/coni_oa_calibra
                   planning/reference.cpp planning/grid_map.cpp planning/velocity_obstacles.cpp planning/ego_planner.cpp
                   planning/factory.cpp
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
-conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/mpc_controller.cpp
+conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/dense_ma27.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)
 # Its Ipopt TNLP lives in an anonymous namespace and is a member of NmpcSolver::Impl: inside a
 # unity source GCC would warn (-Wsubobject-linkage), as if it came from a header.

@@ -210,7 +210,8 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
   if (facts.time_series != TimeSeriesMode::none && !facts.series_dir.empty()) {
     for (const auto& r : records) {
       const auto file = facts.series_dir / (std::to_string(r.index) + ".h5");
-      if (!std::filesystem::exists(file)) continue;
+      std::error_code ec;
+      if (!std::filesystem::exists(file, ec)) continue;
       w.copy_from(file, "/", series_group(r.index));
       w.attribute(series_group(r.index), "key", r.key);
       ++series;

@@ -16,7 +16,8 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
     throw InputError(std::string("--replay: ") + e.what());
   }
   const std::filesystem::path file = d.campaign_file;
-  if (file.empty() || !std::filesystem::exists(file))
+  std::error_code ec;  // a name too long for the file system is "gone" too, not a throw
+  if (file.empty() || !std::filesystem::exists(file, ec))
     throw InputError("--replay: the campaign file '" + file.string() + "' named in " + campaign_h5.string() +
                      " is gone");
   const CampaignSpec spec = load_campaign(file);

@@ -1,5 +1,7 @@
 #include "conisim/campaign/spec.hpp"
 
+#include "conisim/core/input_file.hpp"
+
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -169,8 +171,13 @@ CampaignSpec load_campaign(const std::filesystem::path& file) {
   const ConfigNode* base = c->find("base");
   if (!base) fail(Kind::invalid, *c, "campaign.base", "required: the base scenario file");
   spec.base = file.parent_path() / scalar(*base, "campaign.base");
-  if (!std::filesystem::exists(spec.base))
+  // The reason, not a throw: a name too long for the file system, or a directory, is a config
+  // error at the key (found by the campaign fuzzer: std::filesystem::exists threw).
+  const InputFileCheck base_file = check_input_file(spec.base, "base scenario", kMaxYamlFileBytes);
+  if (base_file.problem == InputFileProblem::not_found)
     fail(Kind::missing_file, *base, "campaign.base", "no such scenario: " + spec.base.string());
+  if (base_file.problem != InputFileProblem::none)
+    fail(Kind::missing_file, *base, "campaign.base", spec.base.string() + ": " + base_file.reason);
   if (const ConfigNode* n = c->find("seed")) read_config_value(*n, "campaign.seed", spec.seed);
   const ConfigNode* trials = c->find("trials");
   if (trials) read_config_value(*trials, "campaign.trials", spec.trials, "-", Check::at_least(1));

@@ -20,7 +20,9 @@ template <class S> void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S
   auto stage = [&](const StateVec<S>& xs, const M& dxs, StateVec<S>* k, M* K) {
     *k = f_noninertial<S>(xs, u, n);
     f_noninertial_jacobians<S>(xs, u, n, &Fx, &Fu, nullptr);
-    K->noalias() = Fx * dxs;
+    // Coefficient-based: at 10 x 10 x 14 Eigen's default picks its blocked GEMM, whose packing
+    // was 18 % of a whole NMPC solve (perf, docs/mpc.md).
+    K->noalias() = Fx.lazyProduct(dxs);
     K->template rightCols<kInputDim>() += Fu;
   };
   M I0 = M::Zero();
@@ -182,7 +184,7 @@ void CondensedProblem::sensitivities() {
   // S_0 = 0; S_{k+1} = A_k S_k + B_k E_k. Columns beyond 4 (k + 1) stay zero (set once).
   for (int k = 0; k < horizon_; ++k) {
     const int m = kInputDim * k;
-    if (m > 0) S_[k + 1].leftCols(m).noalias() = J_[k].leftCols<kStateDim>() * S_[k].leftCols(m);
+    if (m > 0) S_[k + 1].leftCols(m).noalias() = J_[k].leftCols<kStateDim>().lazyProduct(S_[k].leftCols(m));
     S_[k + 1].middleCols<kInputDim>(m) = J_[k].rightCols<kInputDim>();
   }
   have_sens_ = true;

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
+#include "conisim/mpc/dense_ma27.hpp"
 #include "conisim/mpc/ipopt_process.hpp"
 #include "conisim/mpc/nmpc.hpp"
 
@@ -232,12 +234,23 @@ struct NmpcSolver::Impl {
     opt.SetStringValue("mu_strategy", to_string(o.mu_strategy));
     opt.SetIntegerValue("print_level", o.print_level);
     opt.SetStringValue("sb", "yes");  // no banner
-    opt.SetStringValue("linear_solver", "mumps");
-    opt.SetIntegerValue("mumps_scaling", o.mumps_scaling);
-    opt.SetIntegerValue("mumps_permuting_scaling", o.mumps_permuting_scaling);
-    opt.SetNumericValue("mumps_pivtol", o.mumps_pivtol);
+    if (params.linear_solver == LinearSolver::dense) {
+      opt.SetStringValue("linear_solver", "ma27");  // conisim's dense solver, registered in the constructor
+      // Bunch-Kaufman has no threshold to raise: a higher pivtol would refactor the same matrix.
+      opt.SetNumericValue("ma27_pivtol", 1e-8);
+      opt.SetNumericValue("ma27_pivtolmax", 1e-8);
+      // Its sizes are exact (MA27AD's INFO(5), INFO(6)): no headroom, no growth.
+      opt.SetNumericValue("ma27_la_init_factor", 1.0);
+      opt.SetNumericValue("ma27_liw_init_factor", 1.0);
+      opt.SetStringValue("linear_system_scaling", "none");  // as with MUMPS; MC19 is not there
+    } else {
+      opt.SetStringValue("linear_solver", "mumps");
+      opt.SetIntegerValue("mumps_scaling", o.mumps_scaling);
+      opt.SetIntegerValue("mumps_permuting_scaling", o.mumps_permuting_scaling);
+      opt.SetNumericValue("mumps_pivtol", o.mumps_pivtol);
+      opt.SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
+    }
     opt.SetIntegerValue("min_refinement_steps", o.min_refinement_steps);
-    opt.SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
     opt.SetStringValue("hessian_constant", "no");
     // A warm start sits near the central path of the previous problem: start mu there.
     opt.SetStringValue("warm_start_init_point", warm_start && o.warm_start_init_point ? "yes" : "no");
@@ -255,10 +268,16 @@ NmpcSolver::NmpcSolver(const NmpcParams& params, double gravity_mps2) : impl_(st
   s.gravity = gravity_mps2;
   if (params.fast_ipopt_clock) s.fast_clock.emplace();
   if (params.keep_freed_memory) ipopt_process::keep_freed_memory();
+  if (params.linear_solver == LinearSolver::dense) dense_ma27::register_with_ipopt();
   s.app = IpoptApplicationFactory();
   s.app->Options()->SetStringValue("sb", "yes");
   s.app->Options()->SetIntegerValue("print_level", 0);
-  if (s.app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");
+  // Initialize() without a stream reads ./ipopt.opt, whose options then win over every later
+  // Set*Value: a stray file in the working directory would change every solve. An empty stream
+  // reads nothing.
+  std::istringstream no_options_file;
+  if (s.app->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("Ipopt failed to initialise");
   s.tnlp = new CondensedTnlp(params, gravity_mps2);
   s.injected_message =
       "failure injected (mpc.inject_failure_every = " + std::to_string(params.inject_failure_every) + ")";

@@ -527,6 +527,20 @@ std::vector<Case> input_cases() {
       cases.push_back(std::move(k));
     }
   }
+  // A name longer than a file system allows (NAME_MAX 255): a located refusal, not a
+  // std::filesystem exception (the campaign fuzzer found one, at campaign.base).
+  const std::string long_name(300, 'n');
+  for (const auto& in : inputs) {
+    std::vector<std::string> args;
+    for (std::string a : in.args) {
+      if (const auto at = a.find('@'); at != std::string::npos) a.replace(at, 1, "{d}/" + long_name);
+      args.push_back(a);
+    }
+    const auto setup = in.setup;
+    cases.push_back(refusal(
+        "input_kind", in.name + "_a_name_too_long",
+        [setup, long_name](const fs::path& d) { setup(d, (d / long_name).string()); }, args, "File name too long"));
+  }
   // Too large: a sparse file past the 16 MiB a YAML file may have.
   for (const auto& [name, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
            {"scenario", {"run", "{d}/big.yaml", "--out", "{d}/o.h5"}},

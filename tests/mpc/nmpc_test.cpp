@@ -1,8 +1,38 @@
 #include "conisim/mpc/nmpc.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+#include <fstream>
+#include <thread>
 
 #include "conisim/math/rng.hpp"
+
+// Counts heap allocations while `counting` is set: the NMPC's callbacks run inside every Ipopt
+// iteration and must not allocate (their buffers are sized once, at construction).
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+// GCC sees the replaced new beside free and warns; the pair is this file's own, and consistent.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace conisim {
 namespace {
@@ -184,6 +214,32 @@ TEST(CondensedProblem, DerivativesMatchFiniteDifferences) {
       }
 }
 
+TEST(CondensedProblem, CallbacksDoNotAllocate) {
+  Rng rng(8, "condensed_alloc");
+  for (VzBound vz : {VzBound::hard, VzBound::soft})
+    for (HessianKind kind : {HessianKind::gauss_newton, HessianKind::exact}) {
+      Case c = make_case(frames()[1], rng, false, vz);
+      CondensedProblem prob(c.params, 9.81);
+      prob.set_data(c.x0, c.n, c.ref);
+      const int nu = prob.num_inputs(), m = prob.num_constraints();
+      std::vector<double> grad(nu), g(m), jac(prob.jacobian_nonzeros()), hv(prob.hessian_nonzeros()), lambda(m, 0.5);
+      std::vector<double> u2 = c.u;
+      for (double& v : u2) v += 0.01;
+      allocations = 0;
+      counting = true;
+      for (const std::vector<double>* u : {&c.u, &u2}) {
+        const double f = prob.objective(u->data());
+        prob.gradient(u->data(), grad.data());
+        prob.constraints(u->data(), g.data());
+        prob.jacobian(u->data(), jac.data());
+        prob.hessian(u->data(), 1.0, lambda.data(), kind, hv.data());
+        EXPECT_TRUE(std::isfinite(f));
+      }
+      counting = false;
+      EXPECT_EQ(allocations.load(), 0) << to_string(vz) << " " << to_string(kind);
+    }
+}
+
 TEST(NmpcSolver, OutcomesAreTyped) {
   NmpcParams p;
   p.horizon = 6;
@@ -235,6 +291,88 @@ TEST(NmpcSolver, ConvergesToTheReferenceHoverInputAtTheReference) {
   }
   EXPECT_NEAR(solver.inputs().front()[0], 9.81, 1e-3);
   EXPECT_LT(solver.inputs().front().tail<3>().norm(), 1e-3);
+}
+
+/// A sequence of solves as in closed loop: the state walks towards a reference circle, so the
+/// warm start, the iteration cap and the inertia correction all take part.
+struct SolveRecord {
+  std::vector<NmpcStatus> status;
+  std::vector<int> iterations;
+  std::vector<double> u;  // every solve's first input, concatenated
+};
+
+SolveRecord solve_sequence(LinearSolver linear_solver, int solves, VzBound vz = VzBound::soft) {
+  NmpcParams p;
+  p.linear_solver = linear_solver;
+  p.vz_bound = vz;
+  NmpcSolver solver(p, 9.81);
+  SolveRecord r;
+  StateVec<double> x0;
+  x0 << 2.0, -1.0, 0.5, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0;
+  ReferenceTrajectory ref;
+  ref.points.resize(20);
+  for (int i = 0; i < solves; ++i) {
+    const double t = 0.1 * i;
+    for (int k = 0; k < 20; ++k) {
+      const double tk = t + 0.1 * k;
+      ref.points[static_cast<std::size_t>(k)].p_NB_N = Eigen::Vector3d(std::cos(0.5 * tk), std::sin(0.5 * tk), 1.0);
+    }
+    const NmpcSummary s = solver.solve(t, x0, inertial_noninertial(9.81), ref, 10.0);
+    r.status.push_back(s.status);
+    r.iterations.push_back(s.iterations);
+    const InputVec<double> u = solver.inputs().front();
+    r.u.insert(r.u.end(), u.data(), u.data() + 4);
+    // Move the state a step towards the reference (a stand-in for the plant).
+    x0.head<3>() += 0.3 * (ref.points[1].p_NB_N - x0.head<3>());
+  }
+  return r;
+}
+
+TEST(NmpcSolver, DenseAndMumpsTakeTheSameStepsOnTheSameProblems) {
+  for (const VzBound vz : {VzBound::soft, VzBound::hard}) {
+    const SolveRecord dense = solve_sequence(LinearSolver::dense, 25, vz);
+    const SolveRecord mumps = solve_sequence(LinearSolver::mumps, 25, vz);
+    EXPECT_EQ(dense.status, mumps.status) << to_string(vz);
+    EXPECT_EQ(dense.iterations, mumps.iterations) << to_string(vz);
+    ASSERT_EQ(dense.u.size(), mumps.u.size());
+    // Different rounding (pivot order, summation) in the Newton steps only.
+    for (std::size_t i = 0; i < dense.u.size(); ++i)
+      EXPECT_NEAR(dense.u[i], mumps.u[i], 1e-6) << to_string(vz) << " " << i;
+  }
+}
+
+TEST(NmpcSolver, TwoThreadsSolvingAtOnceMatchOneThreadBitForBit) {
+  const SolveRecord alone = solve_sequence(LinearSolver::dense, 15, VzBound::hard);
+  SolveRecord a, b;
+  std::thread ta([&] { a = solve_sequence(LinearSolver::dense, 15, VzBound::hard); });
+  std::thread tb([&] { b = solve_sequence(LinearSolver::dense, 15, VzBound::hard); });
+  ta.join();
+  tb.join();
+  for (const SolveRecord* r : {&a, &b}) {
+    EXPECT_EQ(r->status, alone.status);
+    EXPECT_EQ(r->iterations, alone.iterations);
+    EXPECT_EQ(r->u, alone.u);  // bit for bit
+  }
+}
+
+TEST(NmpcSolver, AnIpoptOptFileInTheWorkingDirectoryChangesNothing) {
+  const SolveRecord clean = solve_sequence(LinearSolver::dense, 5);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("conisim_ipopt_opt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  // Each line would change every solve if read: one iteration, another solver, loud output.
+  std::ofstream(dir / "ipopt.opt") << "max_iter 1\ntol 1e-1\nlinear_solver mumps\nprint_level 12\n";
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  testing::internal::CaptureStdout();
+  const SolveRecord hostile = solve_sequence(LinearSolver::dense, 5);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  std::filesystem::current_path(before);
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(printed, "");
+  EXPECT_EQ(hostile.status, clean.status);
+  EXPECT_EQ(hostile.iterations, clean.iterations);
+  EXPECT_EQ(hostile.u, clean.u);
 }
 
 }  // namespace

@@ -40,6 +40,16 @@ inline constexpr EnumLabel<MuStrategy> kMuStrategyLabels[] = {{MuStrategy::monot
                                                               {MuStrategy::adaptive, "adaptive"}};
 inline std::span<const EnumLabel<MuStrategy>> enum_labels(MuStrategy) { return kMuStrategyLabels; }
 
+/// The linear solver of Ipopt's Newton steps. dense: Bunch-Kaufman LDL^T behind MA27's calling
+/// convention (conisim/mpc/dense_ma27.hpp), registered in-process, without global state;
+/// mumps: Debian's MUMPS 5.5 (sequential), Ipopt's only built-in solver there, which aborts
+/// when two threads solve at once. The KKT matrix is dense (order 80, 120 with the hard v_z
+/// bound): a sparse analysis buys nothing (docs/mpc.md, the profile).
+enum class LinearSolver { dense, mumps };
+inline constexpr EnumLabel<LinearSolver> kLinearSolverLabels[] = {{LinearSolver::dense, "dense"},
+                                                                  {LinearSolver::mumps, "mumps"}};
+inline std::span<const EnumLabel<LinearSolver>> enum_labels(LinearSolver) { return kLinearSolverLabels; }
+
 /// Ipopt options, by Ipopt's own names (Ipopt 3.11 documentation). Defaults measured for this
 /// problem (docs/mpc.md).
 struct IpoptOptions {
@@ -101,6 +111,7 @@ struct NmpcParams {
   bool fast_ipopt_clock = true;   // Ipopt's CPU clock without a system call (docs/mpc.md)
   bool keep_freed_memory = true;  // malloc keeps MUMPS' freed blocks (docs/mpc.md)
   int inject_failure_every = 0;   // fault injection: every k-th solve fails (0: never)
+  LinearSolver linear_solver = LinearSolver::dense;
   IpoptOptions ipopt;
 
   template <class A> void visit(A& a) {
@@ -126,6 +137,7 @@ struct NmpcParams {
     a("fast_ipopt_clock", fast_ipopt_clock, "", Check::any());
     a("keep_freed_memory", keep_freed_memory, "", Check::any());
     a("inject_failure_every", inject_failure_every, "", Check::non_negative());
+    a("linear_solver", linear_solver, "", Check::any());
     a("ipopt", ipopt);
   }
   /// Cross-field checks (thrust range, tolerances); throws ValidationError naming the key.

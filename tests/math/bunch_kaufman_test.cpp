@@ -1,0 +1,184 @@
+#include "conisim/math/bunch_kaufman.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "conisim/math/rng.hpp"
+
+namespace conisim {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+
+struct Factored {
+  Matrix a;  // the factors (lower triangle), lda = rows
+  std::vector<int> pivots;
+  BunchKaufmanInertia inertia;
+};
+
+Factored factor(const Matrix& m, const BunchKaufmanOptions& o = {}) {
+  Factored f{m, std::vector<int>(static_cast<std::size_t>(m.rows())), {}};
+  f.inertia =
+      bunch_kaufman_factor(f.a.data(), static_cast<int>(m.rows()), static_cast<int>(m.rows()), f.pivots.data(), o);
+  return f;
+}
+
+Eigen::VectorXd solve(const Factored& f, const Eigen::VectorXd& b) {
+  Eigen::VectorXd x = b;
+  bunch_kaufman_solve(f.a.data(), static_cast<int>(f.a.rows()), static_cast<int>(f.a.rows()), f.pivots.data(),
+                      x.data());
+  return x;
+}
+
+Matrix random_symmetric(int n, Rng& rng) {
+  Matrix m(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) m(i, j) = m(j, i) = rng.normal();
+  return m;
+}
+
+/// The KKT matrix of an equality-constrained QP, [H J^T; J -delta I]: H positive definite
+/// (n x n), J (m x n) of full row rank. Inertia (n, m, 0) for delta >= 0 (Gould 1985).
+Matrix kkt(int n, int m, double delta, Rng& rng) {
+  Matrix b = Matrix::NullaryExpr(n, n, [&] { return rng.normal(); });
+  Matrix k = Matrix::Zero(n + m, n + m);
+  k.topLeftCorner(n, n) = b * b.transpose() + Matrix::Identity(n, n);
+  const Matrix j = Matrix::NullaryExpr(m, n, [&] { return rng.normal(); });
+  k.bottomLeftCorner(m, n) = j;
+  k.topRightCorner(n, m) = j.transpose();
+  k.bottomRightCorner(m, m) = -delta * Matrix::Identity(m, m);
+  return k;
+}
+
+int eigen_sign_count(const Matrix& m, int sign) {
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Matrix>(m).eigenvalues();
+  const double tol = 1e-9 * ev.cwiseAbs().maxCoeff();
+  int c = 0;
+  for (int i = 0; i < ev.size(); ++i) c += sign > 0 ? ev[i] > tol : ev[i] < -tol;
+  return c;
+}
+
+// Tolerance: backward-stable with bounded growth, so the residual is a small multiple of
+// n eps |A| |x|; 1e-10 relative leaves room for n = 150.
+TEST(BunchKaufman, SolvesRandomIndefiniteSystemsToRoundoff) {
+  Rng rng(11);
+  for (int n : {1, 2, 3, 7, 40, 150}) {
+    for (int rep = 0; rep < 5; ++rep) {
+      const Matrix a = random_symmetric(n, rng);
+      const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return rng.normal(); });
+      const Factored f = factor(a);
+      ASSERT_EQ(f.inertia.zero, 0);
+      const Eigen::VectorXd x = solve(f, b);
+      EXPECT_LT((a * x - b).norm(), 1e-10 * a.norm() * x.norm()) << "n = " << n;
+      EXPECT_EQ(f.inertia.positive, eigen_sign_count(a, 1)) << "n = " << n;
+      EXPECT_EQ(f.inertia.negative, eigen_sign_count(a, -1)) << "n = " << n;
+    }
+  }
+}
+
+TEST(BunchKaufman, KktMatricesHaveTheInertiaOfTheirBlocks) {
+  Rng rng(5);
+  for (const auto& [n, m, delta] :
+       std::vector<std::tuple<int, int, double>>{{80, 0, 0.0}, {80, 20, 0.0}, {80, 20, 1e-8}, {10, 10, 0.0}}) {
+    const Matrix k = kkt(n, m, delta, rng);
+    const Factored f = factor(k);
+    EXPECT_EQ(f.inertia.positive, n);
+    EXPECT_EQ(f.inertia.negative, m);
+    EXPECT_EQ(f.inertia.zero, 0);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n + m, -1.0, 2.0);
+    const Eigen::VectorXd x = solve(f, b);
+    EXPECT_LT((k * x - b).norm(), 1e-10 * k.norm() * x.norm());
+    // The constraints first: the first pivots meet the zero (or tiny) diagonal block.
+    Eigen::PermutationMatrix<Eigen::Dynamic> p(n + m);
+    for (int i = 0; i < n + m; ++i) p.indices()[i] = (i + m) % (n + m);
+    const Matrix reordered = p.transpose() * k * p;
+    const Factored g = factor(reordered);
+    EXPECT_EQ(g.inertia.positive, n);
+    EXPECT_EQ(g.inertia.negative, m);
+    const Eigen::VectorXd y = solve(g, b);
+    EXPECT_LT((reordered * y - b).norm(), 1e-10 * k.norm() * y.norm());
+  }
+}
+
+TEST(BunchKaufman, KnownFactorizations) {
+  {  // Positive definite and diagonally dominant: no interchange, D = the pivots of plain LDL^T.
+    Matrix a(2, 2);
+    a << 4.0, 2.0, 2.0, 3.0;
+    const Factored f = factor(a);
+    EXPECT_EQ(f.pivots, (std::vector<int>{0, 1}));
+    EXPECT_DOUBLE_EQ(f.a(0, 0), 4.0);
+    EXPECT_DOUBLE_EQ(f.a(1, 0), 0.5);
+    EXPECT_DOUBLE_EQ(f.a(1, 1), 2.0);  // 3 - 2 * 2 / 4
+    EXPECT_EQ(f.inertia.positive, 2);
+  }
+  {  // [0 1; 1 0]: no 1x1 pivot exists, one 2x2 block, eigenvalues +1 and -1.
+    Matrix a(2, 2);
+    a << 0.0, 1.0, 1.0, 0.0;
+    const Factored f = factor(a);
+    EXPECT_EQ(f.pivots, (std::vector<int>{-2, -2}));
+    EXPECT_EQ(f.inertia.two_by_two, 1);
+    EXPECT_EQ(f.inertia.positive, 1);
+    EXPECT_EQ(f.inertia.negative, 1);
+    const Eigen::VectorXd x = solve(f, Eigen::Vector2d(3.0, 5.0));
+    EXPECT_DOUBLE_EQ(x[0], 5.0);
+    EXPECT_DOUBLE_EQ(x[1], 3.0);
+  }
+  {  // A small diagonal beside a large off-diagonal entry: the larger diagonal is swapped in.
+    Matrix a(2, 2);
+    a << 1e-3, 1.0, 1.0, 2.0;
+    const Factored f = factor(a);
+    EXPECT_EQ(f.pivots[0], 1);
+    EXPECT_DOUBLE_EQ(f.a(0, 0), 2.0);
+    EXPECT_EQ(f.inertia.positive, 1);
+    EXPECT_EQ(f.inertia.negative, 1);
+  }
+}
+
+TEST(BunchKaufman, SingularMatricesReportTheirRank) {
+  Rng rng(3);
+  for (const auto& [n, r] : std::vector<std::pair<int, int>>{{6, 0}, {6, 1}, {30, 12}, {80, 79}}) {
+    const Matrix b = Matrix::NullaryExpr(n, r, [&] { return rng.normal(); });
+    Eigen::VectorXd d = Eigen::VectorXd::NullaryExpr(r, [&] { return rng.normal(); });
+    const Matrix a = b * d.asDiagonal() * b.transpose();  // rank r, indefinite
+    const Factored f = factor(a);
+    EXPECT_EQ(f.inertia.rank(), r) << n << " x " << n << " of rank " << r;
+    EXPECT_EQ(f.inertia.zero, n - r);
+    EXPECT_EQ(f.inertia.positive, (d.array() > 0).count());
+    // A consistent right-hand side (in the range of A) is still solved.
+    const Eigen::VectorXd rhs = a * Eigen::VectorXd::Ones(n);
+    const Eigen::VectorXd x = solve(f, rhs);
+    EXPECT_TRUE(x.allFinite());
+    EXPECT_LT((a * x - rhs).norm(), 1e-8 * std::max(1.0, a.norm() * x.norm()));
+  }
+  // The tolerance is relative: scaling the matrix does not change what is zero.
+  Matrix a = Matrix::Zero(3, 3);
+  a(0, 0) = 1e-200, a(1, 1) = 1e-200;
+  EXPECT_EQ(factor(a).inertia.rank(), 2);
+  BunchKaufmanOptions absolute;
+  absolute.absolute_zero_tolerance = 1e-100;
+  EXPECT_EQ(factor(a, absolute).inertia.rank(), 0);
+}
+
+TEST(BunchKaufman, TouchesOnlyTheLowerTriangleOfItsLeadingDimension) {
+  Rng rng(9);
+  const int n = 12, lda = 15;
+  const Matrix sym = random_symmetric(n, rng);
+  Matrix storage = Matrix::Constant(lda, n, 77.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) storage(i, j) = sym(i, j);
+  std::vector<int> pivots(n);
+  bunch_kaufman_factor(storage.data(), n, lda, pivots.data());
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) EXPECT_EQ(storage(i, j), 77.0) << "upper (" << i << ", " << j << ")";
+    for (int i = n; i < lda; ++i) EXPECT_EQ(storage(i, j), 77.0) << "padding (" << i << ", " << j << ")";
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
+  const Eigen::VectorXd b = x;
+  bunch_kaufman_solve(storage.data(), n, lda, pivots.data(), x.data());
+  EXPECT_LT((sym * x - b).norm(), 1e-10 * sym.norm() * x.norm());
+}
+
+}  // namespace
+}  // namespace conisim
