@@ -15,7 +15,19 @@ namespace {
 
 constexpr int kInfoSize = 20;  // INFO(20)
 
-bool fits(long long v) { return v <= std::numeric_limits<ipfint>::max(); }
+/// MA27's order and entry-count checks, shared by MA27AD and MA27BD: IFLAG -1 for N (also an
+/// order whose dense factor the Fortran integer cannot address), -2 for NZ, the value in INFO(2).
+bool sizes_valid(ipfint n, ipfint nz, ipfint* info) {
+  if (n < 1 || required_la(n, std::max<ipfint>(nz, 0)) > std::numeric_limits<ipfint>::max()) {
+    info[0] = -1, info[1] = n;
+    return false;
+  }
+  if (nz < 0) {
+    info[0] = -2, info[1] = nz;
+    return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -51,17 +63,7 @@ void conisim_ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
   // IFLAG = 0 asks for a pivot order; any other value supplies one in IKEEP. Both are fine:
   // the dense factorization chooses its pivots by value, at MA27BD.
   (void)iflag;
-  // The dense factor must be addressable with the Fortran integer: that bounds the order.
-  if (*n < 1 || !fits(required_la(*n, std::max<ipfint>(*nz, 0)))) {
-    info[0] = -1;  // N out of range
-    info[1] = *n;
-    return;
-  }
-  if (*nz < 0) {
-    info[0] = -2;  // NZ out of range
-    info[1] = *nz;
-    return;
-  }
+  if (!sizes_valid(*n, *nz, info)) return;
   ipfint out_of_range = 0;  // MA27 ignores such entries with a warning (IFLAG = 1)
   for (ipfint e = 0; e < *nz; ++e)
     if (irn[e] < 1 || irn[e] > *n || icn[e] < 1 || icn[e] > *n) ++out_of_range;
@@ -78,11 +80,7 @@ void conisim_ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
   using namespace conisim::dense_ma27;
   std::fill(info, info + kInfoSize, 0);
   const ipfint N = *n, NZ = *nz;
-  if (N < 1 || NZ < 0 || !fits(required_la(N, NZ))) {
-    info[0] = N < 1 ? -1 : -2;
-    info[1] = N < 1 ? N : NZ;
-    return;
-  }
+  if (!sizes_valid(N, NZ, info)) return;
   if (*liw < required_liw(N)) {
     info[0] = -3;  // LIW too small; INFO(2): the size needed
     info[1] = static_cast<ipfint>(required_liw(N));

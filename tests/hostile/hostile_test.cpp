@@ -492,19 +492,23 @@ std::vector<Case> input_cases() {
     std::function<void(const fs::path& p)> make;  // makes the bad file at p
     std::string reason;
     bool root = false;
+    std::string stem = "bad";  // the bad file's name, before the extension its input kind wants
   };
   const std::vector<Bad> bads = {
       {"a_device", [](const fs::path& p) { ::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 5)); },  // /dev/zero's numbers
        "is a character device, not a regular file", true},
       {"a_fifo", [](const fs::path& p) { ::mkfifo(p.c_str(), 0644); }, "is a FIFO, not a regular file"},
       {"a_directory", [](const fs::path& p) { fs::create_directories(p); }, "is a directory, not a regular file"},
+      // Longer than a file system allows (NAME_MAX 255): a located refusal, not a std::filesystem
+      // exception (the campaign fuzzer found one, at campaign.base). Nothing is made.
+      {"a_name_too_long", [](const fs::path&) {}, "File name too long", false, std::string(300, 'n')},
   };
   for (const auto& in : inputs) {
     for (const auto& bad : bads) {
       const bool pcd = in.args.size() > 2 && std::find(in.args.begin(), in.args.end(), "@.pcd") != in.args.end();
       const bool csv = std::find(in.args.begin(), in.args.end(), "@.csv") != in.args.end();
       const bool bt = std::find(in.args.begin(), in.args.end(), "world.octomap_file=@.bt") != in.args.end();
-      const std::string file = std::string("bad") + (pcd ? ".pcd" : csv ? ".csv" : bt ? ".bt" : ".yaml");
+      const std::string file = bad.stem + (pcd ? ".pcd" : csv ? ".csv" : bt ? ".bt" : ".yaml");
       std::vector<std::string> args;
       for (std::string a : in.args) {
         for (const char* pattern : {"@.pcd", "@.csv", "@.bt", "@"})
@@ -526,20 +530,6 @@ std::vector<Case> input_cases() {
       k.root = bad.root;
       cases.push_back(std::move(k));
     }
-  }
-  // A name longer than a file system allows (NAME_MAX 255): a located refusal, not a
-  // std::filesystem exception (the campaign fuzzer found one, at campaign.base).
-  const std::string long_name(300, 'n');
-  for (const auto& in : inputs) {
-    std::vector<std::string> args;
-    for (std::string a : in.args) {
-      if (const auto at = a.find('@'); at != std::string::npos) a.replace(at, 1, "{d}/" + long_name);
-      args.push_back(a);
-    }
-    const auto setup = in.setup;
-    cases.push_back(refusal(
-        "input_kind", in.name + "_a_name_too_long",
-        [setup, long_name](const fs::path& d) { setup(d, (d / long_name).string()); }, args, "File name too long"));
   }
   // Too large: a sparse file past the 16 MiB a YAML file may have.
   for (const auto& [name, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{

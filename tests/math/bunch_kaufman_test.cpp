@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "../support/random_kkt.hpp"
 #include "conisim/math/rng.hpp"
 
 namespace conisim {
@@ -39,19 +40,6 @@ Matrix random_symmetric(int n, Rng& rng) {
   return m;
 }
 
-/// The KKT matrix of an equality-constrained QP, [H J^T; J -delta I]: H positive definite
-/// (n x n), J (m x n) of full row rank. Inertia (n, m, 0) for delta >= 0 (Gould 1985).
-Matrix kkt(int n, int m, double delta, Rng& rng) {
-  Matrix b = Matrix::NullaryExpr(n, n, [&] { return rng.normal(); });
-  Matrix k = Matrix::Zero(n + m, n + m);
-  k.topLeftCorner(n, n) = b * b.transpose() + Matrix::Identity(n, n);
-  const Matrix j = Matrix::NullaryExpr(m, n, [&] { return rng.normal(); });
-  k.bottomLeftCorner(m, n) = j;
-  k.topRightCorner(n, m) = j.transpose();
-  k.bottomRightCorner(m, m) = -delta * Matrix::Identity(m, m);
-  return k;
-}
-
 int eigen_sign_count(const Matrix& m, int sign) {
   const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Matrix>(m).eigenvalues();
   const double tol = 1e-9 * ev.cwiseAbs().maxCoeff();
@@ -82,7 +70,7 @@ TEST(BunchKaufman, KktMatricesHaveTheInertiaOfTheirBlocks) {
   Rng rng(5);
   for (const auto& [n, m, delta] :
        std::vector<std::tuple<int, int, double>>{{80, 0, 0.0}, {80, 20, 0.0}, {80, 20, 1e-8}, {10, 10, 0.0}}) {
-    const Matrix k = kkt(n, m, delta, rng);
+    const Matrix k = test::random_kkt(n, m, delta, rng);
     const Factored f = factor(k);
     EXPECT_EQ(f.inertia.positive, n);
     EXPECT_EQ(f.inertia.negative, m);

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "../support/random_kkt.hpp"
 #include "conisim/math/rng.hpp"
 
 namespace conisim {
@@ -74,20 +75,10 @@ struct Ma27Run {
   }
 };
 
-Eigen::MatrixXd kkt(int nx, int m, Rng& rng) {
-  Eigen::MatrixXd b = Eigen::MatrixXd::NullaryExpr(nx, nx, [&] { return rng.normal(); });
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(nx + m, nx + m);
-  k.topLeftCorner(nx, nx) = b * b.transpose() + Eigen::MatrixXd::Identity(nx, nx);
-  const Eigen::MatrixXd j = Eigen::MatrixXd::NullaryExpr(m, nx, [&] { return rng.normal(); });
-  k.bottomLeftCorner(m, nx) = j;
-  k.topRightCorner(nx, m) = j.transpose();
-  return k;
-}
-
 // Residual tolerance: 1e-10 relative, as for the factorization itself (tests/math/bunch_kaufman_test.cpp).
 TEST(DenseMa27, SolvesThroughMa27sCallingConventionAsIpoptCallsIt) {
   Rng rng(21);
-  const Eigen::MatrixXd k = kkt(30, 8, rng);
+  const Eigen::MatrixXd k = test::random_kkt(30, 8, 0.0, rng);
   const Triplets t = triplets_of(k);
   Ma27Run run(t);
   ASSERT_EQ(run.info[0], 0);
@@ -109,7 +100,7 @@ TEST(DenseMa27, SolvesThroughMa27sCallingConventionAsIpoptCallsIt) {
 
 TEST(DenseMa27, AWorkspaceTooSmallIsReportedWithTheSizeItNeeds) {
   Rng rng(2);
-  const Eigen::MatrixXd k = kkt(12, 3, rng);
+  const Eigen::MatrixXd k = test::random_kkt(12, 3, 0.0, rng);
   const Triplets t = triplets_of(k);
   Ma27Run run(t);
   const ipfint la = run.info[4], liw = run.info[5];
