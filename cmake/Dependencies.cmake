@@ -31,3 +31,14 @@ endif()
 if(CONISIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)                   # benchmark::benchmark
 endif()
+
+# The executable's allocator (CONISIM_ALLOCATOR). The sanitizers bring their own malloc.
+set(CONISIM_ALLOCATOR_USED "system")
+if(CONISIM_ALLOCATOR STREQUAL "jemalloc" AND NOT CONISIM_SANITIZE AND NOT CONISIM_FUZZ)
+  find_library(JEMALLOC_LIBRARY jemalloc)
+  if(NOT JEMALLOC_LIBRARY)
+    message(FATAL_ERROR "CONISIM_ALLOCATOR=jemalloc needs Debian's libjemalloc-dev (scripts/install-deps.sh installs it), "
+                        "or configure with -DCONISIM_ALLOCATOR=system")
+  endif()
+  set(CONISIM_ALLOCATOR_USED "jemalloc")
+endif()

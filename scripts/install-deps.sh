@@ -12,6 +12,9 @@ build_pkgs=(
   # alternatives make it libblas.so.3 on install; serial, so no threads compete with campaigns.
   # Measured: 2.0 -> 1.2 ms median per NMPC solve (docs/mpc.md).
   libopenblas0-serial
+  # The executable's malloc (CONISIM_ALLOCATOR): Ipopt allocates and frees ~3,000 small blocks per
+  # NMPC solve; jemalloc does that in ~8 % fewer instructions of the whole solve (docs/mpc.md).
+  libjemalloc-dev
   # The style check (ctest Style.CodeFollowsClangFormat; .clang-format names clang-format 14).
   clang-format-14
 )

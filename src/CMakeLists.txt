@@ -93,6 +93,10 @@ target_precompile_headers(conisim_cli_lib PRIVATE <CLI/CLI.hpp> <Eigen/Dense> <f
                           <vector>)
 add_executable(conisim cli/main.cpp)
 target_link_libraries(conisim PRIVATE conisim_cli_lib)
+if(CONISIM_ALLOCATOR_USED STREQUAL "jemalloc")
+  # Before libc on the link line, so every malloc of the process (Ipopt's too) is jemalloc's.
+  target_link_libraries(conisim PRIVATE ${JEMALLOC_LIBRARY})
+endif()
 conisim_settings(conisim)
 set_target_properties(conisim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -20,7 +20,7 @@ function(conisim_test source)
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE CONISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             CONISIM_BINARY="$<TARGET_FILE:conisim>")
+                             CONISIM_BINARY="$<TARGET_FILE:conisim>" CONISIM_ALLOCATOR_USED="${CONISIM_ALLOCATOR_USED}")
   conisim_settings(${target})
   # One precompiled header for every test executable (GoogleTest, Eigen, the standard library),
   # parsed once by the first test target instead of once per test file (docs/building.md).

@@ -31,7 +31,17 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
   return t == 0 ? lf[d][s][p] : of[d][s][p];
 }
 
-CampaignTable build_campaign_table(const std::filesystem::path& path) {
+namespace {
+
+using PairKey = std::tuple<std::size_t, std::size_t, std::size_t, std::int64_t>;  // row, speed, planner, trial
+struct PairedTrial {
+  bool success = false;
+  std::string seed;  // the trial's seed (decimal): equal seeds make two runs' trials a pair
+};
+
+/// The table's cells (counts, intervals, outcomes) and, for every trial that counts (not
+/// no_ugv_goal), its success by (row, speed, planner, trial) for the pairings.
+CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey, PairedTrial>* success_of) {
   CampaignTable t;
   const CampaignFileData d = read_campaign_file(path);  // every index below is checked there
   const auto& axes = d.axes;
@@ -44,6 +54,7 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
   const auto& outcome = d.column("outcome");
   const auto& ran = d.column("ran");
   const auto& trial = d.column("trial");
+  const auto& seeds = d.strings.at("seed");
   const auto& labels = d.outcome_labels;
   const std::size_t n = d.rows;
   const bool has_speed = level.count("speed") > 0;
@@ -81,8 +92,6 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
               paper_success_percent(c.row[static_cast<std::size_t>(task_it - t.row_axes.begin())],
                                     c.row[static_cast<std::size_t>(obs_it - t.row_axes.begin())], c.speed, c.planner);
       }
-  // Successes per (row, speed, planner, trial) for the pairing.
-  std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::int64_t>, bool> success_of;
   const std::string success_label = to_string(TrialOutcome::success);
   const std::string no_goal_label = to_string(TrialOutcome::no_ugv_goal);
   for (std::size_t k = 0; k < n; ++k) {
@@ -99,38 +108,83 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
     ++c.trials;
     const bool ok = label == success_label;
     c.successes += ok;
-    success_of[{r, s, p, static_cast<std::int64_t>(trial[k])}] = ok;
+    (*success_of)[{r, s, p, static_cast<std::int64_t>(trial[k])}] = {ok, seeds[k]};
   }
-  const auto coni = std::find(t.planners.begin(), t.planners.end(), "coni_oa");
   for (TableCell& c : t.cells) {
     c.ci = wilson_interval(c.successes, c.trials);
     c.missing = std::max<std::int64_t>(0, t.trials_per_cell - c.trials - c.excluded);
   }
+  return t;
+}
+
+/// Discordant pairs between cell (r, s, pa) of `a` and cell (r, s, pb) of `b`, paired by trial
+/// index: {a only, b only, pairs}. Only complete pairs count.
+std::tuple<std::int64_t, std::int64_t, std::int64_t> discordant(const std::map<PairKey, PairedTrial>& a,
+                                                                const std::map<PairKey, PairedTrial>& b, std::size_t r,
+                                                                std::size_t s, std::size_t pa, std::size_t pb) {
+  std::int64_t a_only = 0, b_only = 0, pairs = 0;
+  for (auto x = a.lower_bound({r, s, pa, std::numeric_limits<std::int64_t>::min()});
+       x != a.end() && std::get<0>(x->first) == r && std::get<1>(x->first) == s && std::get<2>(x->first) == pa; ++x) {
+    const auto y = b.find({r, s, pb, std::get<3>(x->first)});
+    if (y == b.end()) continue;
+    ++pairs;
+    a_only += x->second.success && !y->second.success;
+    b_only += !x->second.success && y->second.success;
+  }
+  return {a_only, b_only, pairs};
+}
+
+}  // namespace
+
+CampaignTable build_campaign_table(const std::filesystem::path& path) {
+  std::map<PairKey, PairedTrial> success_of;
+  CampaignTable t = collect_table(path, &success_of);
+  const auto coni = std::find(t.planners.begin(), t.planners.end(), "coni_oa");
   if (coni != t.planners.end()) {
     const std::size_t pc = static_cast<std::size_t>(coni - t.planners.begin());
-    for (std::size_t r = 0; r < n_rows; ++r)
+    for (std::size_t r = 0; r < t.rows.size(); ++r)
       for (std::size_t s = 0; s < t.speeds.size(); ++s)
         for (std::size_t p = 0; p < t.planners.size(); ++p) {
           if (p == pc) continue;
           TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
-          std::int64_t b = 0, d = 0, pairs = 0;
-          // CoNi-OA's trials of this row and speed, in trial order (the map is sorted), each with
-          // the baseline's trial of the same index: only complete pairs count.
-          for (auto a = success_of.lower_bound({r, s, pc, std::numeric_limits<std::int64_t>::min()});
-               a != success_of.end() && std::get<0>(a->first) == r && std::get<1>(a->first) == s &&
-               std::get<2>(a->first) == pc;
-               ++a) {
-            const auto o = success_of.find({r, s, p, std::get<3>(a->first)});
-            if (o == success_of.end()) continue;
-            ++pairs;
-            b += a->second && !o->second;
-            d += !a->second && o->second;
-          }
+          // CoNi-OA's trials of this row and speed, each with the baseline's trial of the same index.
+          const auto [b, d, pairs] = discordant(success_of, success_of, r, s, pc, p);
           c.discordant_coni_only = b, c.discordant_other_only = d;
           if (pairs > 0) c.mcnemar_p = mcnemar_exact_p(b, d);
         }
   }
   return t;
+}
+
+CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const std::filesystem::path& b_path) {
+  std::map<PairKey, PairedTrial> sa, sb;
+  const CampaignTable a = collect_table(a_path, &sa), b = collect_table(b_path, &sb);
+  if (a.row_axes != b.row_axes || a.rows != b.rows || a.speeds != b.speeds || a.planners != b.planners)
+    throw InputError(a_path.string() + " and " + b_path.string() +
+                     ": the campaigns' axes or levels differ, so their cells cannot be compared");
+  // A pair is the same trial flown twice: the same seed (the campaign seed and the trial's key).
+  for (const auto& [key, x] : sa) {
+    const auto y = sb.find(key);
+    if (y != sb.end() && y->second.seed != x.seed)
+      throw InputError(a_path.string() + " and " + b_path.string() + ": trial " + std::to_string(std::get<3>(key)) +
+                       " of cell " + std::to_string(std::get<0>(key)) + " has seed " + x.seed + " in one and " +
+                       y->second.seed + " in the other: the runs are not paired (a different campaign seed?)");
+  }
+  CampaignComparison out;
+  out.a = a_path.string(), out.b = b_path.string();
+  out.row_axes = a.row_axes, out.speeds = a.speeds, out.planners = a.planners;
+  for (std::size_t r = 0; r < a.rows.size(); ++r)
+    for (std::size_t s = 0; s < a.speeds.size(); ++s)
+      for (std::size_t p = 0; p < a.planners.size(); ++p) {
+        const TableCell &ca = a.at(r, s, p), &cb = b.at(r, s, p);
+        ComparisonCell c;
+        c.row = ca.row, c.speed = ca.speed, c.planner = ca.planner;
+        c.successes_a = ca.successes, c.trials_a = ca.trials, c.successes_b = cb.successes, c.trials_b = cb.trials;
+        std::tie(c.a_only, c.b_only, c.pairs) = discordant(sa, sb, r, s, p, p);
+        if (c.pairs > 0) c.mcnemar_p = mcnemar_exact_p(c.a_only, c.b_only);
+        out.cells.push_back(c);
+      }
+  return out;
 }
 
 namespace {
@@ -234,6 +288,59 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
     w.key("outcomes").begin_object();
     for (const auto& [label, count] : c.outcomes) w.field(label, count);
     w.end_object().end_object();
+  }
+  w.end_array().end_object();
+  out << "\n";
+}
+
+void print_comparison_markdown(const CampaignComparison& c, std::ostream& out) {
+  out << "Run comparison: A = " << c.a << ", B = " << c.b
+      << "\n\nSuccess rate (%) in A and B, n trials; paired by trial (the same seed): A only / B only = trials that "
+         "succeeded in one run alone; p: exact McNemar (two-sided)\n\n|";
+  for (const auto& a : c.row_axes) out << " " << a << " |";
+  if (!c.speeds[0].empty()) out << " speed |";
+  out << " planner | A | B | B - A (points) | pairs | A only | B only | p |\n|";
+  for (std::size_t i = 0; i < c.row_axes.size() + (c.speeds[0].empty() ? 0 : 1) + 8; ++i) out << " --- |";
+  out << "\n";
+  auto rate = [](std::int64_t s, std::int64_t n) {
+    return n ? 100.0 * static_cast<double>(s) / static_cast<double>(n) : 0.0;
+  };
+  for (const ComparisonCell& x : c.cells) {
+    out << "|";
+    for (const auto& v : x.row) out << " " << v << " |";
+    if (!c.speeds[0].empty()) out << " " << x.speed << " |";
+    out << " " << x.planner << " | " << pct(rate(x.successes_a, x.trials_a)) << " (" << x.successes_a << "/"
+        << x.trials_a << ") | " << pct(rate(x.successes_b, x.trials_b)) << " (" << x.successes_b << "/" << x.trials_b
+        << ") | " << pct(rate(x.successes_b, x.trials_b) - rate(x.successes_a, x.trials_a)) << " | " << x.pairs << " | "
+        << x.a_only << " | " << x.b_only << " | " << (x.mcnemar_p >= 0.0 ? pval(x.mcnemar_p) : "-") << " |\n";
+  }
+}
+
+void print_comparison_csv(const CampaignComparison& c, std::ostream& out) {
+  for (const auto& a : c.row_axes) out << a << ",";
+  out << "speed,planner,successes_a,trials_a,successes_b,trials_b,pairs,a_only,b_only,mcnemar_p\n";
+  for (const ComparisonCell& x : c.cells) {
+    for (const auto& v : x.row) out << v << ",";
+    out << x.speed << "," << x.planner << "," << x.successes_a << "," << x.trials_a << "," << x.successes_b << ","
+        << x.trials_b << "," << x.pairs << "," << x.a_only << "," << x.b_only << ","
+        << (x.mcnemar_p >= 0.0 ? pval(x.mcnemar_p) : "") << "\n";
+  }
+}
+
+void print_comparison_json(const CampaignComparison& c, std::ostream& out) {
+  io::JsonWriter w(out, io::JsonNumberFormat{6});
+  w.begin_object().field("a", c.a).field("b", c.b).key("row_axes").begin_array();
+  for (const std::string& axis : c.row_axes) w.value(axis);
+  w.end_array().key("cells").begin_array();
+  for (const ComparisonCell& x : c.cells) {
+    w.begin_object();
+    for (std::size_t a = 0; a < c.row_axes.size(); ++a) w.field(c.row_axes[a], x.row[a]);
+    w.field("speed", x.speed).field("planner", x.planner);
+    w.field("successes_a", x.successes_a).field("trials_a", x.trials_a);
+    w.field("successes_b", x.successes_b).field("trials_b", x.trials_b);
+    w.field("pairs", x.pairs).field("a_only", x.a_only).field("b_only", x.b_only);
+    if (x.mcnemar_p >= 0.0) w.field("mcnemar_p", x.mcnemar_p);
+    w.end_object();
   }
   w.end_array().end_object();
   out << "\n";

@@ -6,17 +6,22 @@ namespace conisim::cli {
 namespace {
 
 struct TableArgs {
-  std::string file, format = "md";
+  std::string file, format = "md", against;
 };
 
+/// Prints `x` with the printer of the chosen format.
+template <class T> void print_in(const std::string& format, const T& x, std::ostream& out,
+                                 void (*md)(const T&, std::ostream&), void (*csv)(const T&, std::ostream&),
+                                 void (*json)(const T&, std::ostream&)) {
+  (format == "csv" ? csv : format == "json" ? json : md)(x, out);
+}
+
 int cmd_table(const TableArgs& a, CliContext& ctx) {
-  const CampaignTable t = build_campaign_table(a.file);
-  if (a.format == "csv")
-    print_table_csv(t, ctx.out);
-  else if (a.format == "json")
-    print_table_json(t, ctx.out);
+  if (!a.against.empty())
+    print_in(a.format, compare_campaigns(a.against, a.file), ctx.out, print_comparison_markdown, print_comparison_csv,
+             print_comparison_json);
   else
-    print_table_markdown(t, ctx.out);
+    print_in(a.format, build_campaign_table(a.file), ctx.out, print_table_markdown, print_table_csv, print_table_json);
   return kExitOk;
 }
 
@@ -28,6 +33,9 @@ void add_table_command(CLI::App& app, CliContext& ctx) {
       "table", "Success-rate table of a campaign.h5 (Wilson intervals, McNemar tests, the paper's values)");
   cmd->add_option("file", a.file, "campaign.h5 written by `conisim campaign`")->required();
   cmd->add_option("--format", a.format, "md | csv | json")->check(CLI::IsMember({"md", "csv", "json"}));
+  cmd->add_option("--against", a.against,
+                  "An earlier run of the same campaign (A; `file` is B): every cell of both, paired by trial, with "
+                  "exact McNemar p-values");
   cmd->callback([&ctx, &a] { ctx.exit_status = cmd_table(a, ctx); });
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace conisim {
@@ -24,9 +26,60 @@ void swap_symmetric(double* a, int n, int lda, int k, int kk, int kp, int kstep)
   }
 }
 
+/// target[i] += f_t * source_t[i] for i in [from, n), t in order: the rank-1 updates of a run of
+/// 1x1 pivots, applied to one column with the additions in the order the column-by-column
+/// algorithm makes them (each element's sum runs over t ascending; vectorised across i).
+void apply_run(double* target, int from, int n, const double* const* source, const double* f, int m) {
+  int t = 0;
+  for (; t + 4 <= m; t += 4) {
+    const double *c0 = source[t], *c1 = source[t + 1], *c2 = source[t + 2], *c3 = source[t + 3];
+    const double f0 = f[t], f1 = f[t + 1], f2 = f[t + 2], f3 = f[t + 3];
+#pragma omp simd
+    for (int i = from; i < n; ++i) {
+      double v = target[i];
+      v += f0 * c0[i];
+      v += f1 * c1[i];
+      v += f2 * c2[i];
+      v += f3 * c3[i];
+      target[i] = v;
+    }
+  }
+  for (; t < m; ++t) {
+    const double* c = source[t];
+    const double ft = f[t];
+#pragma omp simd
+    for (int i = from; i < n; ++i) target[i] += ft * c[i];
+  }
+}
+
+/// The updates of the run's columns p0 .. p0 + len - 1 (unscaled, with reciprocal pivots r) that
+/// column j receives, rows j' >= from: f_t = -r_t a(j, t), skipping f_t = 0 as the
+/// column-by-column update does.
+void update_from_run(double* a, int n, int lda, int p0, int len, const double* r, int j, int from) {
+  const double* source[BunchKaufmanOptions::kMaxPanelColumns];
+  double f[BunchKaufmanOptions::kMaxPanelColumns];
+  int m = 0;
+  for (int t = 0; t < len; ++t) {
+    const double* ct = a + static_cast<std::ptrdiff_t>(p0 + t) * lda;
+    const double ft = -r[t] * ct[j];
+    if (ft == 0.0) continue;
+    source[m] = ct;
+    f[m] = ft;
+    ++m;
+  }
+  apply_run(a + static_cast<std::ptrdiff_t>(j) * lda, from, n, source, f, m);
+}
+
 }  // namespace
 
+void BunchKaufmanOptions::validate() const {
+  if (!(panel_columns >= 1 && panel_columns <= kMaxPanelColumns))
+    throw std::invalid_argument("BunchKaufmanOptions::panel_columns must be in [1, " +
+                                std::to_string(kMaxPanelColumns) + "]");
+}
+
 BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots, const BunchKaufmanOptions& options) {
+  options.validate();
   const double alpha = (1.0 + std::sqrt(17.0)) / 8.0;  // minimises the growth bound (Bunch & Kaufman 1977)
   double amax = 0.0;
   for (int j = 0; j < n; ++j) {
@@ -36,8 +89,40 @@ BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots,
   const double tol = std::max(options.absolute_zero_tolerance,
                               options.relative_zero_tolerance * n * std::numeric_limits<double>::epsilon() * amax);
   BunchKaufmanInertia inertia;
+  const int panel = options.panel_columns;
+  double r_run[BunchKaufmanOptions::kMaxPanelColumns];
   int k = 0;
   while (k < n) {
+    if (panel > 1) {
+      // A run of 1x1 pivots without interchange, each column brought up to date left-looking.
+      // Bunch-Kaufman keeps a_kk without interchange when |a_kk| >= alpha max_i>k |a_ik|.
+      const int p0 = k;
+      bool stopped = false;  // column k is up to date but needs the general step
+      while (k < n && k - p0 < panel) {
+        double* ck = a + static_cast<std::ptrdiff_t>(k) * lda;
+        update_from_run(a, n, lda, p0, k - p0, r_run, k, k);
+        const double absakk = std::abs(ck[k]);
+        double colmax = 0.0;
+        for (int i = k + 1; i < n; ++i) colmax = std::max(colmax, std::abs(ck[i]));
+        if (!(std::max(absakk, colmax) > tol) || !(absakk >= alpha * colmax)) {
+          stopped = true;
+          break;
+        }
+        (ck[k] > 0.0 ? inertia.positive : inertia.negative) += 1;
+        r_run[k - p0] = 1.0 / ck[k];
+        pivots[k] = k;
+        ++k;
+      }
+      const int len = k - p0;
+      if (len > 0) {
+        for (int j = stopped ? k + 1 : k; j < n; ++j) update_from_run(a, n, lda, p0, len, r_run, j, j);
+        for (int t = 0; t < len; ++t) {
+          double* ct = a + static_cast<std::ptrdiff_t>(p0 + t) * lda;
+          for (int i = p0 + t + 1; i < n; ++i) ct[i] *= r_run[t];
+        }
+      }
+      if (!stopped) continue;
+    }
     double* ck = a + static_cast<std::ptrdiff_t>(k) * lda;
     const double absakk = std::abs(ck[k]);
     int imax = k;

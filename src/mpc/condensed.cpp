@@ -20,9 +20,14 @@ template <class S> void rk4_step_jacobian(const StateVec<S>& x, const InputVec<S
   auto stage = [&](const StateVec<S>& xs, const M& dxs, StateVec<S>* k, M* K) {
     *k = f_noninertial<S>(xs, u, n);
     f_noninertial_jacobians<S>(xs, u, n, &Fx, &Fu, nullptr);
-    // Coefficient-based: at 10 x 10 x 14 Eigen's default picks its blocked GEMM, whose packing
-    // was 18 % of a whole NMPC solve (perf, docs/mpc.md).
-    K->noalias() = Fx.lazyProduct(dxs);
+    // F_x's structure (test StepJacobianUsesTheModelsSparsity): p' = v, and q' depends on q alone,
+    // so only the v rows are a full product: 644 multiply-adds instead of 1,400. Coefficient-based
+    // (lazyProduct): at this size Eigen's default takes its blocked GEMM, whose packing alone was
+    // 18 % of a whole NMPC solve (perf, docs/mpc.md).
+    K->template middleRows<3>(StateIdx::p) = dxs.template middleRows<3>(StateIdx::v);
+    K->template middleRows<3>(StateIdx::v).noalias() = Fx.template middleRows<3>(StateIdx::v).lazyProduct(dxs);
+    K->template middleRows<4>(StateIdx::q).noalias() =
+        Fx.template block<4, 4>(StateIdx::q, StateIdx::q).lazyProduct(dxs.template middleRows<4>(StateIdx::q));
     K->template rightCols<kInputDim>() += Fu;
   };
   M I0 = M::Zero();
@@ -94,7 +99,6 @@ CondensedProblem::CondensedProblem(const NmpcParams& params, double gravity_mps2
   S_.assign(static_cast<std::size_t>(horizon_) + 1,
             Eigen::Matrix<double, kStateDim, Eigen::Dynamic>::Zero(kStateDim, nu));
   H_.setZero(nu, nu);
-  WS_.setZero(kStateDim, nu);
   Sbar_.setZero(kZ, nu);
 }
 
@@ -214,16 +218,28 @@ void CondensedProblem::hessian(const double* u, double obj_factor, const double*
                                double* values) {
   forward(u, true);
   sensitivities();
-  H_.setZero();
-  // Gauss-Newton part: 2 sigma sum_k S_k^T W_k S_k (S_k has 4k nonzero columns) + 2 sigma R.
-  for (int k = 1; k <= horizon_; ++k) {
-    const int m = kInputDim * k;
-    const StateVec<double> sqrt_w = (k == horizon_ ? w_final_ : w_stage_).cwiseSqrt();
-    WS_.leftCols(m) = sqrt_w.asDiagonal() * S_[k].leftCols(m);
-    H_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>().rankUpdate(WS_.leftCols(m).transpose(), 2.0 * obj_factor);
-    if (vz_excess(k) != 0.0)  // the soft bound's residual is active: its Jacobian is row v_z of S_k
-      H_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>().rankUpdate(S_[k].row(kVz).head(m).transpose(),
-                                                                        2.0 * obj_factor * params_.vz_soft_weight);
+  // Gauss-Newton part, 2 sigma sum_k S_k^T W_k S_k + 2 sigma R, by the cost-to-go recursion
+  // (the O(H^2) condensing of Andersson, Frasch, Vukov and Diehl, 2013):
+  //   P_H = W_H,  P_m = W_m + A_m^T P_{m+1} A_m,  block (i, j <= i) = B_i^T P_{i+1} S_{i+1}[:, j].
+  // W_m is diagonal, with the soft v_z residual's weight on v_z where it is active (its Jacobian
+  // is row v_z of S_m). About half the multiply-adds of summing S_k^T W_k S_k. Block row i
+  // writes columns 0 .. 4i + 3: the whole lower triangle, so H_ needs no zeroing first.
+  auto weight = [&](int k) {
+    StateVec<double> w = k == horizon_ ? w_final_ : w_stage_;
+    if (vz_excess(k) != 0.0) w[kVz] += params_.vz_soft_weight;
+    return w;
+  };
+  P_ = weight(horizon_).asDiagonal();
+  for (int i = horizon_ - 1; i >= 0; --i) {
+    if (i < horizon_ - 1) {
+      const auto A = J_[i + 1].leftCols<kStateDim>();
+      AP_.noalias() = A.transpose().lazyProduct(P_);
+      P_.noalias() = AP_.lazyProduct(A);
+      P_.diagonal() += weight(i + 1);
+    }
+    BtP_.noalias() = (2.0 * obj_factor) * J_[i].rightCols<kInputDim>().transpose().lazyProduct(P_);
+    const int m = kInputDim * (i + 1);
+    H_.block(kInputDim * i, 0, kInputDim, m).noalias() = BtP_.lazyProduct(S_[i + 1].leftCols(m));
   }
   for (int k = 0; k < horizon_; ++k)
     for (int i = 0; i < kInputDim; ++i) H_(kInputDim * k + i, kInputDim * k + i) += 2.0 * obj_factor * r_[i];

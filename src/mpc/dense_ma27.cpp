@@ -91,8 +91,9 @@ void conisim_ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
     info[1] = static_cast<ipfint>(required_la(N, NZ));
     return;
   }
-  double* f = a + NZ;  // the dense n x n matrix, column-major, lower triangle used
-  std::fill(f, f + static_cast<std::ptrdiff_t>(N) * N, 0.0);
+  double* f = a + NZ;             // the dense n x n matrix, column-major, lower triangle used
+  for (ipfint j = 0; j < N; ++j)  // the lower triangle only: the factorization never reads the upper
+    std::fill(f + static_cast<std::ptrdiff_t>(j) * N + j, f + static_cast<std::ptrdiff_t>(j + 1) * N, 0.0);
   for (ipfint e = 0; e < NZ; ++e) {
     const ipfint i = irn[e] - 1, j = icn[e] - 1;
     if (i < 0 || i >= N || j < 0 || j >= N) continue;                             // reported by MA27AD

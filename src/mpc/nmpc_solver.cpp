@@ -252,6 +252,10 @@ struct NmpcSolver::Impl {
     }
     opt.SetIntegerValue("min_refinement_steps", o.min_refinement_steps);
     opt.SetStringValue("hessian_constant", "no");
+    // A second-order correction re-solves the step for the constraints' violation; with none (the
+    // soft v_z bound) it re-solves the same system and re-tries the rejected point. Off then:
+    // trajectories bit-identical, 0.48 back-solves and trial evaluations fewer per solve (docs/mpc.md).
+    if (tnlp->problem().num_constraints() == 0) opt.SetIntegerValue("max_soc", 0);
     // A warm start sits near the central path of the previous problem: start mu there.
     opt.SetStringValue("warm_start_init_point", warm_start && o.warm_start_init_point ? "yes" : "no");
     opt.SetNumericValue("mu_init", warm_start ? o.mu_init : 0.1);

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 /// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
 fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false,
-                             const std::string& corrupt = "") {
+                             const std::string& corrupt = "", int coni_successes = 8, const std::string& seed = "1") {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -37,7 +37,7 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
     for (int s = 0; s < 2; ++s)
       for (int k = 0; k < 10; ++k) {
         if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
-        const bool ok = p == 0 ? k < 8 : (s == 0 && k >= 2);
+        const bool ok = p == 0 ? k < coni_successes : (s == 0 && k >= 2);
         planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k),
             ran.push_back(1);
         const TrialOutcome o = trial9_without_goal && k == 9 ? TrialOutcome::no_ugv_goal
@@ -58,7 +58,7 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
   const std::vector<double> zeros(index.size(), 0.0);
   for (const auto& c : campaign_numeric_columns())
     if (c != "index" && c != "trial" && c != "ran" && c != "outcome") col(c.c_str(), zeros);
-  std::vector<std::string> keys, seeds(index.size(), "1"), messages(index.size());
+  std::vector<std::string> keys, seeds(index.size(), seed), messages(index.size());
   for (std::size_t i = 0; i < index.size(); ++i) keys.push_back("trial " + std::to_string(i));
   w.strings("/trials/key", keys), w.strings("/trials/seed", seeds), w.strings("/trials/message", messages);
   w.attribute("/", "complete", static_cast<std::int64_t>(1));
@@ -130,6 +130,48 @@ TEST(CampaignTable, TrialsWithoutAReachableUgvGoalAreLeftOutOfNAndShown) {
   print_table_markdown(t, md);
   EXPECT_NE(md.str().find("n=9 (1 without a UGV goal)"), std::string::npos) << md.str();
   fs::remove(p);
+}
+
+// Two runs of one campaign, paired trial by trial: B is A with coni_oa failing trials 5-7 it
+// passed (3 pairs A only, none B only) and vo's last two fast trials missing.
+TEST(CampaignComparison, PairsTheSameTrialsOfTwoRunsAndTestsEachCell) {
+  const std::string id = std::to_string(::getpid());
+  const fs::path a = write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_a_" + id + ".h5"));
+  const fs::path b = write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_b_" + id + ".h5"), 2, false, "", 5);
+  const CampaignComparison c = compare_campaigns(a, b);
+  ASSERT_EQ(c.cells.size(), 4u);  // rows x speeds x planners
+  const ComparisonCell& coni_slow = c.cells[0];
+  EXPECT_EQ(coni_slow.planner, "coni_oa");
+  EXPECT_EQ(coni_slow.speed, "slow");
+  EXPECT_EQ(coni_slow.successes_a, 8);
+  EXPECT_EQ(coni_slow.successes_b, 5);
+  EXPECT_EQ(coni_slow.pairs, 10);
+  EXPECT_EQ(coni_slow.a_only, 3);
+  EXPECT_EQ(coni_slow.b_only, 0);
+  EXPECT_NEAR(coni_slow.mcnemar_p, mcnemar_exact_p(3, 0), 1e-15);
+  const ComparisonCell& vo_fast = c.cells[3];
+  EXPECT_EQ(vo_fast.planner, "vo");
+  EXPECT_EQ(vo_fast.trials_b, 8);
+  EXPECT_EQ(vo_fast.pairs, 8);  // only complete pairs
+  EXPECT_EQ(vo_fast.mcnemar_p, 1.0);
+  std::ostringstream md, csv;
+  print_comparison_markdown(c, md);
+  EXPECT_NE(md.str().find(
+                "| leader_following | 100 | slow | coni_oa | 80.0 (8/10) | 50.0 (5/10) | -30.0 | 10 | 3 | 0 | 0.250 |"),
+            std::string::npos)
+      << md.str();
+  print_comparison_csv(c, csv);
+  EXPECT_NE(csv.str().find("leader_following,100,slow,coni_oa,8,10,5,10,10,3,0,0.250"), std::string::npos) << csv.str();
+  // Other seeds: not the same trials, so no pairing.
+  const fs::path other =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_c_" + id + ".h5"), 0, false, "", 8, "2");
+  try {
+    compare_campaigns(a, other);
+    ADD_FAILURE() << "compared runs of other seeds";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the runs are not paired"), std::string::npos) << e.what();
+  }
+  for (const fs::path& f : {a, b, other}) fs::remove(f);
 }
 
 TEST(CampaignTable, PrintersUseThePapersLayoutAndTheLongCsv) {

@@ -73,6 +73,11 @@ TEST_F(Cli, VersionListsEveryLibrary) {
   for (const char* lib : {"Eigen", "FCL", "OctoMap", "Ipopt", "liblbfgs", "yaml-cpp", "HDF5", "CLI11"})
     EXPECT_NE(r.out.find(std::string("\"name\":\"") + lib + "\""), std::string::npos) << lib;
   EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+  // The malloc the binary really runs on, as configured (CONISIM_ALLOCATOR).
+  EXPECT_NE(r.out.find(std::string("\"name\":\"allocator\",\"version\":\"") +
+                       (std::string(CONISIM_ALLOCATOR_USED) == "jemalloc" ? "jemalloc " : "system malloc")),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(Cli, EverySubcommandHasHelp) {

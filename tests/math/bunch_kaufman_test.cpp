@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include "../support/random_kkt.hpp"
@@ -166,6 +168,57 @@ TEST(BunchKaufman, TouchesOnlyTheLowerTriangleOfItsLeadingDimension) {
   const Eigen::VectorXd b = x;
   bunch_kaufman_solve(storage.data(), n, lda, pivots.data(), x.data());
   EXPECT_LT((sym * x - b).norm(), 1e-10 * sym.norm() * x.norm());
+}
+
+// The runs of 1x1 pivots change only the memory traffic: every pivot choice, every operation and
+// its order are the column-by-column algorithm's, so the factors agree to the last bit. The
+// matrices cover long runs (diagonally dominant), runs broken by interchanges and 2x2 blocks
+// (random indefinite, KKT), and zero pivots inside a run (rank deficient); with lda > n.
+TEST(BunchKaufman, ThePanelWidthChangesNoBit) {
+  Rng rng(17);
+  std::vector<Matrix> cases;
+  for (int n : {1, 5, 33, 80}) {
+    cases.push_back(random_symmetric(n, rng));
+    cases.push_back(random_symmetric(n, rng) + 4.0 * n * Matrix::Identity(n, n));
+  }
+  cases.push_back(test::random_kkt(80, 0, 0.0, rng));
+  cases.push_back(test::random_kkt(80, 20, 1e-8, rng));
+  const Matrix b = Matrix::NullaryExpr(40, 25, [&] { return rng.normal(); });
+  cases.push_back(b * b.transpose());  // rank 25: zero pivots after a run
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const Matrix& m = cases[c];
+    const int n = static_cast<int>(m.rows()), lda = n + 3;
+    auto run = [&](int panel) {
+      Matrix storage = Matrix::Constant(lda, n, 5.0);
+      storage.topRows(n) = m;
+      std::vector<int> pivots(static_cast<std::size_t>(n));
+      BunchKaufmanOptions o;
+      o.panel_columns = panel;
+      const BunchKaufmanInertia in = bunch_kaufman_factor(storage.data(), n, lda, pivots.data(), o);
+      return std::tuple{storage, pivots, in};
+    };
+    const auto [ref, ref_pivots, ref_inertia] = run(1);
+    for (int panel : {2, 3, 4, 7, 16, BunchKaufmanOptions::kMaxPanelColumns}) {
+      const auto [f, pivots, inertia] = run(panel);
+      EXPECT_EQ(pivots, ref_pivots) << "case " << c << ", panel " << panel;
+      EXPECT_EQ(inertia.positive, ref_inertia.positive);
+      EXPECT_EQ(inertia.negative, ref_inertia.negative);
+      EXPECT_EQ(inertia.zero, ref_inertia.zero);
+      EXPECT_EQ(inertia.two_by_two, ref_inertia.two_by_two);
+      EXPECT_EQ(std::memcmp(f.data(), ref.data(), sizeof(double) * static_cast<std::size_t>(f.size())), 0)
+          << "case " << c << " (n = " << n << "), panel " << panel;
+    }
+  }
+}
+
+TEST(BunchKaufman, APanelWidthOutsideItsRangeIsRefused) {
+  Matrix a = Matrix::Identity(3, 3);
+  std::vector<int> pivots(3);
+  for (int panel : {0, -1, BunchKaufmanOptions::kMaxPanelColumns + 1}) {
+    BunchKaufmanOptions o;
+    o.panel_columns = panel;
+    EXPECT_THROW(bunch_kaufman_factor(a.data(), 3, 3, pivots.data(), o), std::invalid_argument) << panel;
+  }
 }
 
 }  // namespace

@@ -106,6 +106,29 @@ TEST(Rk4StepJacobian, MatchesFiniteDifferences) {
   }
 }
 
+// rk4_step_jacobian multiplies only the nonzero blocks of f_N's state Jacobian: p' = v, and q'
+// depends on q alone (and the inputs). This pins that structure, at random states, inputs and
+// frames with angular acceleration and beta kept, so a model change that breaks it fails here.
+TEST(Rk4StepJacobian, UsesTheModelsSparsity) {
+  Rng rng(5, "rk4_sparsity");
+  for (int rep = 0; rep < 50; ++rep) {
+    StateVec<double> x;
+    for (int i = 0; i < kStateDim; ++i) x[i] = rng.normal();
+    x.segment<4>(StateIdx::q).normalize();
+    InputVec<double> u;
+    for (int i = 0; i < kInputDim; ++i) u[i] = rng.normal();
+    NonInertialVec<double> n;
+    for (int i = 0; i < kNonInertialDim; ++i) n[i] = rng.normal();
+    Eigen::Matrix<double, kStateDim, kStateDim> Fx;
+    Eigen::Matrix<double, kStateDim, kInputDim> Fu;
+    f_noninertial_jacobians<double>(x, u, n, &Fx, &Fu, nullptr);
+    Eigen::Matrix<double, 3, kStateDim> p_rows = Eigen::Matrix<double, 3, kStateDim>::Zero();
+    p_rows.middleCols<3>(StateIdx::v).setIdentity();
+    EXPECT_EQ(Fx.middleRows<3>(StateIdx::p), p_rows);
+    EXPECT_TRUE((Fx.block<4, 6>(StateIdx::q, 0).isZero(0.0)));
+  }
+}
+
 TEST(CondensedProblem, DerivativesMatchFiniteDifferences) {
   // Gradient, constraint Jacobian, Gauss-Newton and exact Hessians against central differences,
   // in every frame, with and without beta in the model. Tolerances: 1e-6 relative for first

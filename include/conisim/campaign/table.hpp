@@ -43,6 +43,23 @@ struct CampaignTable {
   }
 };
 
+/// One cell of two runs of the same campaign (the same axes, levels and seeds), compared trial by
+/// trial: did a change (a solver, a parameter, a build) move the success rate beyond the noise?
+struct ComparisonCell {
+  std::vector<std::string> row;
+  std::string speed, planner;
+  std::int64_t successes_a = 0, trials_a = 0, successes_b = 0, trials_b = 0;
+  std::int64_t pairs = 0;               // trials present (and counted) in both runs
+  std::int64_t a_only = 0, b_only = 0;  // pairs that succeeded in one run only
+  double mcnemar_p = -1.0;              // exact, two-sided; < 0: no pairs
+};
+
+struct CampaignComparison {
+  std::string a, b;  // the files
+  std::vector<std::string> row_axes, speeds, planners;
+  std::vector<ComparisonCell> cells;  // rows x speeds x planners, in that order
+};
+
 /// The paper's Table I success rate (%) for a cell; < 0 when the paper has none.
 double paper_success_percent(const std::string& task, const std::string& obstacles, const std::string& speed,
                              const std::string& planner);
@@ -51,10 +68,17 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
 /// or has no `planner` axis.
 CampaignTable build_campaign_table(const std::filesystem::path& h5);
 
+/// Compares two campaign.h5 files cell by cell, pairing trials by index. Throws InputError when
+/// their axes or levels differ, or when a paired trial's seed differs (not the same trials).
+CampaignComparison compare_campaigns(const std::filesystem::path& a, const std::filesystem::path& b);
+
 void print_table_markdown(const CampaignTable& t, std::ostream& out);
 /// Long form: task,obstacles,speed,planner,successes,trials,success_rate,ci_low,ci_high,paper_success_rate
 /// (rates in percent; the row axes' names head their columns).
 void print_table_csv(const CampaignTable& t, std::ostream& out);
 void print_table_json(const CampaignTable& t, std::ostream& out);
+void print_comparison_markdown(const CampaignComparison& c, std::ostream& out);
+void print_comparison_csv(const CampaignComparison& c, std::ostream& out);
+void print_comparison_json(const CampaignComparison& c, std::ostream& out);
 
 }  // namespace conisim

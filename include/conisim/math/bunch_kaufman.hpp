@@ -36,6 +36,16 @@ struct BunchKaufmanOptions {
   double relative_zero_tolerance = 1.0;  // (multiples of n eps max|a_ij|)
   /// Absolute floor of the same test, as MA27's CNTL(3).
   double absolute_zero_tolerance = 0.0;
+  /// Runs of 1x1 pivots that need no interchange (most steps of a positive definite matrix) are
+  /// taken up to this many columns at a time: each column is brought up to date from the run
+  /// before it (left-looking), and the rest of the matrix receives the run's updates in one pass
+  /// instead of one pass per column. The pivot decisions, and every floating-point operation and
+  /// its order, are those of the column-by-column (right-looking) algorithm, so the factors are
+  /// bit-identical for any value (test BunchKaufman.ThePanelWidthChangesNoBit); only the memory
+  /// traffic changes. 1: column by column. Measured: docs/mpc.md.
+  int panel_columns = 16;
+  static constexpr int kMaxPanelColumns = 32;
+  void validate() const;
 };
 
 /// Factors the n x n matrix in `a` (leading dimension lda >= n) in place; `pivots` has n entries.

@@ -231,7 +231,8 @@ class CondensedProblem {
   std::vector<Eigen::Matrix<double, kStateDim, kStateDim + kInputDim>> J_;  // [A_k, B_k]
   std::vector<Eigen::Matrix<double, kStateDim, Eigen::Dynamic>> S_;         // S_k (10 x 4H), k = 0..H
   Eigen::MatrixXd H_;
-  Eigen::Matrix<double, kStateDim, Eigen::Dynamic> WS_;                // sqrt(W) S_k
+  Eigen::Matrix<double, kStateDim, kStateDim> P_, AP_;                 // cost-to-go of the Gauss-Newton Hessian, A^T P
+  Eigen::Matrix<double, kInputDim, kStateDim> BtP_;                    // 2 sigma B_i^T P_{i+1}
   Eigen::Matrix<double, kStateDim + kInputDim, Eigen::Dynamic> Sbar_;  // d(x_k, u_k)/du
 };
 
