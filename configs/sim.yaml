@@ -12,3 +12,6 @@ sim:
   collision_clearance_m: 0.1      # UAV sphere nearer than this to an obstacle / the UGV body: collision (m) (paper: 0.1)
   control_latency_s: 0.0          # delay from a control tick to its command reaching the rate loop (s)
   end_on_contact: true            # collision, UGV collision and ground contact end the run (false: dynamics checks)
+  collision_reference: sphere     # sphere | centre: the paper's "within 0.1 m of any obstacle", measured from the UAV's
+                                  # collision sphere (centre within radius + 0.1 m) or its centre (docs/fidelity.md)
+  success_tracking_rmse_below_m: 0.0  # a success also needs the tracking RMSE below this (m); 0: off (the paper)

@@ -41,8 +41,40 @@ struct PairedTrial {
 
 /// The table's cells (counts, intervals, outcomes) and, for every trial that counts (not
 /// no_ugv_goal), its success by (row, speed, planner, trial) for the pairings.
-CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey, PairedTrial>* success_of) {
+/// The outcome label of row k under `rule` (see ScoringRule).
+std::string rescored(const ScoringRule& rule, const CampaignFileData& d, std::size_t k, const std::string& label) {
+  if (rule.as_run() || label == "not_run" || label == to_string(TrialOutcome::no_ugv_goal)) return label;
+  std::string out = label;
+  if (rule.rescore_collision) {
+    const double threshold_run = d.column("collision_threshold_centre_m")[k];
+    const double centre = d.column("min_centre_clearance_m")[k], sphere = d.column("min_clearance_m")[k];
+    if (!(threshold_run > 0.0))
+      throw InputError(d.path.string() + ": trial '" + d.strings.at("key")[k] +
+                       "' was recorded without its collision rule (collision_threshold_centre_m), by a conisim "
+                       "older than re-scoring: it cannot be re-scored");
+    if (std::isfinite(centre)) {  // infinite: no obstacle in the world, nothing to re-score
+      const double radius = centre - sphere;
+      const double threshold = rule.margin_m + (rule.collision == CollisionReference::sphere ? radius : 0.0);
+      if (threshold < threshold_run - 1e-9)
+        throw InputError(d.path.string() + ": trial '" + d.strings.at("key")[k] +
+                         "' ended at its own rule (the UAV's " + "centre within " + format_number(threshold_run) +
+                         " m); a looser rule (" + format_number(threshold) +
+                         " m) needs a run with sim.collision_reference: centre and a " + "margin no larger");
+      // At least as strict as the run's: a run's collision stays one, and any approach nearer
+      // than the threshold came before whatever ended the run.
+      if (centre < threshold) out = to_string(TrialOutcome::collision);
+    }
+  }
+  if (rule.tracking_rmse_below_m > 0.0 && out == to_string(TrialOutcome::success) &&
+      !(d.column("tracking_rmse_m")[k] < rule.tracking_rmse_below_m))
+    out = to_string(TrialOutcome::tracking_failed);
+  return out;
+}
+
+CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey, PairedTrial>* success_of,
+                            const ScoringRule& rule) {
   CampaignTable t;
+  t.scoring = rule.describe();
   const CampaignFileData d = read_campaign_file(path);  // every index below is checked there
   const auto& axes = d.axes;
   t.campaign = d.fingerprint;
@@ -99,7 +131,8 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
                       p = static_cast<std::size_t>(level["planner"][k]);
     TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
     const bool did_run = ran[k] != 0.0;
-    const std::string label = did_run ? labels[static_cast<std::size_t>(outcome[k])] : "not_run";
+    const std::string label =
+        rescored(rule, d, k, did_run ? labels[static_cast<std::size_t>(outcome[k])] : std::string("not_run"));
     ++c.outcomes[label];
     if (label == no_goal_label) {
       ++c.excluded;  // no pair either: McNemar pairs trials both planners flew
@@ -136,9 +169,21 @@ std::tuple<std::int64_t, std::int64_t, std::int64_t> discordant(const std::map<P
 
 }  // namespace
 
-CampaignTable build_campaign_table(const std::filesystem::path& path) {
+std::string ScoringRule::describe() const {
+  if (as_run()) return "Scoring: as run (each record's outcome).";
+  std::string s = "Scoring: re-scored from the records:";
+  if (rescore_collision)
+    s += std::string(" a collision when the UAV's ") + (collision == CollisionReference::sphere ? "sphere" : "centre") +
+         " came within " + format_number(margin_m) + " m of an obstacle;";
+  if (tracking_rmse_below_m > 0.0)
+    s += " a success needs the tracking RMSE below " + format_number(tracking_rmse_below_m) + " m;";
+  s.back() = '.';
+  return s;
+}
+
+CampaignTable build_campaign_table(const std::filesystem::path& path, const ScoringRule& rule) {
   std::map<PairKey, PairedTrial> success_of;
-  CampaignTable t = collect_table(path, &success_of);
+  CampaignTable t = collect_table(path, &success_of, rule);
   const auto coni = std::find(t.planners.begin(), t.planners.end(), "coni_oa");
   if (coni != t.planners.end()) {
     const std::size_t pc = static_cast<std::size_t>(coni - t.planners.begin());
@@ -156,9 +201,10 @@ CampaignTable build_campaign_table(const std::filesystem::path& path) {
   return t;
 }
 
-CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const std::filesystem::path& b_path) {
+CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const std::filesystem::path& b_path,
+                                     const ScoringRule& rule) {
   std::map<PairKey, PairedTrial> sa, sb;
-  const CampaignTable a = collect_table(a_path, &sa), b = collect_table(b_path, &sb);
+  const CampaignTable a = collect_table(a_path, &sa, rule), b = collect_table(b_path, &sb, rule);
   if (a.row_axes != b.row_axes || a.rows != b.rows || a.speeds != b.speeds || a.planners != b.planners)
     throw InputError(a_path.string() + " and " + b_path.string() +
                      ": the campaigns' axes or levels differ, so their cells cannot be compared");
@@ -171,7 +217,7 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
                        y->second.seed + " in the other: the runs are not paired (a different campaign seed?)");
   }
   CampaignComparison out;
-  out.a = a_path.string(), out.b = b_path.string();
+  out.a = a_path.string(), out.b = b_path.string(), out.scoring = a.scoring;
   out.row_axes = a.row_axes, out.speeds = a.speeds, out.planners = a.planners;
   for (std::size_t r = 0; r < a.rows.size(); ++r)
     for (std::size_t s = 0; s < a.speeds.size(); ++s)
@@ -202,6 +248,7 @@ std::string speed_label(const std::string& s) { return s.empty() ? "" : s + ": "
 }  // namespace
 
 void print_table_markdown(const CampaignTable& t, std::ostream& out) {
+  out << t.scoring << "\n\n";
   out << "Success rate (%) [Wilson 95 % interval], n trials; (paper: Table I; p: exact McNemar, coni_oa against the "
          "cell's planner, paired by trial)\n\n";
   out << "|";
@@ -272,7 +319,11 @@ void print_table_csv(const CampaignTable& t, std::ostream& out) {
 void print_table_json(const CampaignTable& t, std::ostream& out) {
   // Six significant digits, as this table always printed them.
   io::JsonWriter w(out, io::JsonNumberFormat{6});
-  w.begin_object().field("trials_per_cell", t.trials_per_cell).key("row_axes").begin_array();
+  w.begin_object()
+      .field("scoring", t.scoring)
+      .field("trials_per_cell", t.trials_per_cell)
+      .key("row_axes")
+      .begin_array();
   for (const std::string& axis : t.row_axes) w.value(axis);
   w.end_array().key("cells").begin_array();
   for (const TableCell& c : t.cells) {
@@ -294,7 +345,7 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
 }
 
 void print_comparison_markdown(const CampaignComparison& c, std::ostream& out) {
-  out << "Run comparison: A = " << c.a << ", B = " << c.b
+  out << c.scoring << "\n\nRun comparison: A = " << c.a << ", B = " << c.b
       << "\n\nSuccess rate (%) in A and B, n trials; paired by trial (the same seed): A only / B only = trials that "
          "succeeded in one run alone; p: exact McNemar (two-sided)\n\n|";
   for (const auto& a : c.row_axes) out << " " << a << " |";
@@ -329,7 +380,7 @@ void print_comparison_csv(const CampaignComparison& c, std::ostream& out) {
 
 void print_comparison_json(const CampaignComparison& c, std::ostream& out) {
   io::JsonWriter w(out, io::JsonNumberFormat{6});
-  w.begin_object().field("a", c.a).field("b", c.b).key("row_axes").begin_array();
+  w.begin_object().field("scoring", c.scoring).field("a", c.a).field("b", c.b).key("row_axes").begin_array();
   for (const std::string& axis : c.row_axes) w.value(axis);
   w.end_array().key("cells").begin_array();
   for (const ComparisonCell& x : c.cells) {

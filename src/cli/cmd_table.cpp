@@ -6,7 +6,9 @@ namespace conisim::cli {
 namespace {
 
 struct TableArgs {
-  std::string file, format = "md", against;
+  std::string file, format = "md", against, collision;
+  double margin_m = 0.1, tracking_rmse_below_m = 0.0;
+  bool margin_given = false;
 };
 
 /// Prints `x` with the printer of the chosen format.
@@ -17,11 +19,20 @@ template <class T> void print_in(const std::string& format, const T& x, std::ost
 }
 
 int cmd_table(const TableArgs& a, CliContext& ctx) {
+  ScoringRule rule;
+  if (a.margin_given && a.collision.empty()) throw InputError("--margin re-scores collisions: give --collision too");
+  if (!a.collision.empty()) {
+    rule.rescore_collision = true;
+    rule.collision = a.collision == "centre" ? CollisionReference::centre : CollisionReference::sphere;
+    rule.margin_m = a.margin_m;
+  }
+  rule.tracking_rmse_below_m = a.tracking_rmse_below_m;
   if (!a.against.empty())
-    print_in(a.format, compare_campaigns(a.against, a.file), ctx.out, print_comparison_markdown, print_comparison_csv,
-             print_comparison_json);
+    print_in(a.format, compare_campaigns(a.against, a.file, rule), ctx.out, print_comparison_markdown,
+             print_comparison_csv, print_comparison_json);
   else
-    print_in(a.format, build_campaign_table(a.file), ctx.out, print_table_markdown, print_table_csv, print_table_json);
+    print_in(a.format, build_campaign_table(a.file, rule), ctx.out, print_table_markdown, print_table_csv,
+             print_table_json);
   return kExitOk;
 }
 
@@ -33,6 +44,16 @@ void add_table_command(CLI::App& app, CliContext& ctx) {
       "table", "Success-rate table of a campaign.h5 (Wilson intervals, McNemar tests, the paper's values)");
   cmd->add_option("file", a.file, "campaign.h5 written by `conisim campaign`")->required();
   cmd->add_option("--format", a.format, "md | csv | json")->check(CLI::IsMember({"md", "csv", "json"}));
+  cmd->add_option("--collision", a.collision,
+                  "Re-score collisions from the records, measured from the UAV's sphere or its centre (only to a "
+                  "rule at least as strict as the run's; docs/campaign.md)")
+      ->check(CLI::IsMember({"sphere", "centre"}));
+  cmd->add_option("--margin", a.margin_m, "With --collision: the clearance that counts as a collision (m)")
+      ->check(CLI::NonNegativeNumber)
+      ->each([&a](const std::string&) { a.margin_given = true; });
+  cmd->add_option("--tracking-rmse-below", a.tracking_rmse_below_m,
+                  "Re-score: a success also needs the tracking RMSE below this (m)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--against", a.against,
                   "An earlier run of the same campaign (A; `file` is B): every cell of both, paired by trial, with "
                   "exact McNemar p-values");

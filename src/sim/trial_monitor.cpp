@@ -37,6 +37,23 @@ void TrialMonitor::end(TrialOutcome outcome, const std::string& message, double 
   outcome_ = outcome;
   outcome_message_ = message;
   outcome_time_ = t;
+  const double rmse_limit = sim_.success_tracking_rmse_below_m;
+  if (outcome == TrialOutcome::success && rmse_limit > 0.0) {
+    const double rmse = tracking_rmse();
+    if (!(rmse < rmse_limit)) {
+      outcome_ = TrialOutcome::tracking_failed;
+      outcome_message_ = message + ", but the tracking RMSE was " + format_number(rmse) + " m (limit " +
+                         format_number(rmse_limit) + " m, sim.success_tracking_rmse_below_m)";
+    }
+  }
+}
+
+double TrialMonitor::tracking_rmse() const {
+  return control_ms_.empty() ? 0.0 : std::sqrt(track_se_ / static_cast<double>(control_ms_.size()));
+}
+
+double TrialMonitor::collision_threshold_centre_m() const {
+  return sim_.collision_clearance_m + (sim_.collision_reference == CollisionReference::sphere ? uav_radius_m_ : 0.0);
 }
 
 void TrialMonitor::update_minima(std::int64_t tick, double t, const Plant& plant) {
@@ -79,10 +96,13 @@ void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, con
     return "(" + format_number(p.x()) + ", " + format_number(p.y()) + ", " + format_number(p.z()) + ") m in W";
   };
   const Clearance& clearance = plant.clearance();
-  if (so.end_on_contact && clearance.distance_m < so.collision_clearance_m)
+  // The clearance is the sphere's (signed), so the centre's is it plus the radius, exactly.
+  const bool from_centre = so.collision_reference == CollisionReference::centre;
+  const double reference_clearance = clearance.distance_m + (from_centre ? uav_radius_m_ : 0.0);
+  if (so.end_on_contact && reference_clearance < so.collision_clearance_m)
     return end(TrialOutcome::collision,
-               "UAV sphere " + format_number(clearance.distance_m) + " m from obstacle " +
-                   std::to_string(clearance.obstacle) + " at " + at(uav.p_WB_W) + " (limit " +
+               std::string(from_centre ? "UAV centre " : "UAV sphere ") + format_number(reference_clearance) +
+                   " m from obstacle " + std::to_string(clearance.obstacle) + " at " + at(uav.p_WB_W) + " (limit " +
                    format_number(so.collision_clearance_m) + " m)",
                t);
   const TaskParams& task = task_;
@@ -141,7 +161,9 @@ TrialMetrics TrialMonitor::metrics(const Plant& plant, const UavStack& stack) co
   m.min_clearance_obstacle = clearance_min_.obstacle;
   m.min_ugv_clearance_m = ugv_clearance_min_;
   m.control_ticks = static_cast<std::int64_t>(control_ms_.size());
-  m.tracking_rmse_m = m.control_ticks ? std::sqrt(track_se_ / static_cast<double>(m.control_ticks)) : 0.0;
+  m.tracking_rmse_m = tracking_rmse();
+  m.min_centre_clearance_m = clearance_min_.distance_m + uav_radius_m_;
+  m.collision_threshold_centre_m = collision_threshold_centre_m();
   m.uav_path_m = uav_path_;
   m.ugv_path_m = ugv_path_;
   median_p99(plan_ms_, &m.planner_median_ms, &m.planner_p99_ms);

@@ -8,7 +8,7 @@ namespace conisim {
 namespace {
 
 // The schema is generated from the metric declaration: these names, in this order, are what every
-// campaign.h5 written so far holds; the two newest may be absent from older files.
+// campaign.h5 written so far holds; the four newest may be absent from older files.
 TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
   std::vector<std::string> names;
   std::vector<std::string> optional;
@@ -16,11 +16,13 @@ TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
     names.push_back(c.name);
     if (!c.required) optional.push_back(c.name);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{
-                       "index", "ran", "outcome", "outcome_time_s", "min_clearance_m", "tracking_rmse_m", "uav_path_m",
-                       "ugv_path_m", "planner_median_ms", "planner_p99_ms", "control_median_ms", "control_p99_ms",
-                       "controller_failures", "faults_injected", "inputs_rejected", "wall_time_s"}));
-  EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected", "inputs_rejected"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"index", "ran", "outcome", "outcome_time_s", "min_clearance_m",
+                                             "tracking_rmse_m", "uav_path_m", "ugv_path_m", "planner_median_ms",
+                                             "planner_p99_ms", "control_median_ms", "control_p99_ms",
+                                             "controller_failures", "faults_injected", "inputs_rejected",
+                                             "min_centre_clearance_m", "collision_threshold_centre_m", "wall_time_s"}));
+  EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected", "inputs_rejected", "min_centre_clearance_m",
+                                                "collision_threshold_centre_m"}));
 }
 
 TEST(CampaignRecords, ColumnsReadBackIntoTheRecordAndOnlyWallClockFieldsAreDropped) {

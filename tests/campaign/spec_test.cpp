@@ -61,6 +61,24 @@ TEST(Campaign, PairedAxisSharesSeedsWhileEveryOtherCellAndTrialGetsItsOwn) {
   EXPECT_NE(expand_campaign(other)[0].seed, trials[0].seed);
 }
 
+// scenarios/table1_mumps.yaml is Table I's twin for a paired comparison of the NMPC's linear
+// solvers: every trial has the key and the seed of Table I's, and only the solver differs.
+TEST(Campaign, TheMumpsTwinOfTableIFliesTheSameTrialsWithTheOtherSolver) {
+  const CampaignSpec dense = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1.yaml");
+  const CampaignSpec mumps = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1_mumps.yaml");
+  const auto a = expand_campaign(dense), b = expand_campaign(mumps);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].key, b[i].key);
+    EXPECT_EQ(a[i].seed, b[i].seed) << a[i].key;
+  }
+  LoadOptions o;
+  o.overrides = trial_overrides(mumps, b.back());
+  EXPECT_EQ(load_scenario(mumps.base, o).scenario.uav_controller.mpc.linear_solver, LinearSolver::mumps);
+  o.overrides = trial_overrides(dense, a.back());
+  EXPECT_EQ(load_scenario(dense.base, o).scenario.uav_controller.mpc.linear_solver, LinearSolver::dense);
+}
+
 TEST(Campaign, TrialOverridesBuildTheCellsScenario) {
   const CampaignSpec spec = load_campaign(CONISIM_SOURCE_DIR "/scenarios/table1.yaml");
   const auto trials = expand_campaign(spec);

@@ -4,23 +4,27 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "conisim/core/fields.hpp"
 #include "conisim/io/h5.hpp"
 #include "conisim/campaign/campaign.hpp"
 #include "conisim/sim/simulation.hpp"
+#include "campaign_run_fixture.hpp"
 
 namespace conisim {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CampaignRun;
 
 /// A campaign.h5 as `conisim campaign` writes it: planner x task x obstacles x speed, 10 trials.
 /// coni_oa succeeds in trials 0-7 of every cell, vo in trials 2-9 of every slow cell and none
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
 fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false,
-                             const std::string& corrupt = "", int coni_successes = 8, const std::string& seed = "1") {
+                             const std::string& corrupt = "", int coni_successes = 8, const std::string& seed = "1",
+                             const std::map<std::string, std::vector<double>>& columns = {}) {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -57,7 +61,8 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
   // The rest of a real file's columns (the reader checks every one is there).
   const std::vector<double> zeros(index.size(), 0.0);
   for (const auto& c : campaign_numeric_columns())
-    if (c != "index" && c != "trial" && c != "ran" && c != "outcome") col(c.c_str(), zeros);
+    if (c != "index" && c != "trial" && c != "ran" && c != "outcome")
+      col(c.c_str(), columns.count(c) ? columns.at(c) : zeros);
   std::vector<std::string> keys, seeds(index.size(), seed), messages(index.size());
   for (std::size_t i = 0; i < index.size(); ++i) keys.push_back("trial " + std::to_string(i));
   w.strings("/trials/key", keys), w.strings("/trials/seed", seeds), w.strings("/trials/message", messages);
@@ -172,6 +177,112 @@ TEST(CampaignComparison, PairsTheSameTrialsOfTwoRunsAndTestsEachCell) {
     EXPECT_NE(std::string(e.what()).find("the runs are not paired"), std::string::npos) << e.what();
   }
   for (const fs::path& f : {a, b, other}) fs::remove(f);
+}
+
+// Re-scoring from the records. The fake run used the centre rule with a 0.1 m margin; the sphere
+// has a 0.2 m radius. Trial k's centre came within 0.15 + 0.02 k m; its tracking RMSE is 0.5 m for
+// even k, 1.5 m for odd k. coni_oa succeeded in trials 0-7 of every cell as run.
+TEST(CampaignTable, ReScoringAppliesAStricterCollisionRuleOrATrackingCriterionToTheRecords) {
+  std::map<std::string, std::vector<double>> columns;
+  for (int p = 0; p < 2; ++p)
+    for (int s = 0; s < 2; ++s)
+      for (int k = 0; k < 10; ++k) {
+        const double centre = 0.15 + 0.02 * k;
+        columns["min_centre_clearance_m"].push_back(centre);
+        columns["min_clearance_m"].push_back(centre - 0.2);
+        columns["collision_threshold_centre_m"].push_back(0.1);
+        columns["tracking_rmse_m"].push_back(k % 2 == 0 ? 0.5 : 1.5);
+      }
+  const fs::path p =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_table_rescore_" + std::to_string(::getpid()) + ".h5"),
+                          0, false, "", 8, "1", columns);
+  EXPECT_EQ(build_campaign_table(p).at(0, 0, 0).successes, 8);  // as run
+  ScoringRule centre;
+  centre.rescore_collision = true, centre.collision = CollisionReference::centre, centre.margin_m = 0.2;
+  const CampaignTable c = build_campaign_table(p, centre);
+  EXPECT_EQ(c.at(0, 0, 0).successes, 5);  // trials 0-2 came within 0.2 m: now collisions
+  EXPECT_EQ(c.at(0, 0, 0).outcomes.at("collision"), 5);
+  EXPECT_EQ(c.scoring,
+            "Scoring: re-scored from the records: a collision when the UAV's centre came within 0.2 m of an "
+            "obstacle.");
+  ScoringRule sphere;  // 0.1 m from the sphere: the centre within 0.3 m, trials 0-7
+  sphere.rescore_collision = true, sphere.collision = CollisionReference::sphere, sphere.margin_m = 0.1;
+  EXPECT_EQ(build_campaign_table(p, sphere).at(0, 0, 0).successes, 0);
+  ScoringRule tracking;
+  tracking.tracking_rmse_below_m = 1.0;
+  const CampaignTable t = build_campaign_table(p, tracking);
+  EXPECT_EQ(t.at(0, 0, 0).successes, 4);  // trials 0, 2, 4, 6
+  EXPECT_EQ(t.at(0, 0, 0).outcomes.at("tracking_failed"), 4);
+  std::ostringstream md;
+  print_table_markdown(t, md);
+  EXPECT_EQ(md.str().rfind("Scoring: re-scored from the records: a success needs the tracking RMSE below 1 m.", 0), 0u)
+      << md.str();
+  // A looser rule than the run's cannot be scored (the run stopped at its own), nor can records
+  // without their rule (a campaign file from before it was recorded).
+  auto refused = [](const fs::path& file, const ScoringRule& rule, const std::string& why) {
+    try {
+      build_campaign_table(file, rule);
+      ADD_FAILURE() << "re-scored: " << why;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  ScoringRule looser = centre;
+  looser.margin_m = 0.05;
+  refused(p, looser, "a looser rule");
+  fs::remove(p);
+  const fs::path old = write_fake_campaign(fs::temp_directory_path() /
+                                           ("conisim_table_rescore_old_" + std::to_string(::getpid()) + ".h5"));
+  refused(old, centre, "recorded without its collision rule");
+  fs::remove(old);
+}
+
+// Against real runs: the same trials flown under each rule. Without avoidance (planner none) in
+// the dense forest behind a fast UGV the UAV meets pillars; the centre rule lets a trial fly on
+// after its sphere came within 0.1 m, so re-scoring the centre run to the sphere rule must give
+// the sphere run's outcome, trial by trial. Ten trials of 6 s.
+TEST_F(CampaignRun, ACentreRuleRunReScoredToTheSphereRuleIsTheSphereRun) {
+  auto write = [&](const std::string& name, const std::string& reference) {
+    const fs::path p = dir_ / (name + ".yaml");
+    std::ofstream(p)
+        << "campaign:\n  name: rules\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_dense.yaml\n"
+        << "  seed: 5\n  trials: 10\n  set: [sim.duration_s=6, ugv.v_max_mps=1.5, ugv.omega_max_radps=1.5,\n"
+        << "        sim.collision_reference=" << reference << "]\n  matrix:\n"
+        << "    - {axis: planner, paired: true, key: planner.type, values: [none]}\n";
+    return p;
+  };
+  run(write("sphere", "sphere"), dir_ / "sphere", 2);
+  run(write("centre", "centre"), dir_ / "centre", 2);
+  const CampaignFileData s = read_campaign_file(dir_ / "sphere" / "campaign.h5");
+  const CampaignFileData c = read_campaign_file(dir_ / "centre" / "campaign.h5");
+  ASSERT_EQ(s.rows, 10u);
+  ASSERT_EQ(c.rows, 10u);
+  ScoringRule to_sphere;
+  to_sphere.rescore_collision = true, to_sphere.collision = CollisionReference::sphere, to_sphere.margin_m = 0.1;
+  const CampaignTable as_sphere = build_campaign_table(dir_ / "sphere" / "campaign.h5");
+  const CampaignTable centre_rescored = build_campaign_table(dir_ / "centre" / "campaign.h5", to_sphere);
+  const CampaignTable centre_as_run = build_campaign_table(dir_ / "centre" / "campaign.h5");
+  EXPECT_EQ(centre_rescored.at(0, 0, 0).outcomes, as_sphere.at(0, 0, 0).outcomes);
+  EXPECT_EQ(centre_rescored.at(0, 0, 0).successes, as_sphere.at(0, 0, 0).successes);
+  // Trial by trial: the same seed, and a sphere collision exactly where the centre run came within
+  // 0.3 m of a pillar.
+  int differ_as_run = 0;
+  for (std::size_t k = 0; k < 10; ++k) {
+    EXPECT_EQ(s.strings.at("seed")[k], c.strings.at("seed")[k]);
+    const bool sphere_collided = s.outcome_labels[static_cast<std::size_t>(s.column("outcome")[k])] == "collision";
+    const std::string centre_label = c.outcome_labels[static_cast<std::size_t>(c.column("outcome")[k])];
+    EXPECT_EQ(sphere_collided, c.column("min_centre_clearance_m")[k] < 0.3 || centre_label == "collision") << k;
+    EXPECT_NEAR(c.column("collision_threshold_centre_m")[k], 0.1, 1e-12);
+    EXPECT_NEAR(s.column("collision_threshold_centre_m")[k], 0.3, 1e-12);
+    differ_as_run += sphere_collided != (centre_label == "collision");
+  }
+  // The rules do differ on these trials (else the comparison above proves nothing).
+  EXPECT_GT(differ_as_run, 0);
+  EXPECT_GE(centre_as_run.at(0, 0, 0).successes, as_sphere.at(0, 0, 0).successes);
+  // The sphere run cannot be re-scored to the looser centre rule.
+  ScoringRule to_centre = to_sphere;
+  to_centre.collision = CollisionReference::centre;
+  EXPECT_THROW(build_campaign_table(dir_ / "sphere" / "campaign.h5", to_centre), InputError);
 }
 
 TEST(CampaignTable, PrintersUseThePapersLayoutAndTheLongCsv) {

@@ -12,20 +12,35 @@ namespace {
 TEST(TrialMetrics, RunMetricsKeepTheirNamesAndOrder) {
   std::vector<std::string> names;
   for (const auto& [name, value] : metric_values(TrialMetrics{})) names.push_back(name);
-  EXPECT_EQ(names, (std::vector<std::string>{"min_clearance_m",     "min_clearance_time_s",
-                                             "min_clearance_x_m",   "min_clearance_y_m",
-                                             "min_clearance_z_m",   "min_clearance_obstacle",
-                                             "min_ugv_clearance_m", "tracking_rmse_m",
-                                             "uav_path_m",          "ugv_path_m",
-                                             "ugv_goal_distance_m", "ugv_planned_path_m",
-                                             "planner_median_ms",   "planner_p99_ms",
-                                             "control_median_ms",   "control_p99_ms",
-                                             "control_ticks",       "controller_failures",
-                                             "lidar_frames",        "lidar_points_per_frame",
-                                             "faults_injected",     "faults_nonfinite_points",
-                                             "faults_empty_frames", "faults_nonfinite_imu",
-                                             "faults_imu_spikes",   "rejected_points",
-                                             "rejected_imu"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"min_clearance_m",
+                                             "min_clearance_time_s",
+                                             "min_clearance_x_m",
+                                             "min_clearance_y_m",
+                                             "min_clearance_z_m",
+                                             "min_clearance_obstacle",
+                                             "min_ugv_clearance_m",
+                                             "tracking_rmse_m",
+                                             "uav_path_m",
+                                             "ugv_path_m",
+                                             "ugv_goal_distance_m",
+                                             "ugv_planned_path_m",
+                                             "planner_median_ms",
+                                             "planner_p99_ms",
+                                             "control_median_ms",
+                                             "control_p99_ms",
+                                             "control_ticks",
+                                             "controller_failures",
+                                             "lidar_frames",
+                                             "lidar_points_per_frame",
+                                             "faults_injected",
+                                             "faults_nonfinite_points",
+                                             "faults_empty_frames",
+                                             "faults_nonfinite_imu",
+                                             "faults_imu_spikes",
+                                             "rejected_points",
+                                             "rejected_imu",
+                                             "min_centre_clearance_m",
+                                             "collision_threshold_centre_m"}));
 }
 
 TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
@@ -45,8 +60,16 @@ TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
   EXPECT_EQ(run[22].second, 5.0);  // faults_empty_frames: empty + blacked-out
   const auto record = record_metric_values(m);
   ASSERT_EQ(record.size(), record_metric_infos().size());
-  EXPECT_EQ(std::string(record_metric_infos().back().name), "inputs_rejected");
-  EXPECT_EQ(record.back(), 5.0);  // points + IMU samples
+  m.min_clearance_m = 0.05, m.min_centre_clearance_m = 0.25, m.collision_threshold_centre_m = 0.3;
+  const auto with_clearance = record_metric_values(m);
+  const auto& infos = record_metric_infos();
+  ASSERT_EQ(infos.size(), 13u);
+  EXPECT_EQ(std::string(infos[10].name), "inputs_rejected");
+  EXPECT_EQ(record[10], 5.0);  // points + IMU samples
+  EXPECT_EQ(std::string(infos[11].name), "min_centre_clearance_m");
+  EXPECT_EQ(with_clearance[11], 0.25);
+  EXPECT_EQ(std::string(infos.back().name), "collision_threshold_centre_m");
+  EXPECT_EQ(with_clearance.back(), 0.3);
 }
 
 }  // namespace

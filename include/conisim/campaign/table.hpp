@@ -11,9 +11,25 @@
 #include <string>
 #include <vector>
 
+#include "conisim/config/scenario.hpp"
 #include "conisim/math/stats.hpp"
 
 namespace conisim {
+
+/// How `conisim table` scores the records: as run (the default), or re-scored from the recorded
+/// minima to another collision rule or with a tracking criterion. A collision rule can only be
+/// re-scored to one at least as strict as the run's (the run stopped at its own rule, so what a
+/// looser one would have seen afterwards was never simulated): run with `sim.collision_reference:
+/// centre` to keep every rule open.
+struct ScoringRule {
+  bool rescore_collision = false;
+  CollisionReference collision = CollisionReference::sphere;
+  double margin_m = 0.1;               // (m) the paper's 0.1 m
+  double tracking_rmse_below_m = 0.0;  // a success needs the tracking RMSE below this (m); 0: off
+  bool as_run() const { return !rescore_collision && !(tracking_rmse_below_m > 0.0); }
+  /// One sentence for the table's header.
+  std::string describe() const;
+};
 
 struct TableCell {
   std::vector<std::string> row;  // level names of the row axes
@@ -32,6 +48,7 @@ struct TableCell {
 
 struct CampaignTable {
   std::string campaign;
+  std::string scoring;  // ScoringRule::describe()
   std::vector<std::string> row_axes;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> speeds;  // {""} without a speed axis
@@ -56,6 +73,7 @@ struct ComparisonCell {
 
 struct CampaignComparison {
   std::string a, b;  // the files
+  std::string scoring;
   std::vector<std::string> row_axes, speeds, planners;
   std::vector<ComparisonCell> cells;  // rows x speeds x planners, in that order
 };
@@ -66,11 +84,12 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
 
 /// Reads campaign.h5 and builds the table. Throws InputError when the file is not a campaign file
 /// or has no `planner` axis.
-CampaignTable build_campaign_table(const std::filesystem::path& h5);
+CampaignTable build_campaign_table(const std::filesystem::path& h5, const ScoringRule& rule = {});
 
 /// Compares two campaign.h5 files cell by cell, pairing trials by index. Throws InputError when
 /// their axes or levels differ, or when a paired trial's seed differs (not the same trials).
-CampaignComparison compare_campaigns(const std::filesystem::path& a, const std::filesystem::path& b);
+CampaignComparison compare_campaigns(const std::filesystem::path& a, const std::filesystem::path& b,
+                                     const ScoringRule& rule = {});
 
 void print_table_markdown(const CampaignTable& t, std::ostream& out);
 /// Long form: task,obstacles,speed,planner,successes,trials,success_rate,ci_low,ci_high,paper_success_rate

@@ -22,6 +22,18 @@
 
 namespace conisim {
 
+/// What "the UAV came within 0.1 m of any obstacle" (the paper, Sec. V-A) measures from. sphere:
+/// the surface of the UAV's collision sphere (uav.collision_radius_m), so the centre is within
+/// radius + margin; centre: the UAV's centre, within the margin. Either way the margin is
+/// sim.collision_clearance_m. The UGV body is not an obstacle of the paper: its contact always
+/// uses the sphere.
+enum class CollisionReference { sphere, centre };
+inline constexpr EnumLabel<CollisionReference> kCollisionReferenceLabels[] = {{CollisionReference::sphere, "sphere"},
+                                                                              {CollisionReference::centre, "centre"}};
+inline std::span<const EnumLabel<CollisionReference>> enum_labels(CollisionReference) {
+  return kCollisionReferenceLabels;
+}
+
 /// Scheduler rates and global constants. Every rate must divide physics_rate_hz.
 struct SimOptions {
   double duration_s = 10.0;           // simulated time (s)
@@ -36,6 +48,9 @@ struct SimOptions {
   double collision_clearance_m = 0.1;  // the UAV sphere nearer than this to an obstacle or the UGV is a collision (m)
   double control_latency_s = 0.0;      // commands reach the body-rate loop this long after their control tick (s)
   bool end_on_contact = true;          // collision, UGV collision and ground contact end the run (off: dynamics checks)
+  CollisionReference collision_reference = CollisionReference::sphere;  // what the clearance is measured from
+  /// A success also needs the tracking RMSE below this (m); 0: off (the paper counts collisions only).
+  double success_tracking_rmse_below_m = 0.0;
 
   template <class A> void visit(A& a) {
     a("duration_s", duration_s, "s", Check{0.0, 86400.0, true, false});  // a simulated day
@@ -50,6 +65,8 @@ struct SimOptions {
     a("collision_clearance_m", collision_clearance_m, "m", Check::any());
     a("control_latency_s", control_latency_s, "s", Check::non_negative());
     a("end_on_contact", end_on_contact, "", Check::any());
+    a("collision_reference", collision_reference, "", Check::any());
+    a("success_tracking_rmse_below_m", success_tracking_rmse_below_m, "m", Check::non_negative());
   }
 };
 

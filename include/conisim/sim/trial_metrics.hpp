@@ -25,8 +25,9 @@ namespace conisim {
 /// UAV sphere came within the clearance of an obstacle / the UGV body; ground_contact: the sphere
 /// touched z = 0; diverged: non-finite state or the UAV too far from the UGV; no_ugv_goal: the
 /// map had no free, reachable goal for the UGV; landing_failed: touched the deck off the pad, too
-/// fast or tilted. The landing and navigation tasks succeed by completing (touchdown on the pad,
-/// the goal reached) rather than by the UGV's arrival.
+/// fast or tilted; tracking_failed: a success but for the tracking RMSE, when
+/// sim.success_tracking_rmse_below_m asks for one. The landing and navigation tasks succeed by
+/// completing (touchdown on the pad, the goal reached) rather than by the UGV's arrival.
 enum class TrialOutcome {
   completed,
   diverged,
@@ -36,7 +37,8 @@ enum class TrialOutcome {
   ugv_collision,
   ground_contact,
   no_ugv_goal,
-  landing_failed
+  landing_failed,
+  tracking_failed
 };
 inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome::completed, "completed"},
                                                                   {TrialOutcome::diverged, "diverged"},
@@ -46,7 +48,8 @@ inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome:
                                                                   {TrialOutcome::ugv_collision, "ugv_collision"},
                                                                   {TrialOutcome::ground_contact, "ground_contact"},
                                                                   {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
-                                                                  {TrialOutcome::landing_failed, "landing_failed"}};
+                                                                  {TrialOutcome::landing_failed, "landing_failed"},
+                                                                  {TrialOutcome::tracking_failed, "tracking_failed"}};
 inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
 
 /// Where a declared metric goes. run: metric_values() only (`conisim run --json`, run files);
@@ -90,6 +93,10 @@ struct TrialMetrics {
   FaultCounts faults;                                                     // what the `faults` section injected
   std::int64_t rejected_points = 0;  // non-finite LiDAR points the perception dropped
   std::int64_t rejected_imu = 0;     // non-finite IMU samples replaced by the last good one
+  double min_centre_clearance_m = std::numeric_limits<double>::infinity();  // UAV centre to obstacles (m)
+  /// The run's collision rule as a distance of the UAV's centre: a collision when the centre came
+  /// nearer (sim.collision_clearance_m, plus the sphere's radius with the sphere reference) (m).
+  double collision_threshold_centre_m = 0.0;
 
   /// The declaration: a(info, value) for every metric, in a fixed order. metric_values() keeps the
   /// order of the run metrics, campaign records the order of the record metrics. A new metric is
@@ -132,6 +139,10 @@ struct TrialMetrics {
     a({"rejected_imu", "-", "non-finite IMU samples replaced by the last good one", U::run, count}, n(rejected_imu));
     a({"inputs_rejected", "-", "non-finite LiDAR points and IMU samples the stack's guards caught", U::record, count},
       n(rejected_points + rejected_imu));
+    a({"min_centre_clearance_m", "m", "minimum distance of the UAV's centre to an obstacle"}, min_centre_clearance_m);
+    a({"collision_threshold_centre_m", "m",
+       "the run's collision rule: the UAV's centre nearer than this to an obstacle (sim.collision_reference)"},
+      collision_threshold_centre_m);
   }
 };
 

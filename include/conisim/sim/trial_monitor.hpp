@@ -41,6 +41,8 @@ class TrialMonitor {
 
  private:
   void end(TrialOutcome outcome, const std::string& message, double t);
+  double tracking_rmse() const;  // so far (m)
+  double collision_threshold_centre_m() const;
   void update_minima(std::int64_t tick, double t, const Plant& plant);
 
   SimOptions sim_;
