@@ -158,8 +158,13 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
     w.text("/header/base_resolved_yaml", "", std::string("the base scenario no longer loads: ") + e.what());
   }
   w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
-  w.text("/header/campaign_file", std::filesystem::absolute(spec.file).string(),
-         "replays (conisim run --replay) load it");
+  // Relative to the working directory when the file lies below it (a campaign run from its
+  // checkout), so that committed results name no machine's paths; absolute otherwise.
+  const std::filesystem::path absolute = std::filesystem::absolute(spec.file).lexically_normal();
+  const std::filesystem::path relative = absolute.lexically_relative(std::filesystem::current_path());
+  const bool below = !relative.empty() && *relative.begin() != "..";
+  w.text("/header/campaign_file", (below ? relative : absolute).string(),
+         "replays (conisim run --replay) load it, relative to the working directory unless absolute");
   w.text("/header/base_scenario", spec.base.string());
   w.attribute("/", "conisim_version", b.version);
   w.attribute("/", "git_commit", std::string(b.git_commit) + (b.git_dirty ? "-dirty" : ""));

@@ -71,6 +71,25 @@ std::string rescored(const ScoringRule& rule, const CampaignFileData& d, std::si
   return out;
 }
 
+/// The collision rule row k is scored by, as a distance of the UAV's centre (m).
+double scored_threshold_centre(const ScoringRule& rule, const CampaignFileData& d, std::size_t k) {
+  if (!rule.rescore_collision) return d.column("collision_threshold_centre_m")[k];
+  const double radius = d.column("min_centre_clearance_m")[k] - d.column("min_clearance_m")[k];
+  return rule.margin_m + (rule.collision == CollisionReference::sphere ? radius : 0.0);
+}
+
+/// failure_cause() of row k, scored with `label`.
+std::string cause_of(const ScoringRule& rule, const CampaignFileData& d, std::size_t k, const std::string& label) {
+  const double radius = d.column("min_centre_clearance_m")[k] - d.column("min_clearance_m")[k];
+  return failure_cause(label, d.column("diagnosed")[k] != 0.0, d.column("min_clearance_plan_clearance_m")[k], radius,
+                       scored_threshold_centre(rule, d, k), d.column("min_clearance_closing_speed_mps")[k],
+                       static_cast<std::int64_t>(d.column("min_clearance_saturated_inputs")[k]));
+}
+
+double median_or_nan(const std::vector<double>& v) {
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : percentile(v, 0.5);
+}
+
 CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey, PairedTrial>* success_of,
                             const ScoringRule& rule) {
   CampaignTable t;
@@ -126,6 +145,8 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
       }
   const std::string success_label = to_string(TrialOutcome::success);
   const std::string no_goal_label = to_string(TrialOutcome::no_ugv_goal);
+  const std::string collision_label = to_string(TrialOutcome::collision);
+  std::vector<std::vector<double>> closing(t.cells.size()), at_v_max(t.cells.size());
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = row_of(k), s = has_speed ? static_cast<std::size_t>(level["speed"][k]) : 0,
                       p = static_cast<std::size_t>(level["planner"][k]);
@@ -142,10 +163,21 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
     const bool ok = label == success_label;
     c.successes += ok;
     (*success_of)[{r, s, p, static_cast<std::int64_t>(trial[k])}] = {ok, seeds[k]};
+    if (ok) continue;
+    ++c.causes[cause_of(rule, d, k, label)];
+    const double v = d.column("min_clearance_closing_speed_mps")[k];
+    if (label == collision_label && d.column("diagnosed")[k] != 0.0 && std::isfinite(v)) {
+      const std::size_t i = static_cast<std::size_t>(&c - t.cells.data());
+      closing[i].push_back(v);
+      at_v_max[i].push_back(d.column("ugv_at_v_max_frac")[k]);
+    }
   }
-  for (TableCell& c : t.cells) {
+  for (std::size_t i = 0; i < t.cells.size(); ++i) {
+    TableCell& c = t.cells[i];
     c.ci = wilson_interval(c.successes, c.trials);
     c.missing = std::max<std::int64_t>(0, t.trials_per_cell - c.trials - c.excluded);
+    c.collision_closing_speed_median_mps = median_or_nan(closing[i]);
+    c.collision_ugv_at_v_max_median = median_or_nan(at_v_max[i]);
   }
   return t;
 }
@@ -168,6 +200,17 @@ std::tuple<std::int64_t, std::int64_t, std::int64_t> discordant(const std::map<P
 }
 
 }  // namespace
+
+std::string failure_cause(const std::string& outcome_label, bool diagnosed, double plan_clearance_m,
+                          double uav_radius_m, double threshold_centre_m, double closing_speed_mps,
+                          std::int64_t saturated_inputs) {
+  if (outcome_label != to_string(TrialOutcome::collision)) return outcome_label;
+  if (!diagnosed) return "collision_undiagnosed";
+  // A NaN plan clearance (no plan yet) compares false: the plan is not blamed.
+  if (plan_clearance_m + uav_radius_m < threshold_centre_m) return "collision_planner";
+  const std::string kind = closing_speed_mps > kApproachSpeedMps ? "collision_approach" : "collision_tracking";
+  return saturated_inputs > 0 ? kind + "_saturated" : kind;
+}
 
 std::string ScoringRule::describe() const {
   if (as_run()) return "Scoring: as run (each record's outcome).";
@@ -233,6 +276,72 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
   return out;
 }
 
+PairedAxisComparison compare_axis_levels(const std::filesystem::path& path, const std::string& axis,
+                                         const std::string& reference, const ScoringRule& rule) {
+  const CampaignFileData d = read_campaign_file(path);
+  PairedAxisComparison out;
+  out.file = path.string(), out.scoring = rule.describe(), out.axis = axis, out.reference = reference;
+  if (std::find(d.axes.begin(), d.axes.end(), axis) == d.axes.end())
+    throw InputError(path.string() + ": the campaign has no axis `" + axis + "`");
+  const std::vector<std::string>& names = d.levels.at(axis);
+  if (out.reference.empty()) out.reference = names.at(0);
+  const auto ref_it = std::find(names.begin(), names.end(), out.reference);
+  if (ref_it == names.end())
+    throw InputError(path.string() + ": axis `" + axis + "` has no level `" + out.reference + "`");
+  const std::size_t ref_level = static_cast<std::size_t>(ref_it - names.begin());
+  std::vector<std::string> others;
+  for (const auto& a : d.axes)
+    if (a != axis) others.push_back(a);
+  out.other_axes = others;
+  // Trials by (the other axes' levels, trial index) and this axis' level.
+  using Key = std::pair<std::vector<std::size_t>, std::int64_t>;
+  std::map<Key, std::map<std::size_t, PairedTrial>> by_key;
+  const auto& outcome = d.column("outcome");
+  const auto& ran = d.column("ran");
+  const auto& trial = d.column("trial");
+  const auto& seeds = d.strings.at("seed");
+  const std::string no_goal_label = to_string(TrialOutcome::no_ugv_goal);
+  for (std::size_t k = 0; k < d.rows; ++k) {
+    const std::string label = rescored(
+        rule, d, k, ran[k] != 0.0 ? d.outcome_labels[static_cast<std::size_t>(outcome[k])] : std::string("not_run"));
+    if (label == no_goal_label || label == "not_run") continue;  // not flown: no pair
+    std::vector<std::size_t> lv;
+    for (const auto& a : others) lv.push_back(static_cast<std::size_t>(d.column("level_" + a)[k]));
+    by_key[{lv, static_cast<std::int64_t>(trial[k])}][static_cast<std::size_t>(d.column("level_" + axis)[k])] = {
+        label == to_string(TrialOutcome::success), seeds[k]};
+  }
+  // One test per (other levels, level): accumulate the pairs.
+  std::map<std::pair<std::vector<std::size_t>, std::size_t>, AxisPairTest> tests;
+  for (const auto& [key, levels] : by_key) {
+    const auto r = levels.find(ref_level);
+    if (r == levels.end()) continue;
+    for (const auto& [level, x] : levels) {
+      if (level == ref_level) continue;
+      if (x.seed != r->second.seed)
+        throw InputError(path.string() + ": axis `" + axis + "` is not paired: trial " + std::to_string(key.second) +
+                         " has seed " + r->second.seed + " at `" + out.reference + "` and " + x.seed + " at `" +
+                         names[level] + "` (declare the axis `paired: true` to compare its levels trial by trial)");
+      AxisPairTest& t = tests[{key.first, level}];
+      ++t.pairs;
+      t.successes_reference += r->second.success;
+      t.successes_level += x.success;
+      t.reference_only += r->second.success && !x.success;
+      t.level_only += !r->second.success && x.success;
+    }
+  }
+  std::vector<double> ps;
+  for (auto& [key, t] : tests) {
+    for (std::size_t i = 0; i < others.size(); ++i) t.others.push_back(d.levels.at(others[i])[key.first[i]]);
+    t.level = names[key.second];
+    t.mcnemar_p = mcnemar_exact_p(t.reference_only, t.level_only);
+    ps.push_back(t.mcnemar_p);
+    out.tests.push_back(t);
+  }
+  const std::vector<double> holm = holm_adjusted(ps);
+  for (std::size_t i = 0; i < out.tests.size(); ++i) out.tests[i].holm_p = holm[i];
+  return out;
+}
+
 namespace {
 std::string pct(double x) {
   char buf[32];
@@ -245,6 +354,70 @@ std::string pval(double p) {
   return buf;
 }
 std::string speed_label(const std::string& s) { return s.empty() ? "" : s + ": "; }
+}  // namespace
+
+namespace {
+/// The sorted union of the keys of one count map over every cell.
+std::vector<std::string> keys_of(const CampaignTable& t, std::map<std::string, std::int64_t> TableCell::*counts) {
+  std::vector<std::string> keys;
+  for (const auto& c : t.cells)
+    for (const auto& [k, v] : c.*counts)
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+/// A one-line-per-cell table: the cell's axes, then `columns`: the header and its separator.
+void per_cell_header(const CampaignTable& t, const std::vector<std::string>& columns, std::ostream& out) {
+  out << "|";
+  for (const auto& a : t.row_axes) out << " " << a << " |";
+  if (!t.speeds[0].empty()) out << " speed |";
+  out << " planner |";
+  for (const auto& l : columns) out << " " << l << " |";
+  out << "\n|";
+  for (std::size_t i = 0; i < t.row_axes.size() + (t.speeds[0].empty() ? 0 : 1) + 1 + columns.size(); ++i)
+    out << " --- |";
+  out << "\n";
+}
+
+/// The opening cells of a cell's line in a per_cell_header() table.
+void per_cell_lead(const CampaignTable& t, const TableCell& c, std::ostream& out) {
+  out << "|";
+  for (const auto& v : c.row) out << " " << v << " |";
+  if (!t.speeds[0].empty()) out << " " << c.speed << " |";
+  out << " " << c.planner << " |";
+}
+
+/// The counts of `keys` in one of the cell's count maps, one column each.
+void count_cells(const std::map<std::string, std::int64_t>& counts, const std::vector<std::string>& keys,
+                 std::ostream& out) {
+  for (const auto& l : keys) {
+    const auto it = counts.find(l);
+    out << " " << (it == counts.end() ? 0 : it->second) << " |";
+  }
+}
+
+void print_failure_causes_markdown(const CampaignTable& t, std::ostream& out) {
+  const std::vector<std::string> causes = keys_of(t, &TableCell::causes);
+  out << "\nFailure causes per cell (counts; collision_planner: the latest plan, against the obstacles where they "
+         "were at the minimum clearance, broke the collision rule; collision_approach: it was free and the obstacle "
+         "approached in N; collision_tracking: it was free and the obstacle did not approach; _saturated: an input "
+         "was at its bound; docs/campaign.md), with the collisions' median closing speed of the obstacle in N and "
+         "median time fraction of the UGV at >= 90 % of v_max\n\n";
+  std::vector<std::string> columns{"failures"};
+  columns.insert(columns.end(), causes.begin(), causes.end());
+  columns.insert(columns.end(), {"closing speed (m/s)", "UGV at v_max"});
+  per_cell_header(t, columns, out);
+  auto num = [](double x) {
+    return std::isfinite(x) ? format_number(std::round(x * 100.0) / 100.0) : std::string("-");
+  };
+  for (const auto& c : t.cells) {
+    per_cell_lead(t, c, out);
+    out << " " << c.trials - c.successes << " |";
+    count_cells(c.causes, causes, out);
+    out << " " << num(c.collision_closing_speed_median_mps) << " | " << num(c.collision_ugv_at_v_max_median) << " |\n";
+  }
+}
 }  // namespace
 
 void print_table_markdown(const CampaignTable& t, std::ostream& out) {
@@ -276,32 +449,18 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
       }
     out << "\n";
   }
-  // Failure breakdown, one line per cell.
-  std::vector<std::string> labels;
-  for (const auto& c : t.cells)
-    for (const auto& [k, v] : c.outcomes)
-      if (std::find(labels.begin(), labels.end(), k) == labels.end()) labels.push_back(k);
-  std::sort(labels.begin(), labels.end());
-  out << "\nOutcomes per cell (counts)\n\n|";
-  for (const auto& a : t.row_axes) out << " " << a << " |";
-  if (!t.speeds[0].empty()) out << " speed |";
-  out << " planner |";
-  for (const auto& l : labels) out << " " << l << " |";
-  out << " missing |\n|";
-  for (std::size_t i = 0; i < t.row_axes.size() + (t.speeds[0].empty() ? 0 : 1) + 1 + labels.size() + 1; ++i)
-    out << " --- |";
-  out << "\n";
+  // Every outcome, one line per cell.
+  const std::vector<std::string> labels = keys_of(t, &TableCell::outcomes);
+  out << "\nOutcomes per cell (counts)\n\n";
+  std::vector<std::string> columns = labels;
+  columns.push_back("missing");
+  per_cell_header(t, columns, out);
   for (const auto& c : t.cells) {
-    out << "|";
-    for (const auto& v : c.row) out << " " << v << " |";
-    if (!t.speeds[0].empty()) out << " " << c.speed << " |";
-    out << " " << c.planner << " |";
-    for (const auto& l : labels) {
-      const auto it = c.outcomes.find(l);
-      out << " " << (it == c.outcomes.end() ? 0 : it->second) << " |";
-    }
+    per_cell_lead(t, c, out);
+    count_cells(c.outcomes, labels, out);
     out << " " << c.missing << " |\n";
   }
+  print_failure_causes_markdown(t, out);
 }
 
 void print_table_csv(const CampaignTable& t, std::ostream& out) {
@@ -338,7 +497,13 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
           .field("other_only", c.discordant_other_only);
     w.key("outcomes").begin_object();
     for (const auto& [label, count] : c.outcomes) w.field(label, count);
-    w.end_object().end_object();
+    w.end_object().key("failure_causes").begin_object();
+    for (const auto& [cause, count] : c.causes) w.field(cause, count);
+    w.end_object();
+    if (std::isfinite(c.collision_closing_speed_median_mps))
+      w.field("collision_closing_speed_median_mps", c.collision_closing_speed_median_mps)
+          .field("collision_ugv_at_v_max_median", c.collision_ugv_at_v_max_median);
+    w.end_object();
   }
   w.end_array().end_object();
   out << "\n";
@@ -392,6 +557,56 @@ void print_comparison_json(const CampaignComparison& c, std::ostream& out) {
     w.field("pairs", x.pairs).field("a_only", x.a_only).field("b_only", x.b_only);
     if (x.mcnemar_p >= 0.0) w.field("mcnemar_p", x.mcnemar_p);
     w.end_object();
+  }
+  w.end_array().end_object();
+  out << "\n";
+}
+
+void print_axis_comparison_markdown(const PairedAxisComparison& c, std::ostream& out) {
+  out << c.scoring << "\n\nLevels of axis `" << c.axis << "` against `" << c.reference << "` in " << c.file
+      << ", paired by trial (equal seeds): reference only / level only = pairs that succeeded at one level alone; "
+         "p: exact McNemar (two-sided); Holm: adjusted over the "
+      << c.tests.size() << " tests\n\n|";
+  for (const auto& a : c.other_axes) out << " " << a << " |";
+  out << " " << c.axis << " | " << c.reference << " | level | pairs | " << c.reference
+      << " only | level only | p | Holm p |\n|";
+  for (std::size_t i = 0; i < c.other_axes.size() + 8; ++i) out << " --- |";
+  out << "\n";
+  auto rate = [](std::int64_t s, std::int64_t n) {
+    return n ? 100.0 * static_cast<double>(s) / static_cast<double>(n) : 0.0;
+  };
+  for (const AxisPairTest& t : c.tests) {
+    out << "|";
+    for (const auto& v : t.others) out << " " << v << " |";
+    out << " " << t.level << " | " << pct(rate(t.successes_reference, t.pairs)) << " (" << t.successes_reference
+        << ") | " << pct(rate(t.successes_level, t.pairs)) << " (" << t.successes_level << ") | " << t.pairs << " | "
+        << t.reference_only << " | " << t.level_only << " | " << pval(t.mcnemar_p) << " | " << pval(t.holm_p) << " |\n";
+  }
+}
+
+void print_axis_comparison_csv(const PairedAxisComparison& c, std::ostream& out) {
+  for (const auto& a : c.other_axes) out << a << ",";
+  out << c.axis << ",reference,successes_reference,successes_level,pairs,reference_only,level_only,mcnemar_p,holm_p\n";
+  for (const AxisPairTest& t : c.tests) {
+    for (const auto& v : t.others) out << v << ",";
+    out << t.level << "," << c.reference << "," << t.successes_reference << "," << t.successes_level << "," << t.pairs
+        << "," << t.reference_only << "," << t.level_only << "," << pval(t.mcnemar_p) << "," << pval(t.holm_p) << "\n";
+  }
+}
+
+void print_axis_comparison_json(const PairedAxisComparison& c, std::ostream& out) {
+  io::JsonWriter w(out, io::JsonNumberFormat{6});
+  w.begin_object().field("scoring", c.scoring).field("file", c.file).field("axis", c.axis);
+  w.field("reference", c.reference).key("other_axes").begin_array();
+  for (const std::string& a : c.other_axes) w.value(a);
+  w.end_array().key("tests").begin_array();
+  for (const AxisPairTest& t : c.tests) {
+    w.begin_object();
+    for (std::size_t a = 0; a < c.other_axes.size(); ++a) w.field(c.other_axes[a], t.others[a]);
+    w.field("level", t.level).field("successes_reference", t.successes_reference);
+    w.field("successes_level", t.successes_level).field("pairs", t.pairs);
+    w.field("reference_only", t.reference_only).field("level_only", t.level_only);
+    w.field("mcnemar_p", t.mcnemar_p).field("holm_p", t.holm_p).end_object();
   }
   w.end_array().end_object();
   out << "\n";

@@ -6,7 +6,7 @@ namespace conisim::cli {
 namespace {
 
 struct TableArgs {
-  std::string file, format = "md", against, collision;
+  std::string file, format = "md", against, collision, paired_axis, reference;
   double margin_m = 0.1, tracking_rmse_below_m = 0.0;
   bool margin_given = false;
 };
@@ -27,7 +27,12 @@ int cmd_table(const TableArgs& a, CliContext& ctx) {
     rule.margin_m = a.margin_m;
   }
   rule.tracking_rmse_below_m = a.tracking_rmse_below_m;
-  if (!a.against.empty())
+  if (!a.reference.empty() && a.paired_axis.empty()) throw InputError("--reference needs --paired-axis");
+  if (!a.paired_axis.empty() && !a.against.empty()) throw InputError("--paired-axis and --against are exclusive");
+  if (!a.paired_axis.empty())
+    print_in(a.format, compare_axis_levels(a.file, a.paired_axis, a.reference, rule), ctx.out,
+             print_axis_comparison_markdown, print_axis_comparison_csv, print_axis_comparison_json);
+  else if (!a.against.empty())
     print_in(a.format, compare_campaigns(a.against, a.file, rule), ctx.out, print_comparison_markdown,
              print_comparison_csv, print_comparison_json);
   else
@@ -57,6 +62,12 @@ void add_table_command(CLI::App& app, CliContext& ctx) {
   cmd->add_option("--against", a.against,
                   "An earlier run of the same campaign (A; `file` is B): every cell of both, paired by trial, with "
                   "exact McNemar p-values");
+  cmd->add_option("--paired-axis", a.paired_axis,
+                  "McNemar tests between the levels of this paired axis (any axis, e.g. a sensitivity variant), "
+                  "within every combination of the other axes, Holm-corrected");
+  cmd->add_option("--reference", a.reference,
+                  "With --paired-axis: the level the others are tested against "
+                  "(default: the axis' first level)");
   cmd->callback([&ctx, &a] { ctx.exit_status = cmd_table(a, ctx); });
 }
 

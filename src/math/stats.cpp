@@ -39,4 +39,18 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(rank))];
 }
 
+std::vector<double> holm_adjusted(const std::vector<double>& p) {
+  // Sort ascending; the i-th smallest (from 0) is multiplied by (m - i), kept non-decreasing.
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(p.size(), 1.0);
+  double running = 0.0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - i) * p[order[i]]));
+    out[order[i]] = running;
+  }
+  return out;
+}
+
 }  // namespace conisim

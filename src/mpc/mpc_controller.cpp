@@ -1,5 +1,6 @@
 #include "conisim/mpc/mpc_controller.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -36,6 +37,15 @@ ControlStatus MpcController::compute(const Observation& obs, const ReferenceTraj
   u->omega_B = Eigen::Vector3d(std::clamp(cmd[1], -params_.rate_rp_max_radps, params_.rate_rp_max_radps),
                                std::clamp(cmd[2], -params_.rate_rp_max_radps, params_.rate_rp_max_radps),
                                std::clamp(cmd[3], -params_.rate_yaw_max_radps, params_.rate_yaw_max_radps));
+  // Saturation: 1 % of each bound's range (docs/campaign.md, "Failure causes").
+  const auto at_bound = [](double v, double lo, double hi) {
+    const double tol = 0.01 * (hi - lo);
+    return v <= lo + tol || v >= hi - tol;
+  };
+  const double rp = params_.rate_rp_max_radps, yaw = params_.rate_yaw_max_radps;
+  report_.saturated_inputs = at_bound(u->thrust_mps2, params_.thrust_min_mps2, params_.thrust_max_mps2) +
+                             at_bound(u->omega_B.x(), -rp, rp) + at_bound(u->omega_B.y(), -rp, rp) +
+                             at_bound(u->omega_B.z(), -yaw, yaw);
   report_.status = status;
   report_.solver_status = static_cast<int>(summary.status);
   report_.iterations = summary.iterations;

@@ -197,9 +197,19 @@ Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& 
   return E * Eigen::Vector3d(lr_tilde, lt_tilde, lt_tilde).asDiagonal() * E.transpose();
 }
 
-Eigen::Vector3d bound_unit(const Eigen::Vector3d& x) {
+Eigen::Vector3d bound_norm(const Eigen::Vector3d& x, double cap) {
   const double n = x.norm();
-  return n >= 1.0 ? Eigen::Vector3d(x / n) : x;
+  return n >= cap ? Eigen::Vector3d(x / n * cap) : x;  // x / n first: bit-identical to the unit clip at cap 1
+}
+
+ConiOaParams effective_params(const ConiOaParams& p) {
+  if (!p.paper_form) return p;
+  ConiOaParams q = p;
+  q.task_feedforward = false;
+  q.escape_speed_mps = 0.0;
+  q.planar = false;
+  q.speed_cap_mps = 1.0;
+  return q;
 }
 
 Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector3d& a_ref, const Eigen::Vector3d& p_ref,
@@ -243,7 +253,7 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   const double ff = p.task_feedforward ? 1.0 : 0.0;
   auto initial_velocity = [&](const Eigen::Vector3d& xi, const Eigen::Vector3d& r, double w_raw,
                               const Eigen::Vector3d& goal, const Eigen::Vector3d& goal_v) {
-    return bound_unit(ff * goal_v - p.k_p * (xi - goal) + escape_velocity(p, r, w_raw));
+    return bound_norm(ff * goal_v - p.k_p * (xi - goal) + escape_velocity(p, r, w_raw), p.speed_cap_mps);
   };
 
   // Algorithm 2; the goal of step i is the task trajectory's point at that step's time.

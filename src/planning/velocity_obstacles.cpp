@@ -134,9 +134,10 @@ PlanSummary VelocityObstaclePlanner::plan(const PlannerInput& in, ReferenceTraje
     PointTracker::Options o;
     o.range_m = reach_m + c.max_speed_mps * 0.2 + c.association_radius_m;
     o.radius_m = c.association_radius_m;
-    o.filter = c.velocity_filter;
-    o.max_speed_mps = c.max_obstacle_speed_mps;
-    o.max_accel_mps2 = c.max_obstacle_accel_mps2;
+    const bool raw = c.obstacle_velocity == ObstacleVelocity::raw;
+    o.filter = raw ? 1.0 : c.velocity_filter;
+    o.max_speed_mps = raw ? std::numeric_limits<double>::infinity() : c.max_obstacle_speed_mps;
+    o.max_accel_mps2 = raw ? std::numeric_limits<double>::infinity() : c.max_obstacle_accel_mps2;
     tracker_.update(obs.points_N, obs.points_time_s, p0, o);
     frame_seq_ = obs.frame_seq;
     // Candidates, once per frame. Planar: points as columns, one per 0.1 m x-y cell (the one
@@ -165,9 +166,11 @@ PlanSummary VelocityObstaclePlanner::plan(const PlannerInput& in, ReferenceTraje
   const double age_s = std::max(0.0, obs.t_s - obs.points_time_s);
   order_.clear();
   const auto tracks = tracker_.tracks();
+  // none: each point where the frame saw it, at rest in N.
+  const bool at_rest = c.obstacle_velocity == ObstacleVelocity::none;
   for (const int i : candidates_) {
     const PointTrack& t = tracks[static_cast<std::size_t>(i)];
-    Eigen::Vector3d d = t.p + t.v * age_s - p0;
+    Eigen::Vector3d d = (at_rest ? t.p : Eigen::Vector3d(t.p + t.v * age_s)) - p0;
     if (c.planar) d.z() = 0.0;
     const double d2 = d.squaredNorm();
     if (d2 <= reach_m * reach_m) order_.emplace_back(d2, i);
@@ -177,7 +180,10 @@ PlanSummary VelocityObstaclePlanner::plan(const PlannerInput& in, ReferenceTraje
   neighbours_.clear();
   for (std::size_t i = 0; i < k; ++i) {
     const PointTrack& t = tracks[static_cast<std::size_t>(order_[i].second)];
-    neighbours_.push_back({t.p + t.v * age_s + 0.5 * t.a * age_s * age_s, t.v + t.a * age_s, t.a});
+    if (at_rest)
+      neighbours_.push_back({t.p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+    else  // the estimates' prediction to the plan's time, in this order (bit-identical to Table I's runs)
+      neighbours_.push_back({t.p + t.v * age_s + 0.5 * t.a * age_s * age_s, t.v + t.a * age_s, t.a});
   }
   // Roll the planner's own agent model out over the horizon, re-deciding at every step.
   Eigen::Vector3d p = p0, v = v0;

@@ -9,6 +9,7 @@
 namespace conisim {
 
 namespace {
+constexpr std::size_t kMaxPlanPoints = 256;  // reference points kept for the diagnostics
 /// Nearest-rank median and p99 (math/stats.hpp); both stay 0 when nothing ran.
 void median_p99(const std::vector<double>& v, double* median, double* p99) {
   if (v.empty()) return;
@@ -23,7 +24,12 @@ TrialMonitor::TrialMonitor(const Scenario& scenario, const TickPlan& plan, const
       ugv_(scenario.ugv),
       uav_radius_m_(scenario.uav.collision_radius_m),
       ugv_start_xy_W_(scenario.initial.ugv_xy_W_m),
-      total_ticks_(plan.total) {
+      total_ticks_(plan.total),
+      tracking_transient_s_(scenario.sim.tracking_transient_s),
+      reference_query_(std::make_unique<ClearanceQuery>(plant.world())) {
+  // Room for any planner's horizon: the copies below then never allocate.
+  tick_view_.plan_p_N.reserve(kMaxPlanPoints);
+  at_min_.plan_p_N.reserve(kMaxPlanPoints);
   update_minima(0, 0.0, plant);
   const std::size_t control_ticks = static_cast<std::size_t>(plan.total / plan.control + 1);
   plan_ms_.reserve(control_ticks);
@@ -61,7 +67,17 @@ void TrialMonitor::update_minima(std::int64_t tick, double t, const Plant& plant
     clearance_min_ = plant.clearance();
     clearance_min_time_ = t;
     clearance_min_p_W_ = plant.uav().p_WB_W;
+    at_min_.p_WB_W = plant.uav().p_WB_W;
+    at_min_.v_WB_W = plant.uav().v_WB_W;
+    at_min_.ugv = plant.ugv_kinematics();
+    at_min_.plan_status = tick_view_.plan_status;
+    at_min_.saturated_inputs = tick_view_.saturated_inputs;
+    // Copied only (no allocation, no query): the clearances are computed once, in metrics().
+    at_min_.plan_p_N.assign(tick_view_.plan_p_N.begin(), tick_view_.plan_p_N.end());
   }
+  ++physics_steps_;
+  ugv_at_v_max_ += std::abs(plant.ugv().v_mps) >= 0.9 * ugv_.v_max_mps;
+  ugv_at_omega_max_ += std::abs(plant.ugv().omega_radps) >= 0.9 * ugv_.omega_max_radps;
   ugv_clearance_min_ = std::min(ugv_clearance_min_, plant.ugv_clearance());
 }
 
@@ -73,8 +89,78 @@ void TrialMonitor::on_control_tick(double t, const Plant& plant, const UavStack&
   }
   if (k.planned) plan_ms_.push_back(k.plan_time_s * 1e3);
   if (k.control != ControlStatus::ok) ++controller_failures_;
-  control_ms_.push_back(stack.controller().report().compute_time_s * 1e3);
-  track_se_ += (plant.true_relative().p_NB_N - task_sample(task_, t).p_N).squaredNorm();
+  const ControlReport& report = stack.controller().report();
+  control_ms_.push_back(report.compute_time_s * 1e3);
+  const double se = (plant.true_relative().p_NB_N - task_sample(task_, t).p_N).squaredNorm();
+  track_se_ += se;
+  if (t >= tracking_transient_s_) track_se_after_transient_ += se, ++ticks_after_transient_;
+  // What the stack asks for now, for the failure diagnostics.
+  if (k.planned) tick_view_.plan_status = static_cast<int>(stack.plan_summary().status);
+  tick_view_.saturated_inputs = report.saturated_inputs;
+  saturated_ticks_ += report.saturated_inputs > 0;
+  const ReferenceTrajectory& ref = stack.reference();
+  tick_view_.plan_p_N.clear();
+  for (std::size_t i = 0; i < std::min(ref.points.size(), kMaxPlanPoints); ++i)
+    tick_view_.plan_p_N.push_back(ref.points[i].p_NB_N);
+  if (!tick_view_.plan_p_N.empty()) {
+    const FrameKinematics n = plant.ugv_kinematics();
+    const Eigen::Vector3d p_ref_W = n.p_WN_W + n.q_WN * tick_view_.plan_p_N.front();
+    const double centre = reference_query_->sphere(p_ref_W, uav_radius_m_).distance_m + uav_radius_m_;
+    ++reference_ticks_;
+    reference_in_collision_ticks_ += centre < collision_threshold_centre_m();
+  }
+}
+
+void TrialMonitor::diagnose_minimum(TrialMetrics* m) const {
+  const auto frac = [](std::int64_t k, std::int64_t n) {
+    return n ? static_cast<double>(k) / static_cast<double>(n) : 0.0;
+  };
+  m->ugv_at_v_max_frac = frac(ugv_at_v_max_, physics_steps_);
+  m->ugv_at_omega_max_frac = frac(ugv_at_omega_max_, physics_steps_);
+  m->nmpc_saturated_frac = frac(saturated_ticks_, static_cast<std::int64_t>(control_ms_.size()));
+  m->reference_in_collision_frac = frac(reference_in_collision_ticks_, reference_ticks_);
+  m->tracking_rmse_after_transient_m =
+      ticks_after_transient_ ? std::sqrt(track_se_after_transient_ / static_cast<double>(ticks_after_transient_)) : 0.0;
+  m->min_clearance_planner_status = at_min_.plan_status;
+  m->min_clearance_saturated_inputs = at_min_.saturated_inputs;
+  // The plan against the obstacles where they were then (N's pose frozen): what a single-frame
+  // planner sees. Its first point is the next reference point; its minimum over the horizon says
+  // whether the plan itself led into collision.
+  if (!at_min_.plan_p_N.empty()) {
+    const FrameKinematics& n = at_min_.ugv;
+    double plan_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < at_min_.plan_p_N.size(); ++i) {
+      const Eigen::Vector3d p_W = n.p_WN_W + n.q_WN * at_min_.plan_p_N[i];
+      const double d = reference_query_->sphere(p_W, uav_radius_m_).distance_m;
+      if (i == 0) {
+        m->min_clearance_reference_clearance_m = d;
+        m->min_clearance_reference_offset_m = (p_W - at_min_.p_WB_W).norm();
+      }
+      plan_min = std::min(plan_min, d);
+    }
+    m->min_clearance_plan_clearance_m = plan_min;
+  }
+  if (!std::isfinite(clearance_min_.distance_m) || !at_min_.p_WB_W.allFinite()) return;
+  // The clearance's gradient at the UAV's centre, by central differences (h = 1 mm; the world is
+  // static in W, so the stored position gives the same field as at the time).
+  const double h = 1e-3;
+  Eigen::Vector3d g;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * h;
+    g[i] = (reference_query_->sphere(at_min_.p_WB_W + e, uav_radius_m_).distance_m -
+            reference_query_->sphere(at_min_.p_WB_W - e, uav_radius_m_).distance_m) /
+           (2.0 * h);
+  }
+  if (!(g.norm() > 0.0)) return;
+  const Eigen::Vector3d n_W = g.normalized();
+  const FrameKinematics& n = at_min_.ugv;
+  const Eigen::Vector3d omega_W = n.q_WN * n.omega_N;
+  // The obstacle's nearest point and the UAV, each moving relative to N (expressed in W).
+  const Eigen::Vector3d p_obstacle_W = at_min_.p_WB_W - (clearance_min_.distance_m + uav_radius_m_) * n_W;
+  const Eigen::Vector3d v_obstacle_in_N_W = -(n.v_WN_W + omega_W.cross(p_obstacle_W - n.p_WN_W));
+  const Eigen::Vector3d v_uav_in_N_W = at_min_.v_WB_W - n.v_WN_W - omega_W.cross(at_min_.p_WB_W - n.p_WN_W);
+  m->min_clearance_closing_speed_mps = v_obstacle_in_N_W.dot(n_W);
+  m->min_clearance_away_speed_mps = v_uav_in_N_W.dot(n_W);
 }
 
 void TrialMonitor::on_physics_step(std::int64_t tick, double t, bool finite, const Plant& plant) {
@@ -164,6 +250,7 @@ TrialMetrics TrialMonitor::metrics(const Plant& plant, const UavStack& stack) co
   m.tracking_rmse_m = tracking_rmse();
   m.min_centre_clearance_m = clearance_min_.distance_m + uav_radius_m_;
   m.collision_threshold_centre_m = collision_threshold_centre_m();
+  diagnose_minimum(&m);
   m.uav_path_m = uav_path_;
   m.ugv_path_m = ugv_path_;
   median_p99(plan_ms_, &m.planner_median_ms, &m.planner_p99_ms);

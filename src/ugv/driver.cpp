@@ -122,6 +122,29 @@ std::vector<Eigen::Vector2d> OccupancyGrid2D::smooth(const std::vector<Eigen::Ve
   return out;
 }
 
+namespace {
+/// The curvature profile's speed limit per path point: sqrt(a_lat / kappa) with kappa the Menger
+/// curvature of the points `window_m` either side, then braking at a_max backwards from each
+/// limit so the UGV can reach it.
+std::vector<double> curvature_speed_limit(const std::vector<Eigen::Vector2d>& path, double spacing_m, double window_m,
+                                          double v_max, double a_lat, double a_max) {
+  const std::size_t n = path.size();
+  std::vector<double> v(n, v_max);
+  const std::size_t w = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window_m / spacing_m)));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d &a = path[i >= w ? i - w : 0], &b = path[i], &c = path[std::min(n - 1, i + w)];
+    const Eigen::Vector2d ab = b - a, bc = c - b, ac = c - a;
+    const double cross = std::abs(ab.x() * bc.y() - ab.y() * bc.x());
+    const double denom = ab.norm() * bc.norm() * ac.norm();
+    const double kappa = denom > 0.0 ? 2.0 * cross / denom : 0.0;  // (1/m)
+    if (kappa > 0.0) v[i] = std::min(v_max, std::sqrt(a_lat / kappa));
+  }
+  for (std::size_t i = n - 1; i-- > 0;)
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * a_max * (path[i + 1] - path[i]).norm()));
+  return v;
+}
+}  // namespace
+
 RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvParams& ugv, const World& world,
                                    const UgvState& start, Rng rng)
     : params_(params), ugv_(ugv) {
@@ -153,6 +176,10 @@ RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvPara
     }
     goal_ = goal;
     path_ = grid.smooth(path, params.grid_resolution_m);
+    speed_limit_ = params.speed_profile == UgvSpeedProfile::curvature
+                       ? curvature_speed_limit(path_, params.grid_resolution_m, params.curvature_window_m,
+                                               ugv.v_max_mps, params.lateral_accel_max_mps2, ugv.a_max_mps2)
+                       : std::vector<double>(path_.size(), ugv.v_max_mps);
     status_ = UgvDriverStatus::driving;
     message_ = "goal (" + format_number(goal.x()) + ", " + format_number(goal.y()) + ") m, path " +
                format_number(path_length_m()) + " m, after " + std::to_string(draws + 1) + " draws";
@@ -200,6 +227,8 @@ UgvCommand RandomGoalDriver::command(const UgvState& s) {
   const double L = std::max(d.norm(), 1e-6);
   const double curvature = 2.0 * std::sin(alpha) / L;
   double v = ugv_.v_max_mps * std::min(1.0, to_goal / 1.0);  // slow down over the last metre
+  if (params_.speed_profile == UgvSpeedProfile::curvature && !speed_limit_.empty())
+    v = std::min(v, speed_limit_[std::min(progress_, speed_limit_.size() - 1)]);
   v = std::max(v, 0.1 * ugv_.v_max_mps);
   double omega = v * curvature;
   if (std::abs(omega) > ugv_.omega_max_radps) {  // keep the curvature, slow down

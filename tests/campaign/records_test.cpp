@@ -8,7 +8,8 @@ namespace conisim {
 namespace {
 
 // The schema is generated from the metric declaration: these names, in this order, are what every
-// campaign.h5 written so far holds; the four newest may be absent from older files.
+// campaign.h5 written so far holds; the newest (from faults_injected on) may be absent from
+// older files.
 TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
   std::vector<std::string> names;
   std::vector<std::string> optional;
@@ -16,13 +17,44 @@ TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
     names.push_back(c.name);
     if (!c.required) optional.push_back(c.name);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"index", "ran", "outcome", "outcome_time_s", "min_clearance_m",
-                                             "tracking_rmse_m", "uav_path_m", "ugv_path_m", "planner_median_ms",
-                                             "planner_p99_ms", "control_median_ms", "control_p99_ms",
-                                             "controller_failures", "faults_injected", "inputs_rejected",
-                                             "min_centre_clearance_m", "collision_threshold_centre_m", "wall_time_s"}));
-  EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected", "inputs_rejected", "min_centre_clearance_m",
-                                                "collision_threshold_centre_m"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"index",
+                                             "ran",
+                                             "outcome",
+                                             "outcome_time_s",
+                                             "min_clearance_m",
+                                             "tracking_rmse_m",
+                                             "uav_path_m",
+                                             "ugv_path_m",
+                                             "planner_median_ms",
+                                             "planner_p99_ms",
+                                             "control_median_ms",
+                                             "control_p99_ms",
+                                             "controller_failures",
+                                             "faults_injected",
+                                             "inputs_rejected",
+                                             "min_centre_clearance_m",
+                                             "collision_threshold_centre_m",
+                                             "diagnosed",
+                                             "ugv_at_v_max_frac",
+                                             "ugv_at_omega_max_frac",
+                                             "min_clearance_closing_speed_mps",
+                                             "min_clearance_away_speed_mps",
+                                             "min_clearance_planner_status",
+                                             "min_clearance_reference_clearance_m",
+                                             "min_clearance_reference_offset_m",
+                                             "min_clearance_plan_clearance_m",
+                                             "min_clearance_saturated_inputs",
+                                             "nmpc_saturated_frac",
+                                             "reference_in_collision_frac",
+                                             "tracking_rmse_after_transient_m",
+                                             "wall_time_s"}));
+  EXPECT_EQ(optional,
+            (std::vector<std::string>{
+                "faults_injected", "inputs_rejected", "min_centre_clearance_m", "collision_threshold_centre_m",
+                "diagnosed", "ugv_at_v_max_frac", "ugv_at_omega_max_frac", "min_clearance_closing_speed_mps",
+                "min_clearance_away_speed_mps", "min_clearance_planner_status", "min_clearance_reference_clearance_m",
+                "min_clearance_reference_offset_m", "min_clearance_plan_clearance_m", "min_clearance_saturated_inputs",
+                "nmpc_saturated_frac", "reference_in_collision_frac", "tracking_rmse_after_transient_m"}));
 }
 
 TEST(CampaignRecords, ColumnsReadBackIntoTheRecordAndOnlyWallClockFieldsAreDropped) {

@@ -315,5 +315,78 @@ TEST(CampaignTable, PrintersUseThePapersLayoutAndTheLongCsv) {
   fs::remove(p);
 }
 
+TEST(CampaignTable, FailureCausesSplitCollisionsByThePlanTheApproachAndTheInputs) {
+  // The pure rule: a plan that breaks the rule blames the planner; a free plan with the obstacle
+  // approaching faster than kApproachSpeedMps is an approach; otherwise the UAV left its plan.
+  EXPECT_EQ(failure_cause("timeout", true, 0.0, 0.2, 0.3, 0.0, 0), "timeout");
+  EXPECT_EQ(failure_cause("collision", false, 0.0, 0.2, 0.3, 0.0, 0), "collision_undiagnosed");
+  EXPECT_EQ(failure_cause("collision", true, 0.05, 0.2, 0.3, 2.0, 0), "collision_planner");
+  EXPECT_EQ(failure_cause("collision", true, 0.15, 0.2, 0.3, 1.0, 0), "collision_approach");
+  EXPECT_EQ(failure_cause("collision", true, 0.15, 0.2, 0.3, 1.0, 2), "collision_approach_saturated");
+  EXPECT_EQ(failure_cause("collision", true, 0.15, 0.2, 0.3, 0.0, 0), "collision_tracking");
+  EXPECT_EQ(failure_cause("collision", true, std::nan(""), 0.2, 0.3, 0.0, 1), "collision_tracking_saturated");
+  // From the records: trial k's plan broke the rule for even k, and for odd k the obstacle
+  // approached (k % 4 == 1) or not (k % 4 == 3, trial 3 with an input at its bound).
+  std::map<std::string, std::vector<double>> cols;
+  for (int p = 0; p < 2; ++p)
+    for (int s = 0; s < 2; ++s)
+      for (int k = 0; k < 10; ++k) {
+        cols["diagnosed"].push_back(1.0);
+        cols["min_clearance_m"].push_back(0.05);
+        cols["min_centre_clearance_m"].push_back(0.25);
+        cols["collision_threshold_centre_m"].push_back(0.3);
+        cols["min_clearance_plan_clearance_m"].push_back(k % 2 == 0 ? 0.05 : 0.5);
+        cols["min_clearance_closing_speed_mps"].push_back(k % 2 == 0 ? 0.5 : (k % 4 == 1 ? 1.0 : 0.0));
+        cols["min_clearance_saturated_inputs"].push_back(k == 3 ? 1.0 : 0.0);
+        cols["ugv_at_v_max_frac"].push_back(0.1 * k);
+      }
+  const fs::path path =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_table_causes_" + std::to_string(::getpid()) + ".h5"), 0,
+                          false, "", 8, "1", cols);
+  const CampaignTable t = build_campaign_table(path);
+  const TableCell& vo_fast = t.at(0, 1, 1);  // every trial a collision
+  EXPECT_EQ(vo_fast.causes, (std::map<std::string, std::int64_t>{{"collision_approach", 3},
+                                                                 {"collision_planner", 5},
+                                                                 {"collision_tracking", 1},
+                                                                 {"collision_tracking_saturated", 1}}));
+  EXPECT_EQ(vo_fast.collision_closing_speed_median_mps, 0.5);
+  const TableCell& coni_slow = t.at(0, 0, 0);  // trials 8 and 9 fail
+  EXPECT_EQ(coni_slow.causes,
+            (std::map<std::string, std::int64_t>{{"collision_planner", 1}, {"collision_approach", 1}}));
+  std::ostringstream md;
+  print_table_markdown(t, md);
+  EXPECT_NE(md.str().find("Failure causes per cell"), std::string::npos);
+  fs::remove(path);
+}
+
+TEST(CampaignTable, AnyPairedAxisIsTestedLevelAgainstLevelWithHolmsCorrection) {
+  const fs::path path =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_table_axis_" + std::to_string(::getpid()) + ".h5"));
+  // The planner axis, the default reference (its first level, coni_oa): one test per speed.
+  const PairedAxisComparison c = compare_axis_levels(path, "planner", "");
+  EXPECT_EQ(c.reference, "coni_oa");
+  EXPECT_EQ(c.other_axes, (std::vector<std::string>{"task", "obstacles", "speed"}));
+  ASSERT_EQ(c.tests.size(), 2u);
+  const AxisPairTest& slow = c.tests[0].others[2] == "slow" ? c.tests[0] : c.tests[1];
+  const AxisPairTest& fast = c.tests[0].others[2] == "slow" ? c.tests[1] : c.tests[0];
+  EXPECT_EQ(slow.reference_only, 2);
+  EXPECT_EQ(slow.level_only, 2);
+  EXPECT_EQ(fast.reference_only, 8);
+  EXPECT_EQ(fast.level_only, 0);
+  EXPECT_EQ(fast.pairs, 10);
+  EXPECT_NEAR(fast.holm_p, 2.0 * mcnemar_exact_p(8, 0), 1e-15);  // the smaller of two p, times 2
+  EXPECT_EQ(slow.holm_p, 1.0);
+  // Another axis: speed, fast against slow, within each planner.
+  const PairedAxisComparison sp = compare_axis_levels(path, "speed", "slow");
+  ASSERT_EQ(sp.tests.size(), 2u);
+  for (const AxisPairTest& x : sp.tests) {
+    EXPECT_EQ(x.level, "fast");
+    EXPECT_EQ(x.reference_only, x.others[0] == "coni_oa" ? 0 : 8) << x.others[0];
+  }
+  EXPECT_THROW(compare_axis_levels(path, "weather", ""), InputError);
+  EXPECT_THROW(compare_axis_levels(path, "planner", "ego_planner"), InputError);
+  fs::remove(path);
+}
+
 }  // namespace
 }  // namespace conisim

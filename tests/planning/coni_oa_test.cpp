@@ -379,5 +379,32 @@ TEST(ConiOaExtensions, PlanarReferenceDirectionIgnoresWhereAPillarIsSeenVertical
   EXPECT_TRUE(reference_direction_simd(p, xi, soa).isApprox(r2, 1e-5));
 }
 
+TEST(ConiOaOptions, TheSpeedCapBoundsEveryReferenceVelocityInAnEmptyField) {
+  // No points: M = I, so every v_ref is bound(v_init), whose norm is the cap far from the goal.
+  for (double cap : {1.0, 2.0}) {
+    ConiOaParams p;
+    p.speed_cap_mps = cap;
+    ReferenceTrajectory traj;
+    plan_from(p, Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d(50.0, 0.0, 1.0), {}, &traj);
+    for (const ReferencePoint& rp : traj.points) EXPECT_NEAR(rp.v_NB_N.norm(), cap, 1e-12) << "cap " << cap;
+  }
+}
+
+TEST(ConiOaOptions, PaperFormRestoresEveryPublishedChoiceAndKeepsTheUnpublishedValues) {
+  ConiOaParams p;
+  p.task_feedforward = true, p.escape_speed_mps = 4.0, p.planar = true, p.speed_cap_mps = 2.5;
+  p.paper_form = true;
+  const ConiOaParams q = effective_params(p);
+  EXPECT_FALSE(q.task_feedforward);
+  EXPECT_EQ(q.escape_speed_mps, 0.0);
+  EXPECT_FALSE(q.planar);
+  EXPECT_EQ(q.speed_cap_mps, 1.0);
+  EXPECT_EQ(q.d_scal_m, p.d_scal_m);
+  EXPECT_EQ(q.w_max, p.w_max);
+  EXPECT_EQ(q.k_p, p.k_p);
+  p.paper_form = false;
+  EXPECT_TRUE(effective_params(p).planar);  // off: the parameters as given
+}
+
 }  // namespace
 }  // namespace conisim

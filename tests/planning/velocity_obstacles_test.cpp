@@ -200,5 +200,52 @@ TEST(VelocityObstacles, NonFiniteStateIsAnInvalidInputStatus) {
   EXPECT_EQ(planner.plan(in, &ref).status, PlanStatus::invalid_input);
 }
 
+TEST(VelocityObstacles, WithoutObstacleVelocitiesTheFrameIsPlannedAsIfAtRest) {
+  // Two frames of a cloud moving at 1 m/s toward the UAV. With obstacle_velocity none the second
+  // plan equals that of a fresh planner seeing only the second frame (its tracks have no past,
+  // so zero velocity); with filtered estimates it differs (the motion is predicted).
+  for (int which = 0; which < 2; ++which) {
+    auto make = [&](ObstacleVelocity mode) -> std::unique_ptr<LocalPlanner> {
+      if (which == 0) {
+        VoParams p;
+        p.obstacle_velocity = mode;
+        return std::make_unique<VoPlanner>(p, ReferenceParams{});
+      }
+      AvoParams p;
+      p.obstacle_velocity = mode;
+      return std::make_unique<AvoPlanner>(p, ReferenceParams{});
+    };
+    auto frame = [](Observation* obs, double t, int seq) {
+      const Eigen::Vector3d o(1.2 - 1.0 * t, 0.1, 0.5);
+      obs->t_s = obs->points_time_s = t;
+      obs->frame_seq = seq;
+      obs->points_N.clear();
+      for (int dx = -1; dx <= 1; dx += 2)
+        for (int dy = -1; dy <= 1; dy += 2)
+          obs->points_N.emplace_back((o + Eigen::Vector3d(0.03 * dx, 0.03 * dy, 0.0)).cast<float>());
+    };
+    Observation obs;
+    obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
+    obs.n_hat = inertial_noninertial(9.81);
+    PlannerInput in;
+    in.observation = &obs;
+    in.goal_N = obs.x_hat.p_NB_N;
+    ReferenceTrajectory none_ref, filtered_ref, fresh_ref;
+    auto none = make(ObstacleVelocity::none), filtered = make(ObstacleVelocity::filtered),
+         fresh = make(ObstacleVelocity::filtered);
+    frame(&obs, 0.0, 1);
+    none->plan(in, &none_ref), filtered->plan(in, &filtered_ref);
+    frame(&obs, 0.1, 2);
+    none->plan(in, &none_ref), filtered->plan(in, &filtered_ref), fresh->plan(in, &fresh_ref);
+    ASSERT_EQ(none_ref.points.size(), fresh_ref.points.size());
+    double diff_filtered = 0.0;
+    for (std::size_t i = 0; i < none_ref.points.size(); ++i) {
+      EXPECT_EQ(none_ref.points[i].p_NB_N, fresh_ref.points[i].p_NB_N) << which << " at " << i;
+      diff_filtered = std::max(diff_filtered, (filtered_ref.points[i].p_NB_N - fresh_ref.points[i].p_NB_N).norm());
+    }
+    EXPECT_GT(diff_filtered, 1e-6) << which;
+  }
+}
+
 }  // namespace
 }  // namespace conisim

@@ -40,7 +40,19 @@ TEST(TrialMetrics, RunMetricsKeepTheirNamesAndOrder) {
                                              "rejected_points",
                                              "rejected_imu",
                                              "min_centre_clearance_m",
-                                             "collision_threshold_centre_m"}));
+                                             "collision_threshold_centre_m",
+                                             "ugv_at_v_max_frac",
+                                             "ugv_at_omega_max_frac",
+                                             "min_clearance_closing_speed_mps",
+                                             "min_clearance_away_speed_mps",
+                                             "min_clearance_planner_status",
+                                             "min_clearance_reference_clearance_m",
+                                             "min_clearance_reference_offset_m",
+                                             "min_clearance_plan_clearance_m",
+                                             "min_clearance_saturated_inputs",
+                                             "nmpc_saturated_frac",
+                                             "reference_in_collision_frac",
+                                             "tracking_rmse_after_transient_m"}));
 }
 
 TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
@@ -63,13 +75,16 @@ TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
   m.min_clearance_m = 0.05, m.min_centre_clearance_m = 0.25, m.collision_threshold_centre_m = 0.3;
   const auto with_clearance = record_metric_values(m);
   const auto& infos = record_metric_infos();
-  ASSERT_EQ(infos.size(), 13u);
+  ASSERT_EQ(infos.size(), 26u);
   EXPECT_EQ(std::string(infos[10].name), "inputs_rejected");
   EXPECT_EQ(record[10], 5.0);  // points + IMU samples
   EXPECT_EQ(std::string(infos[11].name), "min_centre_clearance_m");
   EXPECT_EQ(with_clearance[11], 0.25);
-  EXPECT_EQ(std::string(infos.back().name), "collision_threshold_centre_m");
-  EXPECT_EQ(with_clearance.back(), 0.3);
+  EXPECT_EQ(std::string(infos[12].name), "collision_threshold_centre_m");
+  EXPECT_EQ(with_clearance[12], 0.3);
+  EXPECT_EQ(std::string(infos[13].name), "diagnosed");  // a record only: 1 since it was declared
+  EXPECT_EQ(with_clearance[13], 1.0);
+  EXPECT_EQ(std::string(infos.back().name), "tracking_rmse_after_transient_m");
 }
 
 }  // namespace

@@ -94,5 +94,42 @@ TEST(UgvDriver, DrivesToItsGoalWithinItsLimitsWithoutTouchingAPillar) {
   }
 }
 
+TEST(UgvDriver, TheCurvatureProfileSlowsForCurvesAndCanAlwaysBrakeInTime) {
+  // On forest paths: the constant profile is v_max everywhere; the curvature profile is at most
+  // v_max, below it somewhere (every such path has a corner), and each limit is reachable from
+  // the one before at a_max (v_i^2 <= v_{i+1}^2 + 2 a_max ds).
+  UgvParams ugv;
+  ugv.v_max_mps = 1.5;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const World w = forest(seed, 200);
+    RandomGoalParams constant, curvature;
+    curvature.speed_profile = UgvSpeedProfile::curvature;
+    const RandomGoalDriver a(constant, ugv, w, UgvState{}, Rng(seed, "ugv_goal"));
+    const RandomGoalDriver b(curvature, ugv, w, UgvState{}, Rng(seed, "ugv_goal"));
+    ASSERT_EQ(a.path_W(), b.path_W()) << "the profile changes the speed, not the path";
+    for (double v : a.speed_limit_mps()) ASSERT_EQ(v, ugv.v_max_mps);
+    const std::vector<double>& v = b.speed_limit_mps();
+    ASSERT_EQ(v.size(), b.path_W().size());
+    double least = ugv.v_max_mps;
+    for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+      ASSERT_LE(v[i], ugv.v_max_mps);
+      const double ds = (b.path_W()[i + 1] - b.path_W()[i]).norm();
+      ASSERT_LE(v[i] * v[i], v[i + 1] * v[i + 1] + 2.0 * ugv.a_max_mps2 * ds + 1e-9) << "seed " << seed << " at " << i;
+      least = std::min(least, v[i]);
+    }
+    EXPECT_LT(least, 0.9 * ugv.v_max_mps) << "seed " << seed;
+  }
+}
+
+TEST(UgvDriver, AStraightPathKeepsFullSpeedUnderTheCurvatureProfile) {
+  // An empty world: the path to the goal is one straight segment, curvature 0 everywhere.
+  RandomGoalParams rp;
+  rp.speed_profile = UgvSpeedProfile::curvature;
+  const World empty;
+  const RandomGoalDriver d(rp, UgvParams{}, empty, UgvState{}, Rng(5, "ugv_goal"));
+  ASSERT_EQ(d.status(), UgvDriverStatus::driving) << d.message();
+  for (double v : d.speed_limit_mps()) EXPECT_NEAR(v, UgvParams{}.v_max_mps, 1e-9);
+}
+
 }  // namespace
 }  // namespace conisim

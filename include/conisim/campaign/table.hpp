@@ -6,6 +6,7 @@
 // trials missing from it.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <string>
@@ -44,6 +45,12 @@ struct TableCell {
   double mcnemar_p = -1.0;      // coni_oa against this planner; < 0: not applicable
   std::int64_t discordant_coni_only = 0, discordant_other_only = 0;
   std::map<std::string, std::int64_t> outcomes;  // outcome label (or "not_run") -> count
+  /// Every counted failure by cause (failure_cause()): cause -> count.
+  std::map<std::string, std::int64_t> causes;
+  /// The collisions' median closing speed of the obstacle in N at the minimum clearance (m/s),
+  /// and the median fraction of the time the UGV drove at >= 90 % of v_max; NaN: none diagnosed.
+  double collision_closing_speed_median_mps = std::numeric_limits<double>::quiet_NaN();
+  double collision_ugv_at_v_max_median = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CampaignTable {
@@ -59,6 +66,47 @@ struct CampaignTable {
     return cells[(row * speeds.size() + speed) * planners.size() + planner];
   }
 };
+
+/// Why a counted trial failed, from its record (docs/campaign.md, "Failure causes"). A collision
+/// is split by the state at the minimum clearance:
+///  - collision_planner: the latest plan, against the obstacles where they were then (N's pose
+///    frozen: a single-frame planner's own view), broke the collision rule on its horizon;
+///  - collision_approach: the plan was free, and the obstacle approached the UAV in N faster than
+///    kApproachSpeedMps (the frame's motion, which no single frame shows, brought it);
+///  - collision_tracking: the plan was free and the obstacle did not approach: the UAV left it;
+///  - a suffix _saturated when an applied input was at its bound then;
+///  - collision_undiagnosed for records older than the diagnostics.
+/// Any other failure is its outcome label. `threshold_centre_m`: the rule the trial is scored
+/// by, as a distance of the UAV's centre (m).
+inline constexpr double kApproachSpeedMps = 0.1;  // (m/s)
+std::string failure_cause(const std::string& outcome_label, bool diagnosed, double plan_clearance_m,
+                          double uav_radius_m, double threshold_centre_m, double closing_speed_mps,
+                          std::int64_t saturated_inputs);
+
+/// McNemar tests between the levels of one paired axis (any axis, not only the planner): within
+/// each combination of the other axes' levels, every level's trials against the reference
+/// level's trials of the same index (equal seeds required), with Holm's correction over all.
+struct AxisPairTest {
+  std::vector<std::string> others;  // the other axes' level names
+  std::string level;
+  std::int64_t successes_reference = 0, successes_level = 0, pairs = 0;
+  std::int64_t reference_only = 0, level_only = 0;  // discordant pairs
+  double mcnemar_p = -1.0;                          // exact, two-sided; < 0: no pairs
+  double holm_p = -1.0;                             // Holm-adjusted over every test of the axis
+};
+struct PairedAxisComparison {
+  std::string file, scoring, axis, reference;
+  std::vector<std::string> other_axes;
+  std::vector<AxisPairTest> tests;
+};
+/// `reference` empty: the axis' first level. Throws InputError when the axis or level does not
+/// exist, or when the axis is not paired (a
+/// level's trial has a different seed from the reference's trial of the same index).
+PairedAxisComparison compare_axis_levels(const std::filesystem::path& h5, const std::string& axis,
+                                         const std::string& reference, const ScoringRule& rule = {});
+void print_axis_comparison_markdown(const PairedAxisComparison& c, std::ostream& out);
+void print_axis_comparison_csv(const PairedAxisComparison& c, std::ostream& out);
+void print_axis_comparison_json(const PairedAxisComparison& c, std::ostream& out);
 
 /// One cell of two runs of the same campaign (the same axes, levels and seeds), compared trial by
 /// trial: did a change (a solver, a parameter, a build) move the success rate beyond the noise?

@@ -51,6 +51,9 @@ struct SimOptions {
   CollisionReference collision_reference = CollisionReference::sphere;  // what the clearance is measured from
   /// A success also needs the tracking RMSE below this (m); 0: off (the paper counts collisions only).
   double success_tracking_rmse_below_m = 0.0;
+  /// The tracking RMSE after the start transient skips the first this many seconds (s): the
+  /// orbit starts 1 m off its circle and needs about 2.6 s to reach 10 cm of it (docs/mpc.md).
+  double tracking_transient_s = 5.0;
 
   template <class A> void visit(A& a) {
     a("duration_s", duration_s, "s", Check{0.0, 86400.0, true, false});  // a simulated day
@@ -67,6 +70,7 @@ struct SimOptions {
     a("end_on_contact", end_on_contact, "", Check::any());
     a("collision_reference", collision_reference, "", Check::any());
     a("success_tracking_rmse_below_m", success_tracking_rmse_below_m, "m", Check::non_negative());
+    a("tracking_transient_s", tracking_transient_s, "s", Check::non_negative());
   }
 };
 

@@ -26,6 +26,9 @@ struct ControlReport {
   int solver_status = 0;        // the controller's own status enum (NmpcStatus for mpc), as an integer
   int iterations = 0;           // solver iterations (0 when there is no solver)
   double compute_time_s = 0.0;  // wall time of compute() (s)
+  /// Applied input components [T, Omega_x, Omega_y, Omega_z] at a bound: within 1 % of the
+  /// bound's range from it (an interior-point solver never reaches a bound exactly).
+  int saturated_inputs = 0;
   std::string message;
 };
 

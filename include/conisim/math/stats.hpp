@@ -19,6 +19,8 @@ Interval wilson_interval(std::int64_t successes, std::int64_t trials, double z =
 /// succeeded, c where only the second did. p = min(1, 2 P[X <= min(b, c)]), X ~ Bin(b + c, 1/2);
 /// 1 when there are no discordant pairs.
 double mcnemar_exact_p(std::int64_t b, std::int64_t c);
+/// Holm's step-down adjustment of a family of p-values (same order as given; each at most 1).
+std::vector<double> holm_adjusted(const std::vector<double>& p);
 
 /// The q-quantile of the samples v by nearest rank, with no interpolation: v sorted ascending,
 /// then v[min(n - 1, floor(q n))] for n = v.size(). So q = 0.5 is v[n / 2] (the upper median for

@@ -27,6 +27,13 @@ struct ConiOaParams {
   double escape_speed_mps = 0.0;  // v_init adds an escape along r: M v = 0 when v_init = 0 (m/s)
   double escape_onset = 1.0;      // raw weight sum (Eq. 7) where the escape starts; full at w_max (-)
   bool planar = true;             // r from horizontal offsets only (FOA's 2D field); false: the paper's 3D
+  /// bound() of Eq. 13 clips v_init to this norm (m/s). The paper prints the clip at 1.0, which
+  /// also caps the UAV's speed in N below the fast UGV's 1.5 m/s (docs/fidelity.md).
+  double speed_cap_mps = 1.0;
+  /// The published form in one switch: task_feedforward false, escape_speed_mps 0, planar false
+  /// and speed_cap_mps 1.0, whatever those keys say (the unpublished D_scal, w_max and k_p keep
+  /// their values: the paper gives none to return to).
+  bool paper_form = false;
 
   template <class A> void visit(A& a) {
     a("d_scal_m", d_scal_m, "m", Check::positive());
@@ -43,8 +50,13 @@ struct ConiOaParams {
     a("escape_speed_mps", escape_speed_mps, "m/s", Check::non_negative());
     a("escape_onset", escape_onset, "-", Check::non_negative());
     a("planar", planar, "", Check::any());
+    a("speed_cap_mps", speed_cap_mps, "m/s", Check::positive());
+    a("paper_form", paper_form, "", Check::any());
   }
 };
+
+/// The parameters a planner built from `p` runs with: `p`, or with paper_form its published form.
+ConiOaParams effective_params(const ConiOaParams& p);
 
 /// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N). `raw_weight_sum`,
 /// when given, receives the sum of the w_hat_o of Eq. 7 before Eq. 6's normalisation.
@@ -77,8 +89,8 @@ double lambda_r(double r_norm, bool flip);
 double lambda_t(double r_norm);
 /// M(xi, v) = E D E^T with the tail-effect blend of Eqs. 11-12; identity when r = 0.
 Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& r, const Eigen::Vector3d& v);
-/// bound() of Eq. 13: the vector clipped to norm 1.
-Eigen::Vector3d bound_unit(const Eigen::Vector3d& x);
+/// bound() of Eq. 13: the vector clipped to norm `cap` (the paper: 1).
+Eigen::Vector3d bound_norm(const Eigen::Vector3d& x, double cap = 1.0);
 /// Reference attitude from the modulated acceleration (Eq. 15, cone limit, x_C = N's x axis).
 Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector3d& a_ref, const Eigen::Vector3d& p_ref,
                                       const Eigen::Vector3d& v_ref, const Eigen::Matrix<double, 9, 1>& n);
@@ -87,7 +99,7 @@ class ConiOaPlanner final : public LocalPlanner {
  public:
   /// `dynamics_aware` false gives the foa_pointmass ablation: same field, level attitude.
   explicit ConiOaPlanner(const ConiOaParams& params, bool dynamics_aware = true)
-      : params_(params), dynamics_aware_(dynamics_aware) {}
+      : params_(effective_params(params)), dynamics_aware_(dynamics_aware) {}
   const char* name() const override { return dynamics_aware_ ? "coni_oa" : "foa_pointmass"; }
   PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
 

@@ -23,6 +23,17 @@
 namespace conisim {
 
 /// Keys both baselines share (configs/planners.yaml gives each its source).
+/// Where VO and AVO get the obstacles' velocities. The paper: VO "rel[ies] on accurate estimates
+/// of obstacle velocities and accelerations ... Without this information, VO may struggle"
+/// (Sec. II), and it does not say how its baselines estimated them. filtered (the default): the
+/// tracker's nearest-neighbour differences, low-passed (velocity_filter) and clamped
+/// (max_obstacle_speed_mps, max_obstacle_accel_mps2); raw: the differences as they are, neither
+/// low-passed nor clamped; none: every point at rest in N (what a single frame shows).
+enum class ObstacleVelocity { filtered, raw, none };
+inline constexpr EnumLabel<ObstacleVelocity> kObstacleVelocityLabels[] = {
+    {ObstacleVelocity::filtered, "filtered"}, {ObstacleVelocity::raw, "raw"}, {ObstacleVelocity::none, "none"}};
+inline std::span<const EnumLabel<ObstacleVelocity>> enum_labels(ObstacleVelocity) { return kObstacleVelocityLabels; }
+
 struct VelocityObstacleCommon {
   double neighbor_dist_m = 3.0;       // obstacles farther than this from the rollout's reach are ignored (m)
   int max_neighbors = 100;            // the nearest this many points (planar: x-y columns) are obstacles
@@ -38,6 +49,7 @@ struct VelocityObstacleCommon {
   double velocity_filter = 0.2;          // weight of the newest difference in the track's v and a (1: raw) (-)
   double max_obstacle_speed_mps = 3.0;   // |v| of a point clamped to this (m/s): fast UGV 1.5 m/s + yaw at 1 m
   double max_obstacle_accel_mps2 = 3.0;  // |a| of a point clamped to this (m/s^2)
+  ObstacleVelocity obstacle_velocity = ObstacleVelocity::filtered;  // see ObstacleVelocity
   // Horizontal geometry only: each point stands for a vertical column, as CoNi-OA's planar field
   // (the Mid-360 sees the pillars from one side vertically; false: points as 3D spheres).
   bool planar = true;
@@ -55,6 +67,7 @@ struct VelocityObstacleCommon {
     a("velocity_filter", velocity_filter, "-", Check{0.0, 1.0, true, false});
     a("max_obstacle_speed_mps", max_obstacle_speed_mps, "m/s", Check::non_negative());
     a("max_obstacle_accel_mps2", max_obstacle_accel_mps2, "m/s^2", Check::non_negative());
+    a("obstacle_velocity", obstacle_velocity, "", Check::any());
     a("planar", planar, "", Check::any());
   }
 };

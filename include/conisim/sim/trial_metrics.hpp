@@ -97,6 +97,27 @@ struct TrialMetrics {
   /// The run's collision rule as a distance of the UAV's centre: a collision when the centre came
   /// nearer (sim.collision_clearance_m, plus the sphere's radius with the sphere reference) (m).
   double collision_threshold_centre_m = 0.0;
+  // Diagnostics: why a trial failed (docs/campaign.md, "Failure causes").
+  std::int64_t diagnosed = 1;          // 1: the diagnostics below were recorded (0 in older files)
+  double ugv_at_v_max_frac = 0.0;      // physics steps with the UGV's |v| >= 90 % of v_max (-)
+  double ugv_at_omega_max_frac = 0.0;  // physics steps with the UGV's |omega| >= 90 % of omega_max (-)
+  // At the minimum clearance, along the clearance's gradient n at the UAV's centre (away from the
+  // obstacle): the obstacle's velocity in N toward the UAV, and the UAV's velocity in N away from
+  // it; the clearance's rate in W is their difference (away - closing). NaN: no obstacle.
+  double min_clearance_closing_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  double min_clearance_away_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t min_clearance_planner_status = -1;  // PlanStatus of the latest plan then (-1: none)
+  /// The UAV's sphere placed at the planner's next reference point (its first point, 0.1 s ahead,
+  /// placed with N's pose then): its clearance (m), and the UAV's distance from that point (m).
+  double min_clearance_reference_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  double min_clearance_reference_offset_m = std::numeric_limits<double>::quiet_NaN();
+  /// The latest plan's whole horizon against the obstacles where they were then (N's pose frozen
+  /// at the minimum: a single-frame planner's own view): the UAV sphere's least clearance (m).
+  double min_clearance_plan_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t min_clearance_saturated_inputs = 0;  // applied inputs at a bound at the latest control tick
+  double nmpc_saturated_frac = 0.0;                 // control ticks with an applied input at a bound (-)
+  double reference_in_collision_frac = 0.0;      // control ticks whose next reference point breaks the collision rule
+  double tracking_rmse_after_transient_m = 0.0;  // tracking RMSE after sim.tracking_transient_s (m)
 
   /// The declaration: a(info, value) for every metric, in a fixed order. metric_values() keeps the
   /// order of the run metrics, campaign records the order of the record metrics. A new metric is
@@ -143,6 +164,41 @@ struct TrialMetrics {
     a({"collision_threshold_centre_m", "m",
        "the run's collision rule: the UAV's centre nearer than this to an obstacle (sim.collision_reference)"},
       collision_threshold_centre_m);
+    a({"diagnosed", "-", "1: the failure diagnostics below were recorded (0: a file older than them)", U::record,
+       count},
+      n(diagnosed));
+    a({"ugv_at_v_max_frac", "-", "fraction of the time the UGV drove at >= 90 % of v_max"}, ugv_at_v_max_frac);
+    a({"ugv_at_omega_max_frac", "-", "fraction of the time the UGV turned at >= 90 % of omega_max"},
+      ugv_at_omega_max_frac);
+    a({"min_clearance_closing_speed_mps", "m/s",
+       "at the minimum clearance: the obstacle's velocity in N toward the UAV (NaN: none)"},
+      min_clearance_closing_speed_mps);
+    a({"min_clearance_away_speed_mps", "m/s",
+       "at the minimum clearance: the UAV's velocity in N away from the obstacle (NaN: none)"},
+      min_clearance_away_speed_mps);
+    a({"min_clearance_planner_status", "-",
+       "at the minimum clearance: the latest plan's PlanStatus (0 ok, 1 unmodulated, 2 invalid_input, 3 "
+       "emergency_stop; -1 none)",
+       U::both, count},
+      n(min_clearance_planner_status));
+    a({"min_clearance_reference_clearance_m", "m",
+       "at the minimum clearance: the UAV sphere's clearance at the planner's next reference point"},
+      min_clearance_reference_clearance_m);
+    a({"min_clearance_reference_offset_m", "m",
+       "at the minimum clearance: the UAV's distance from the planner's next reference point"},
+      min_clearance_reference_offset_m);
+    a({"min_clearance_plan_clearance_m", "m",
+       "at the minimum clearance: the UAV sphere's least clearance along the latest plan, obstacles frozen in N"},
+      min_clearance_plan_clearance_m);
+    a({"min_clearance_saturated_inputs", "-", "at the minimum clearance: applied inputs at a bound (0-4)", U::both,
+       count},
+      n(min_clearance_saturated_inputs));
+    a({"nmpc_saturated_frac", "-", "fraction of control ticks with an applied input at a bound"}, nmpc_saturated_frac);
+    a({"reference_in_collision_frac", "-",
+       "fraction of control ticks whose next reference point breaks the run's collision rule"},
+      reference_in_collision_frac);
+    a({"tracking_rmse_after_transient_m", "m", "RMSE to the task goal after sim.tracking_transient_s"},
+      tracking_rmse_after_transient_m);
   }
 };
 

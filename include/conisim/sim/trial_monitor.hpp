@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "conisim/sim/tick_plan.hpp"
 #include "conisim/sim/trial_metrics.hpp"
 #include "conisim/stack/uav_stack.hpp"
+#include "conisim/world/clearance.hpp"
 
 namespace conisim {
 
@@ -44,6 +46,24 @@ class TrialMonitor {
   double tracking_rmse() const;  // so far (m)
   double collision_threshold_centre_m() const;
   void update_minima(std::int64_t tick, double t, const Plant& plant);
+  void diagnose_minimum(TrialMetrics* m) const;
+
+  /// What the truth side and the stack were doing when the minimum clearance was reached: the
+  /// failure diagnostics of the record (TrialMetrics, "at the minimum clearance").
+  struct MinimumSnapshot {
+    Eigen::Vector3d p_WB_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // (m)
+    Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();                                              // (m/s)
+    FrameKinematics ugv{};
+    int plan_status = -1;                   // PlanStatus of the latest plan (-1: none yet)
+    int saturated_inputs = 0;               // of the latest control tick
+    std::vector<Eigen::Vector3d> plan_p_N;  // the latest plan's points, in N (m); the first: the next reference point
+  };
+  /// The latest control tick's view, copied into the snapshot when a new minimum is reached.
+  struct ControlTickView {
+    int plan_status = -1;
+    int saturated_inputs = 0;
+    std::vector<Eigen::Vector3d> plan_p_N;  // the reference's points, in N (m); empty: none
+  };
 
   SimOptions sim_;
   TaskParams task_;
@@ -59,6 +79,16 @@ class TrialMonitor {
   double track_se_ = 0.0, uav_path_ = 0.0, ugv_path_ = 0.0, points_sum_ = 0.0;
   std::int64_t frames_seen_ = 0, controller_failures_ = 0;
   std::vector<double> plan_ms_, control_ms_;
+  double tracking_transient_s_;
+  double track_se_after_transient_ = 0.0;
+  std::int64_t ticks_after_transient_ = 0;
+  std::int64_t physics_steps_ = 0, ugv_at_v_max_ = 0, ugv_at_omega_max_ = 0;
+  std::int64_t saturated_ticks_ = 0, reference_ticks_ = 0, reference_in_collision_ticks_ = 0;
+  ControlTickView tick_view_;
+  MinimumSnapshot at_min_;
+  /// Its own query over the plant's world, for the reference's clearance and the gradient at the
+  /// minimum: the plant's query is left alone. Mutable: a query object only keeps FCL's scratch.
+  mutable std::unique_ptr<ClearanceQuery> reference_query_;
   // The end.
   bool ended_ = false;
   TrialOutcome outcome_ = TrialOutcome::completed;

@@ -17,6 +17,17 @@
 
 namespace conisim {
 
+/// How the UGV's driver chooses its speed along the path. The paper: "the UGV moved unpredictably
+/// with random goal assignments" (Sec. V-A); its real UGV runs Ego-Planner and an MPC (Sec. V-B),
+/// which slow in curves. constant (the default): v_max, slowing only over the last metre and
+/// where the turn-rate limit binds (pure pursuit's curvature at full speed); curvature: in
+/// addition v <= sqrt(lateral_accel_max / kappa) for the path's curvature kappa, with braking at
+/// a_max before each curve, as a speed-profiled trajectory tracker would.
+enum class UgvSpeedProfile { constant, curvature };
+inline constexpr EnumLabel<UgvSpeedProfile> kUgvSpeedProfileLabels[] = {{UgvSpeedProfile::constant, "constant"},
+                                                                        {UgvSpeedProfile::curvature, "curvature"}};
+inline std::span<const EnumLabel<UgvSpeedProfile>> enum_labels(UgvSpeedProfile) { return kUgvSpeedProfileLabels; }
+
 struct RandomGoalParams {
   Eigen::Vector4d area_xy_m{-12.0, 12.0, -9.0, 9.0};  // goals drawn in [x_min, x_max] x [y_min, y_max] (m)
   double min_goal_distance_m = 8.0;                   // goal at least this far from the start (m)
@@ -27,6 +38,9 @@ struct RandomGoalParams {
   double goal_tolerance_m = 0.3;                      // the goal is reached within this distance (m)
   double turn_in_place_deg = 60.0;                    // heading error above which the UGV turns on the spot (deg)
   int max_goal_draws = 1000;                          // draws before the map is declared to have no goal
+  UgvSpeedProfile speed_profile = UgvSpeedProfile::constant;  // see UgvSpeedProfile
+  double lateral_accel_max_mps2 = 1.0;  // curvature profile: lateral acceleration limit, = a_max by default (m/s^2)
+  double curvature_window_m = 0.5;      // curvature profile: kappa from path points this far either side (m)
 
   template <class A> void visit(A& a) {
     a("area_xy_m", area_xy_m, "m", Check::any());
@@ -38,6 +52,9 @@ struct RandomGoalParams {
     a("goal_tolerance_m", goal_tolerance_m, "m", Check::positive());
     a("turn_in_place_deg", turn_in_place_deg, "deg", Check{0.0, 180.0, true, false});
     a("max_goal_draws", max_goal_draws, "", Check::at_least(1));
+    a("speed_profile", speed_profile, "", Check::any());
+    a("lateral_accel_max_mps2", lateral_accel_max_mps2, "m/s^2", Check::positive());
+    a("curvature_window_m", curvature_window_m, "m", Check::positive());
   }
 };
 
@@ -81,6 +98,8 @@ class RandomGoalDriver {
   const std::string& message() const { return message_; }
   const Eigen::Vector2d& goal_W() const { return goal_; }
   const std::vector<Eigen::Vector2d>& path_W() const { return path_; }
+  /// The speed limit at each path point (m/s): v_max everywhere with the constant profile.
+  const std::vector<double>& speed_limit_mps() const { return speed_limit_; }
   double path_length_m() const;
 
  private:
@@ -88,7 +107,8 @@ class RandomGoalDriver {
   UgvParams ugv_;
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> path_;
-  std::size_t progress_ = 0;  // index of the path point nearest the UGV so far
+  std::vector<double> speed_limit_;  // per path point (m/s)
+  std::size_t progress_ = 0;         // index of the path point nearest the UGV so far
   UgvDriverStatus status_ = UgvDriverStatus::no_goal;
   std::string message_;
 };
