@@ -5,10 +5,10 @@
 #
 # Each `set` entry is one reading of the paper, away from Table I's defaults:
 #   sim.collision_reference=centre      "if the UAV came within 0.1 m of any obstacle": the UAV's
-#                                       position, not its 0.2 m sphere (Sec. V-C)
+#                                       position, not its 0.2 m sphere (Sec. V-B)
 #   ugv_driver.random_goal.speed_profile=curvature
 #                                       the UGV "utilizes Ego-Planner and an MPC controller for
-#                                       navigation" (Sec. V-B): its trajectories respect an
+#                                       navigation" (Sec. V-A): its trajectories respect an
 #                                       acceleration bound on every axis, so it slows in turns
 #                                       (lateral limit = the UGV's a_max, 1 m/s^2)
 #   planner.coni_oa.paper_form=true     CoNi-OA as published: Eq. 13 without task feed-forward,
