@@ -94,16 +94,35 @@ conisim_test(campaign/regression_test.cpp LIBS conisim::campaign)
 add_test(NAME Regression.Campaign
          COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/../regression' && exec '$<TARGET_FILE:conisim>' campaign '${PROJECT_SOURCE_DIR}/tests/regression/regression.yaml' --out '${CMAKE_CURRENT_BINARY_DIR}/../regression' -j 2")
 set_tests_properties(Regression.Campaign PROPERTIES FIXTURES_SETUP regression_campaign LABELS regression TIMEOUT 900 RUN_SERIAL TRUE)
+# Table I's rule (the UAV's sphere within 0.1 m), re-scored from the run's centre rule; then the
+# paper protocol's rule (the UAV's centre within 0.1 m), as run.
 add_test(NAME Regression.SuccessRatesAtOrAboveFloors
          COMMAND conisim regress ${CMAKE_CURRENT_BINARY_DIR}/../regression/campaign.h5
-                 --floors ${PROJECT_SOURCE_DIR}/tests/regression/floors.yaml)
+                 --floors ${PROJECT_SOURCE_DIR}/tests/regression/floors.yaml --collision sphere --margin 0.1)
 set_tests_properties(Regression.SuccessRatesAtOrAboveFloors PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression)
+add_test(NAME Regression.PaperProtocolScoringAtOrAboveFloors
+         COMMAND conisim regress ${CMAKE_CURRENT_BINARY_DIR}/../regression/campaign.h5
+                 --floors ${PROJECT_SOURCE_DIR}/tests/regression/floors_paper_protocol.yaml)
+set_tests_properties(Regression.PaperProtocolScoringAtOrAboveFloors PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression)
 # The plots of a campaign file (Debian's python3 with matplotlib and h5py: scripts/common.sh installs them).
 add_test(NAME Plots.CampaignPlotsAreWritten
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py ${CMAKE_CURRENT_BINARY_DIR}/../regression/campaign.h5
                  --out ${CMAKE_CURRENT_BINARY_DIR}/../regression/plots --conisim $<TARGET_FILE:conisim>)
 set_tests_properties(Plots.CampaignPlotsAreWritten PROPERTIES FIXTURES_REQUIRED regression_campaign LABELS regression
                      PASS_REGULAR_EXPRESSION "success_rates.png.*clearance.png.*compute_times.png")
+# docs/fidelity.md's figure of the published CoNi-OA at a point at rest (results/pillar_at_rest):
+# the three runs and the plot, with the published form's collision checked in its run's summary.
+set(_pillar_dir ${CMAKE_CURRENT_BINARY_DIR}/../pillar_at_rest)
+add_test(NAME Plots.PillarAtRestFigureShowsThePublishedFieldColliding
+         COMMAND sh -c "set -e; mkdir -p '${_pillar_dir}'; cd '${PROJECT_SOURCE_DIR}'; \
+c='$<TARGET_FILE:conisim>'; \
+\"$c\" run scenarios/pillar_on_path.yaml --set planner.type=none --out '${_pillar_dir}/none.h5' --json > '${_pillar_dir}/none.json'; \
+\"$c\" run scenarios/pillar_on_path.yaml --set planner.coni_oa.paper_form=true --out '${_pillar_dir}/paper.h5' --json > '${_pillar_dir}/paper.json'; \
+\"$c\" run scenarios/pillar_on_path.yaml --out '${_pillar_dir}/escape.h5' --json > '${_pillar_dir}/escape.json'; \
+grep -q '\"outcome\":\"collision\"' '${_pillar_dir}/paper.json'; grep -q '\"outcome\":\"completed\"' '${_pillar_dir}/escape.json'; \
+/usr/bin/python3 scripts/plot_pillar_at_rest.py '${_pillar_dir}/none.h5:none' '${_pillar_dir}/paper.h5:published' \
+  '${_pillar_dir}/escape.h5:escape' --out '${_pillar_dir}/pillar_at_rest.png'")
+set_tests_properties(Plots.PillarAtRestFigureShowsThePublishedFieldColliding PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*pillar_at_rest.png")
 conisim_test(sim/faults_test.cpp CLOSED_LOOP LIBS conisim::sim)
 
 # Fuzz harnesses (tests/fuzz/README.md): with CONISIM_FUZZ they are libFuzzer binaries that

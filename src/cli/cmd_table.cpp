@@ -3,12 +3,37 @@
 #include "subcommands.hpp"
 
 namespace conisim::cli {
+
+void ScoringArgs::add_to(CLI::App* cmd) {
+  cmd->add_option("--collision", collision,
+                  "Re-score collisions from the records, measured from the UAV's sphere or its centre (only to a "
+                  "rule at least as strict as the run's; docs/campaign.md)")
+      ->check(CLI::IsMember({"sphere", "centre"}));
+  cmd->add_option("--margin", margin_m, "With --collision: the clearance that counts as a collision (m)")
+      ->check(CLI::NonNegativeNumber)
+      ->each([this](const std::string&) { margin_given = true; });
+  cmd->add_option("--tracking-rmse-below", tracking_rmse_below_m,
+                  "Re-score: a success also needs the tracking RMSE below this (m)")
+      ->check(CLI::PositiveNumber);
+}
+
+ScoringRule ScoringArgs::rule() const {
+  ScoringRule rule;
+  if (margin_given && collision.empty()) throw InputError("--margin re-scores collisions: give --collision too");
+  if (!collision.empty()) {
+    rule.rescore_collision = true;
+    rule.collision = collision == "centre" ? CollisionReference::centre : CollisionReference::sphere;
+    rule.margin_m = margin_m;
+  }
+  rule.tracking_rmse_below_m = tracking_rmse_below_m;
+  return rule;
+}
+
 namespace {
 
 struct TableArgs {
-  std::string file, format = "md", against, collision, paired_axis, reference;
-  double margin_m = 0.1, tracking_rmse_below_m = 0.0;
-  bool margin_given = false;
+  std::string file, format = "md", against, paired_axis, reference;
+  ScoringArgs scoring;
 };
 
 /// Prints `x` with the printer of the chosen format.
@@ -19,14 +44,7 @@ template <class T> void print_in(const std::string& format, const T& x, std::ost
 }
 
 int cmd_table(const TableArgs& a, CliContext& ctx) {
-  ScoringRule rule;
-  if (a.margin_given && a.collision.empty()) throw InputError("--margin re-scores collisions: give --collision too");
-  if (!a.collision.empty()) {
-    rule.rescore_collision = true;
-    rule.collision = a.collision == "centre" ? CollisionReference::centre : CollisionReference::sphere;
-    rule.margin_m = a.margin_m;
-  }
-  rule.tracking_rmse_below_m = a.tracking_rmse_below_m;
+  const ScoringRule rule = a.scoring.rule();
   if (!a.reference.empty() && a.paired_axis.empty()) throw InputError("--reference needs --paired-axis");
   if (!a.paired_axis.empty() && !a.against.empty()) throw InputError("--paired-axis and --against are exclusive");
   if (!a.paired_axis.empty())
@@ -49,16 +67,7 @@ void add_table_command(CLI::App& app, CliContext& ctx) {
       "table", "Success-rate table of a campaign.h5 (Wilson intervals, McNemar tests, the paper's values)");
   cmd->add_option("file", a.file, "campaign.h5 written by `conisim campaign`")->required();
   cmd->add_option("--format", a.format, "md | csv | json")->check(CLI::IsMember({"md", "csv", "json"}));
-  cmd->add_option("--collision", a.collision,
-                  "Re-score collisions from the records, measured from the UAV's sphere or its centre (only to a "
-                  "rule at least as strict as the run's; docs/campaign.md)")
-      ->check(CLI::IsMember({"sphere", "centre"}));
-  cmd->add_option("--margin", a.margin_m, "With --collision: the clearance that counts as a collision (m)")
-      ->check(CLI::NonNegativeNumber)
-      ->each([&a](const std::string&) { a.margin_given = true; });
-  cmd->add_option("--tracking-rmse-below", a.tracking_rmse_below_m,
-                  "Re-score: a success also needs the tracking RMSE below this (m)")
-      ->check(CLI::PositiveNumber);
+  a.scoring.add_to(cmd);
   cmd->add_option("--against", a.against,
                   "An earlier run of the same campaign (A; `file` is B): every cell of both, paired by trial, with "
                   "exact McNemar p-values");

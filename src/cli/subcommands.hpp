@@ -5,7 +5,20 @@
 
 #include "common.hpp"
 
+#include "conisim/campaign/table.hpp"
+
 namespace conisim::cli {
+
+/// `--collision`, `--margin`, `--tracking-rmse-below`: re-scoring a campaign from its records, as
+/// `conisim table` and `conisim regress` take it (docs/campaign.md).
+struct ScoringArgs {
+  std::string collision;
+  double margin_m = 0.1, tracking_rmse_below_m = 0.0;
+  bool margin_given = false;
+  void add_to(CLI::App* cmd);
+  /// Throws InputError for --margin without --collision.
+  ScoringRule rule() const;
+};
 
 void add_version_command(CLI::App& app, CliContext& ctx);
 void add_run_command(CLI::App& app, CliContext& ctx);

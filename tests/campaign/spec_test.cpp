@@ -128,6 +128,12 @@ TEST(Campaign, BadCampaignFilesFailWithFileLineAndKey) {
        "ugv.v_max_mps", 8},
       {"unknown_key_in_set", "campaign:\n  name: x\n" + kBase + "  set: [sim.duration_s=5, sim.durration_s=5]\n",
        "sim.durration_s", 4},
+      // A later axis setting a key an earlier axis sets would override it in every cell.
+      {"two_axes_set_one_key",
+       "campaign:\n  name: x\n" + kBase +
+           "  matrix:\n    - {axis: s, key: ugv.v_max_mps, values: [0.5]}\n    - axis: v\n      levels:\n"
+           "        fast: [ugv.v_max_mps=1.5]\n",
+       "campaign.matrix[1]", 6},
       {"duplicate_level",
        "campaign:\n  name: x\n" + kBase + "  matrix:\n    - {axis: d, key: sim.duration_s, values: [1, 1]}\n",
        "campaign.matrix[0]", 5},
