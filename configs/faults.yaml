@@ -8,3 +8,6 @@ faults:
   imu_nonfinite_probability: 0.0      # per IMU sample the stack reads: a component becomes NaN or Inf
   imu_spike_probability: 0.0          # per IMU sample: a_IMU gets a spike in a random direction
   imu_spike_mps2: 30.0                # spike magnitude (m/s^2)
+  odometry_dropout_probability: 0.0   # per UGV odometry sample: it never arrives (the stack keeps the last)
+  odometry_spike_probability: 0.0     # per odometry sample: v_x gets +-odometry_spike_mps
+  odometry_spike_mps: 2.0             # spike magnitude (m/s): a wheel slipping, an encoder glitch

@@ -6,7 +6,7 @@
 # `unmodulated`); every point of the frame enters the sum (no far-point cutoff); the hover input
 # uses sim.gravity_mps2; a thrust axis below theta_low is lifted to it, keeping its azimuth.
 planner:
-  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo
+  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo | coni_oa_dynamic
   coni_oa:
     d_scal_m: 0.1122                  # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
@@ -26,6 +26,13 @@ planner:
     planar: true                      # r (Eq. 5) from horizontal offsets: one-sided vertical views of pillars
                                       # bias a 3D r up or down; false: the paper's 3D field (recalibrate:
                                       # d_scal_m 0.1285, w_max 4.88)
+  coni_oa_dynamic:                    # beyond the paper (docs/coni_oa_dynamic.md): coni_oa's field and gains,
+                                      # modulating the velocity relative to the obstacles, M (v_init - v_obs) + v_obs,
+                                      # v_obs from the UGV's odometry: -(v_N + Omega x xi_o) for points fixed in W
+    omega_source: imu                 # imu (the gyro, 3D) | odometry (the wheels' yaw rate)
+    predict_cloud_motion: true        # the cloud moves with N's twist from its frame's time over the horizon
+    speed_cap_mps: 0.0                # bound() of v_init (m/s); 0: coni_oa's (the paper: 1)
+    max_speed_mps: 0.0                # clip of the modulated velocity (m/s); 0: none
   # ---- The paper's baselines (docs/baselines.md). They see the same observation as CoNi-OA and
   # plan in N as if it were inertial, as the paper's comparison did.
   reference:                          # the baselines' output: points for the NMPC via Eq. 15's attitude

@@ -27,3 +27,6 @@ world:
   octomap_file: ""                    # .bt or .ot, for source: octomap
   ground_in_lidar: false              # LiDAR returns from z = 0 (off: the paper's comparison had none)
   ring_segments: 24                   # capsules per ring
+  moving_cylinders: []                # obstacles moving at constant velocity in W, beside any source: rows
+                                      # [x, y, z_lo, z_hi, radius, vx, vy] at t = 0 (m, m/s); the LiDAR and the
+                                      # clearance see them, the UGV's driver does not

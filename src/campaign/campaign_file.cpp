@@ -151,12 +151,9 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
   w.attribute("/", "jobs", static_cast<std::int64_t>(facts.jobs));
   w.attribute("/", "time_series", std::string(to_string(facts.time_series)));
   w.text("/header/campaign_yaml", read_text_file(spec.file), "the campaign file as it was read");
-  try {
-    w.text("/header/base_resolved_yaml", load_scenario(spec.base).resolved_yaml,
-           "the base scenario resolved (every key); each trial adds its overrides (conisim run --replay)");
-  } catch (const std::exception& e) {
-    w.text("/header/base_resolved_yaml", "", std::string("the base scenario no longer loads: ") + e.what());
-  }
+  w.text("/header/base_resolved_yaml", facts.base_resolved_yaml,
+         "the base scenario resolved (every key) when the campaign started: each trial loaded this and added its "
+         "overrides (conisim run --replay)");
   w.text("/header/fingerprint", fingerprint, "campaign identity (journal's first line)");
   // Relative to the working directory when the file lies below it (a campaign run from its
   // checkout), so that committed results name no machine's paths; absolute otherwise.

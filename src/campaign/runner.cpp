@@ -10,6 +10,8 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include "conisim/campaign/campaign_file.hpp"
 #include "conisim/campaign/worker_pool.hpp"
@@ -40,7 +42,8 @@ void parse_shard(const std::string& text, CampaignRunOptions& options) {
 }
 
 TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial,
-                               const std::filesystem::path& series_h5, TimeSeriesMode mode) {
+                               const std::filesystem::path& series_h5, TimeSeriesMode mode,
+                               const std::string* base_yaml) {
   TrialRecord r;
   r.index = trial.index;
   r.key = trial.key;
@@ -49,7 +52,8 @@ TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& tr
   try {
     LoadOptions o;
     o.overrides = trial_overrides(spec, trial);
-    const LoadedScenario loaded = load_scenario(spec.base, o);
+    const LoadedScenario loaded =
+        base_yaml ? load_scenario_text(*base_yaml, spec.base.string(), o) : load_scenario(spec.base, o);
     TrialMetrics m;
     if (mode == TimeSeriesMode::none || series_h5.empty()) {
       Simulation sim(loaded.scenario);
@@ -160,6 +164,39 @@ class OutputDirectoryLock {
   int fd_ = -1;
 };
 
+/// The resolved base scenario every trial of the campaign loads: taken when the campaign starts and
+/// kept in DIR/base_resolved.yaml, so that editing a configuration file while the campaign runs,
+/// or before it is resumed, never changes a trial. A resume whose files now resolve otherwise is
+/// told so, and keeps the snapshot.
+std::string base_snapshot(const CampaignSpec& spec, const std::filesystem::path& file, bool resuming,
+                          std::ostream& log) {
+  std::string now, why_not;
+  try {
+    now = load_scenario(spec.base).resolved_yaml;
+  } catch (const std::exception& e) {
+    why_not = e.what();
+  }
+  if (resuming && std::filesystem::exists(file)) {
+    std::ifstream in(file, std::ios::binary);
+    const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw InputError(file.string() + ": unreadable");
+    if (!why_not.empty())
+      log << "campaign " << spec.name << ": the base scenario no longer loads (" << why_not
+          << "); the trials load the configuration the campaign started with (" << file.filename().string() << ")\n";
+    else if (kept != now)
+      log << "campaign " << spec.name << ": the base scenario's configuration changed since the campaign started; "
+          << "the trials load the one it started with (" << file.filename().string()
+          << "); start a new --out for the new one\n";
+    return kept;
+  }
+  if (!why_not.empty()) throw InputError(why_not);
+  if (resuming)
+    log << "campaign " << spec.name << ": no configuration snapshot from the campaign's start (an older conisim); "
+        << "the trials load the configuration as it is now\n";
+  io::write_file_atomically(file, now);
+  return now;
+}
+
 }  // namespace
 
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
@@ -176,7 +213,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
   const std::vector<std::filesystem::path> inputs = {spec.file, spec.base};
   const std::filesystem::path journal = opt.out_dir / "journal.tsv";
   if (std::filesystem::exists(opt.out_dir))
-    for (const char* name : {"journal.tsv", "campaign.h5", "campaign.lock"})
+    for (const char* name : {"journal.tsv", "campaign.h5", "campaign.lock", "base_resolved.yaml"})
       io::check_output_file(opt.out_dir / name, inputs, "--out " + opt.out_dir.string() + ":");
   std::filesystem::create_directories(opt.out_dir);
   const OutputDirectoryLock lock(opt.out_dir);
@@ -204,6 +241,7 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
     else
       pending.push_back(t.index);
   }
+  facts.base_resolved_yaml = base_snapshot(spec, opt.out_dir / "base_resolved.yaml", !found.records.empty(), log);
   open_journal(journal, fp);
   if (!found.summary().empty()) log << "campaign " << spec.name << ": " << found.summary() << "\n";
   if (found.legacy > 0)
@@ -236,8 +274,8 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
         const auto series =
             facts.series_dir.empty() ? std::filesystem::path{} : facts.series_dir / (std::to_string(index) + ".h5");
         try {
-          const TrialRecord r =
-              run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series, facts.time_series);
+          const TrialRecord r = run_campaign_trial(spec, trials[static_cast<std::size_t>(index)], series,
+                                                   facts.time_series, &facts.base_resolved_yaml);
           return append_journal_line(journal, journal_line(r));  // one write + fsync per finished trial
         } catch (const io::WriteError&) {
           return false;  // its series file could not be written: this worker stops (worker_failed)

@@ -27,8 +27,13 @@ int cmd_regress(const RegressArgs& a, CliContext& ctx) {
   const CampaignTable t = build_campaign_table(a.file, rule);
   if (a.write) {
     // The reference and its level carry over from the floors being refreshed unless given.
+    // A file that does not load (not floors at all) is overwritten without carrying anything over.
     FloorsFile previous;
-    if (std::filesystem::exists(a.floors)) previous = load_floors(a.floors);
+    if (std::filesystem::exists(a.floors)) try {
+        previous = load_floors(a.floors);
+      } catch (const std::exception& e) {
+        ctx.log << "note: " << e.what() << ": no reference or alpha carried over from it\n";
+      }
     const std::string reference = a.reference.empty() ? previous.reference : (a.reference == "-" ? "" : a.reference);
     const double alpha = a.alpha >= 0.0 ? a.alpha : previous.alpha;
     const FloorsFile f = floors_from(t, "", a.slack, reference, alpha, reference_tests(a.file, reference, rule));

@@ -40,6 +40,7 @@ void Scenario::validate() const {
   check_divides(hz, sim.record_rate_hz, "sim.record_rate_hz");
   check_divides(hz, uav.rate_loop.rate_hz, "uav.rate_loop.rate_hz");
   check_divides(hz, ugv.imu.rate_hz, "ugv.imu.rate_hz");
+  check_divides(hz, ugv.odometry.rate_hz, "ugv.odometry.rate_hz");
   within("uav", [&] { uav.validate(sim.gravity_mps2); });
   within("world", [&] { world.validate(); });
   within("lidar", [&] { lidar.validate(); });

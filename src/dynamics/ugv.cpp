@@ -70,4 +70,36 @@ const Eigen::Matrix<double, 9, 1>& ImuSensor::sample(double t, const Eigen::Matr
   return measured_;
 }
 
+OdometrySensor::OdometrySensor(const OdometryParams& params, Rng rng) : params_(params), rng_(rng) {
+  // Samples in flight at once: the latency in periods, plus the one being measured and a spare.
+  line_.resize(static_cast<std::size_t>(std::ceil(params.latency_s * params.rate_hz)) + 2);
+}
+
+void OdometrySensor::sample(double t, double v_true_mps, double omega_true_radps) {
+  UgvOdometry o;
+  o.stamp_s = t;
+  o.v_x_mps = (1.0 + params_.speed_scale_error) * v_true_mps + params_.speed_bias_mps +
+              params_.speed_noise_sigma_mps * rng_.normal();
+  o.v_y_mps = params_.speed_noise_sigma_mps * rng_.normal();
+  o.omega_z_radps = (1.0 + params_.yaw_rate_scale_error) * omega_true_radps + params_.yaw_rate_bias_radps +
+                    params_.yaw_rate_noise_sigma_radps * rng_.normal();
+  o.seq = ++seq_;
+  o.valid = true;
+  if (size_ == line_.size()) {  // cannot happen with the sizing above; deliver the oldest early rather than lose it
+    delivered_ = line_[head_];
+    head_ = (head_ + 1) % line_.size(), --size_;
+  }
+  line_[(head_ + size_) % line_.size()] = o;
+  ++size_;
+}
+
+const UgvOdometry& OdometrySensor::delivered(double t) {
+  // 1 ns of slack: sample and delivery times are both multiples of the physics step.
+  while (size_ > 0 && line_[head_].stamp_s + params_.latency_s <= t + 1e-9) {
+    delivered_ = line_[head_];
+    head_ = (head_ + 1) % line_.size(), --size_;
+  }
+  return delivered_;
+}
+
 }  // namespace conisim

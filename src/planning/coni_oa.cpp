@@ -17,8 +17,10 @@ Eigen::Vector3d point_offset(const ConiOaParams& p, const Eigen::Vector3d& xi, c
 }  // namespace
 
 Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
-                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum) {
+                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum,
+                                    Eigen::Vector3d* centroid) {
   if (raw_weight_sum) *raw_weight_sum = 0.0;
+  if (centroid) *centroid = xi;
   if (points.empty()) return Eigen::Vector3d::Zero();
   // D_o = |xi - xi_o| - R; when any D_o falls below the floor, all are shifted so the least equals
   // it (FOA's public code): points inside the robot sphere still push, with the largest weight.
@@ -26,7 +28,7 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
   auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
   for (const auto& q : points) d_min = std::min(d_min, offset(q).norm() - p.robot_radius_m);
   const double shift = d_min < p.min_distance_m ? p.min_distance_m - d_min : 0.0;
-  Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero(), sum_point = Eigen::Vector3d::Zero();
   double w_sum = 0.0;
   for (const auto& q : points) {
     const Eigen::Vector3d diff = offset(q);
@@ -35,9 +37,11 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
     const double w = std::pow(p.d_scal_m / D, p.power_s);  // Eq. 7
     w_sum += w;
     if (dist > 0.0) sum_dir += w * diff / dist;
+    if (centroid) sum_point += w * q.cast<double>();
   }
   // Eq. 6: normalise by min(sum, w_max) when that exceeds 1.
   if (raw_weight_sum) *raw_weight_sum = w_sum;
+  if (centroid && w_sum > 0.0) *centroid = sum_point / w_sum;
   const double w_hat_sum = std::min(w_sum, p.w_max);
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
 }
@@ -58,6 +62,7 @@ constexpr float kNearD = 0.05f;  // below this D_o (m), a point's term is summed
 
 struct Sums {
   double w = 0.0, x = 0.0, y = 0.0, z = 0.0;
+  double cx = 0.0, cy = 0.0, cz = 0.0;  // sums of w times the point (relative to the origin), with kCentroid
   float d_min = std::numeric_limits<float>::infinity();
   int near = 0;
 };
@@ -65,9 +70,10 @@ struct Sums {
 /// One vectorised pass over the far points: sums of w = (D_scal / (D + shift))^2 and of the
 /// weighted unit directions, the least D and the count of near points (left out). Float lanes
 /// over blocks of 512 points, block sums added in double. With `near_blocks`, the blocks holding
-/// near points are listed there, so the exact near pass visits only them.
-Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift, float d_scal, float kz,
-              float near_d, std::vector<int>* near_blocks = nullptr) {
+/// near points are listed there, so the exact near pass visits only them. kCentroid adds the
+/// weighted sums of the points themselves (coni_oa_dynamic's weighted centroid).
+template <bool kCentroid> Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift,
+                                        float d_scal, float kz, float near_d, std::vector<int>* near_blocks = nullptr) {
   Sums s;
   const int n = static_cast<int>(pts.size());
   for (int b0 = 0; b0 < n; b0 += 512) {
@@ -76,8 +82,9 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
     const float* pz = pts.z.data() + b0;
     const int m = std::min(512, n - b0);
     float sw = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, dmin = std::numeric_limits<float>::infinity();
+    float cx = 0.0f, cy = 0.0f, cz = 0.0f;
     int near = 0;
-#pragma omp simd reduction(+ : sw, sx, sy, sz, near) reduction(min : dmin)
+#pragma omp simd reduction(+ : sw, sx, sy, sz, cx, cy, cz, near) reduction(min : dmin)
     for (int i = 0; i < m; ++i) {
       const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = kz * (xi.z() - pz[i]);
       const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -90,10 +97,12 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
       sx += wd * dx;
       sy += wd * dy;
       sz += wd * dz;
+      if constexpr (kCentroid) cx += w * px[i], cy += w * py[i], cz += w * pz[i];
       dmin = std::min(dmin, d_raw);
       near += is_near ? 1 : 0;
     }
     s.w += sw, s.x += sx, s.y += sy, s.z += sz;
+    s.cx += cx, s.cy += cy, s.cz += cz;
     s.d_min = std::min(s.d_min, dmin);
     s.near += near;
     if (near_blocks && near > 0) near_blocks->push_back(b0);
@@ -102,10 +111,10 @@ Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float sh
 }
 }  // namespace
 
-Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, PointsSoA& points,
-                                         double* raw_weight_sum) {
-  if (raw_weight_sum) *raw_weight_sum = 0.0;
-  if (points.size() == 0) return Eigen::Vector3d::Zero();
+namespace {
+template <bool kCentroid> Eigen::Vector3d direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi,
+                                                         PointsSoA& points, double* raw_weight_sum,
+                                                         Eigen::Vector3d* centroid) {
   const float R = static_cast<float>(p.robot_radius_m), d_scal = static_cast<float>(p.d_scal_m);
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
   const float kz = p.planar ? 0.0f : 1.0f;
@@ -114,7 +123,7 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
   // outside it can never set the shift.
   const float near_d = std::max(kNearD, static_cast<float>(p.min_distance_m + 2e-3));
   points.near_blocks.clear();
-  Sums s = far_sums(points, xl, R, 0.0f, d_scal, kz, near_d, &points.near_blocks);
+  Sums s = far_sums<kCentroid>(points, xl, R, 0.0f, d_scal, kz, near_d, &points.near_blocks);
   double shift = 0.0;
   if (s.near > 0) {
     // Exact floor and exact near terms, in double, from the original points. The exact least D_o
@@ -130,7 +139,7 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
           d_min = std::min(d_min, offset(points.source[static_cast<std::size_t>(i)]).norm() - p.robot_radius_m);
       if (d_min < p.min_distance_m) {
         shift = p.min_distance_m - d_min;
-        s = far_sums(points, xl, R, static_cast<float>(shift), d_scal, kz, near_d);
+        s = far_sums<kCentroid>(points, xl, R, static_cast<float>(shift), d_scal, kz, near_d);
       }
     }
     for (const int b0 : points.near_blocks) {
@@ -138,18 +147,35 @@ Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vec
         // The same near/far split as the float pass (decided on the float geometry); summed exactly.
         const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
         if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= near_d) continue;
-        const Eigen::Vector3d diff = offset(points.source[static_cast<std::size_t>(i)]);
+        const Eigen::Vector3f& q = points.source[static_cast<std::size_t>(i)];
+        const Eigen::Vector3d diff = offset(q);
         const double dist = diff.norm();
         const double w = std::pow(p.d_scal_m / (dist - p.robot_radius_m + shift), 2.0);
         s.w += w;
         if (dist > 0.0) s.x += w * diff.x() / dist, s.y += w * diff.y() / dist, s.z += w * diff.z() / dist;
+        if constexpr (kCentroid) {
+          const Eigen::Vector3d c = q.cast<double>() - points.origin;
+          s.cx += w * c.x(), s.cy += w * c.y(), s.cz += w * c.z();
+        }
       }
     }
   }  // without near points every D_o exceeds near_d, so the floor cannot apply
   if (raw_weight_sum) *raw_weight_sum = s.w;
+  if constexpr (kCentroid)
+    if (s.w > 0.0) *centroid = points.origin + Eigen::Vector3d(s.cx, s.cy, s.cz) / s.w;
   const double w_hat_sum = std::min(s.w, p.w_max);
   const Eigen::Vector3d sum_dir(s.x, s.y, s.z);
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
+}
+}  // namespace
+
+Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, PointsSoA& points,
+                                         double* raw_weight_sum, Eigen::Vector3d* centroid) {
+  if (raw_weight_sum) *raw_weight_sum = 0.0;
+  if (centroid) *centroid = xi;
+  if (points.size() == 0) return Eigen::Vector3d::Zero();
+  return centroid ? direction_simd<true>(p, xi, points, raw_weight_sum, centroid)
+                  : direction_simd<false>(p, xi, points, raw_weight_sum, nullptr);
 }
 
 Eigen::Vector3d escape_velocity(const ConiOaParams& p, const Eigen::Vector3d& r, double raw_weight_sum) {
@@ -235,6 +261,27 @@ Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector
   return Eigen::Quaterniond(R).normalized();
 }
 
+FramePrediction predict_frame(const Eigen::Vector3d& v_N, const Eigen::Vector3d& omega_N, double t) {
+  // Closed form of exp of the twist (Omega t, v t): R by Rodrigues, p = V v t with V the left
+  // Jacobian of SO(3); series below 1e-4 rad, where the closed form loses digits.
+  const Eigen::Vector3d phi = omega_N * t;
+  const double th = phi.norm();
+  Eigen::Matrix3d K;
+  K << 0.0, -phi.z(), phi.y(), phi.z(), 0.0, -phi.x(), -phi.y(), phi.x(), 0.0;
+  const Eigen::Matrix3d K2 = K * K;
+  double a, b, c;  // R = I + a K + b K^2, V = I + b K + c K^2
+  if (th < 1e-4) {
+    const double th2 = th * th;
+    a = 1.0 - th2 / 6.0, b = 0.5 - th2 / 24.0, c = 1.0 / 6.0 - th2 / 120.0;
+  } else {
+    a = std::sin(th) / th, b = (1.0 - std::cos(th)) / (th * th), c = (th - std::sin(th)) / (th * th * th);
+  }
+  FramePrediction f;
+  f.R = Eigen::Matrix3d::Identity() + a * K + b * K2;
+  f.p = (Eigen::Matrix3d::Identity() + b * K + c * K2) * (v_N * t);
+  return f;
+}
+
 PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
   const Observation& obs = *in.observation;
   const std::span<const Eigen::Vector3f> pts(obs.points_N);
@@ -242,37 +289,76 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   // The vectorised kernel needs s = 2 (the paper's value); other powers take the double path.
   const bool simd = p.power_s == 2.0;
   if (simd) soa_.assign(pts, obs.x_hat.p_NB_N);
-  auto direction = [&](const Eigen::Vector3d& xi, double* w_raw) {
-    return simd ? reference_direction_simd(p, xi, soa_, w_raw) : reference_direction(p, xi, pts, w_raw);
+  auto direction = [&](const Eigen::Vector3d& xi, double* w_raw, Eigen::Vector3d* centroid) {
+    return simd ? reference_direction_simd(p, xi, soa_, w_raw, centroid)
+                : reference_direction(p, xi, pts, w_raw, centroid);
   };
   out->dt_s = p.dt_s;
   out->points.resize(static_cast<std::size_t>(p.horizon));
   if (!obs.x_hat.p_NB_N.allFinite() || !in.goal_N.allFinite() || !in.goal_v_N.allFinite())
     return {PlanStatus::invalid_input, "non-finite position or goal"};
+
+  // coni_oa_dynamic: N's twist from the UGV (odometry for v_N; the gyro or the odometry for Omega),
+  // held over the horizon. Before the first odometry sample, v_N = 0.
+  const DynamicFieldParams* dyn = dynamic_ ? &*dynamic_ : nullptr;
+  Eigen::Vector3d v_N = Eigen::Vector3d::Zero(), omega_N = Eigen::Vector3d::Zero();
+  double frame_age_s = 0.0;  // from the LiDAR frame's end to now: the cloud has moved since (s)
+  if (dyn) {
+    if (obs.odom.valid) v_N = Eigen::Vector3d(obs.odom.v_x_mps, obs.odom.v_y_mps, 0.0);
+    omega_N = dyn->omega_source == OmegaSource::imu
+                  ? Eigen::Vector3d(obs.n_hat.segment<3>(3))
+                  : Eigen::Vector3d(0.0, 0.0, obs.odom.valid ? obs.odom.omega_z_radps : 0.0);
+    if (!v_N.allFinite() || !omega_N.allFinite()) return {PlanStatus::invalid_input, "non-finite UGV twist"};
+    if (dyn->predict_cloud_motion && obs.frame_seq > 0) frame_age_s = std::max(0.0, obs.t_s - obs.points_time_s);
+  }
+  // r and the raw weight sum at xi, a point in N t seconds after now; for coni_oa_dynamic also
+  // v_obs, the Eq. 7-weighted mean velocity of the points, i.e. the static-point velocity at their
+  // weighted centroid (the field is affine in the point). With predict_cloud_motion, the cloud is
+  // where N's twist carries it by then: the query goes back to the frame's N, r comes forward.
+  auto field = [&](const Eigen::Vector3d& xi, double t, double* w_raw, Eigen::Vector3d* v_obs) -> Eigen::Vector3d {
+    if (!dyn) return direction(xi, w_raw, nullptr);
+    const FramePrediction f =
+        dyn->predict_cloud_motion ? predict_frame(v_N, omega_N, frame_age_s + t) : FramePrediction{};
+    Eigen::Vector3d c;
+    const Eigen::Vector3d r0 = direction(f.R * xi + f.p, w_raw, &c);
+    *v_obs = static_point_velocity(v_N, omega_N, f.R.transpose() * (c - f.p));
+    return f.R.transpose() * r0;
+  };
   // Eq. 13, with conisim's two optional terms: the task's velocity and the escape along r.
   const double ff = p.task_feedforward ? 1.0 : 0.0;
+  const double cap = dyn && dyn->speed_cap_mps > 0.0 ? dyn->speed_cap_mps : p.speed_cap_mps;
   auto initial_velocity = [&](const Eigen::Vector3d& xi, const Eigen::Vector3d& r, double w_raw,
                               const Eigen::Vector3d& goal, const Eigen::Vector3d& goal_v) {
-    return bound_norm(ff * goal_v - p.k_p * (xi - goal) + escape_velocity(p, r, w_raw), p.speed_cap_mps);
+    return bound_norm(ff * goal_v - p.k_p * (xi - goal) + escape_velocity(p, r, w_raw), cap);
+  };
+  // M v_init (Eq. 4); coni_oa_dynamic: M (v_init - v_obs) + v_obs, the moving-obstacle form of
+  // the modulation (Khansari-Zadeh and Billard, Auton. Robots 32, 2012, Sec. 4; Huber, Billard
+  // and Slotine, RA-L 4(2), 2019), with the tail effect judged on the relative velocity.
+  auto modulated = [&](const Eigen::Vector3d& r, const Eigen::Vector3d& v_init, const Eigen::Vector3d& v_obs) {
+    if (!dyn) return Eigen::Vector3d(modulation_matrix(p, r, v_init) * v_init);
+    const Eigen::Vector3d v_rel = v_init - v_obs;
+    const Eigen::Vector3d v = modulation_matrix(p, r, v_rel) * v_rel + v_obs;
+    return dyn->max_speed_mps > 0.0 ? bound_norm(v, dyn->max_speed_mps) : v;
   };
 
   // Algorithm 2; the goal of step i is the task trajectory's point at that step's time.
   double w_raw = 0.0;
+  Eigen::Vector3d v_obs = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_last = obs.x_hat.p_NB_N;
-  Eigen::Vector3d r = direction(p_last, &w_raw);
+  Eigen::Vector3d r = field(p_last, 0.0, &w_raw, &v_obs);
   Eigen::Vector3d v_init = initial_velocity(p_last, r, w_raw, in.goal_N, in.goal_v_N);
-  Eigen::Vector3d v_last = modulation_matrix(p, r, v_init) * v_init;
+  Eigen::Vector3d v_last = modulated(r, v_init, v_obs);
   Eigen::Quaterniond q_prev = obs.x_hat.q_NB;
-  bool modulated = false;
+  bool any_modulation = false;
   for (int i = 0; i < p.horizon; ++i) {
     const Eigen::Vector3d p_ref = p_last + v_last * p.dt_s;
     const bool on_task = static_cast<std::size_t>(i) < in.task_N.size();
     const Eigen::Vector3d goal = on_task ? in.task_N[static_cast<std::size_t>(i)].p_NB_N : in.goal_N;
     const Eigen::Vector3d goal_v = on_task ? in.task_N[static_cast<std::size_t>(i)].v_NB_N : in.goal_v_N;
-    r = direction(p_ref, &w_raw);
+    r = field(p_ref, (i + 1) * p.dt_s, &w_raw, &v_obs);
     v_init = initial_velocity(p_ref, r, w_raw, goal, goal_v);
-    modulated = modulated || r.norm() > 0.0;
-    const Eigen::Vector3d v_ref = modulation_matrix(p, r, v_init) * v_init;
+    any_modulation = any_modulation || r.norm() > 0.0;
+    const Eigen::Vector3d v_ref = modulated(r, v_init, v_obs);
     const Eigen::Vector3d a_ref = (v_ref - v_last) / p.dt_s;  // Eq. 14
     Eigen::Quaterniond q_ref =
         dynamics_aware_ ? reference_attitude(p, a_ref, p_ref, v_ref, obs.n_hat) : Eigen::Quaterniond::Identity();
@@ -287,7 +373,7 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
     p_last = p_ref;
     v_last = v_ref;
   }
-  if (!modulated) return {PlanStatus::unmodulated, "no obstacle points: the trajectory is the unmodulated field"};
+  if (!any_modulation) return {PlanStatus::unmodulated, "no obstacle points: the trajectory is the unmodulated field"};
   return {PlanStatus::ok, ""};
 }
 

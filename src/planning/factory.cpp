@@ -14,6 +14,8 @@ std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config) {
   switch (config.type) {
     case PlannerType::coni_oa:
       return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
+    case PlannerType::coni_oa_dynamic:
+      return std::make_unique<ConiOaPlanner>(config.coni_oa, true, config.coni_oa_dynamic);
     case PlannerType::foa_pointmass:
       return std::make_unique<ConiOaPlanner>(config.coni_oa, false);
     case PlannerType::none:

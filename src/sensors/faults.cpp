@@ -59,4 +59,17 @@ void FaultInjector::imu(Eigen::Matrix<double, 9, 1>* n_hat) {
   }
 }
 
+bool FaultInjector::odometry(UgvOdometry* odom) {
+  if (!active()) return true;
+  if (params_.odometry_dropout_probability > 0.0 && rng_.uniform() < params_.odometry_dropout_probability) {
+    ++counts_.odometry_dropouts;
+    return false;
+  }
+  if (params_.odometry_spike_probability > 0.0 && rng_.uniform() < params_.odometry_spike_probability) {
+    odom->v_x_mps += rng_.uniform() < 0.5 ? -params_.odometry_spike_mps : params_.odometry_spike_mps;
+    ++counts_.odometry_spikes;
+  }
+  return true;
+}
+
 }  // namespace conisim

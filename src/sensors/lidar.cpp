@@ -47,12 +47,20 @@ LidarSensor::LidarSensor(const LidarParams& params, std::shared_ptr<const ScanPa
   }
 }
 
+MovingObstacle MovingObstacle::box(const Eigen::Vector3d& half_extents) {
+  return {Primitive::box(Eigen::Vector3d::Zero(), half_extents, 0.0, -4), half_extents.norm(), {}, {}};
+}
+
+MovingObstacle MovingObstacle::cylinder(double r, double hh, int obstacle) {
+  return {Primitive::cylinder(0.0, 0.0, -hh, hh, r, obstacle), std::hypot(r, hh), {}, {}};
+}
+
 namespace {
-/// Cheap cull before the exact moving-box test: does the ray pass within the box's bounding
-/// sphere (centre interpolated) before t_max? Most rays do not.
-bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
-  const Eigen::Vector3d c = box.start.p + s * (box.end.p - box.start.p);
-  const double r2 = box.half_extents.squaredNorm() * 1.0001 + 1e-9;
+/// Cheap cull before the exact moving-obstacle test: does the ray pass within the obstacle's
+/// bounding sphere (centre interpolated) before t_max? Most rays do not.
+bool ray_near(const MovingObstacle& m, double s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
+  const Eigen::Vector3d c = m.start.p + s * (m.end.p - m.start.p);
+  const double r2 = m.bound_radius_m * m.bound_radius_m * 1.0001 + 1e-9;
   const Eigen::Vector3d oc = c - o;
   const double along = oc.dot(d);
   const double dist2 = oc.squaredNorm();
@@ -64,13 +72,13 @@ bool ray_near_box(const MovingBox& box, double s, const Eigen::Vector3d& o, cons
 }  // namespace
 
 void LidarSensor::record(double t, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
-                         const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s) {
-  if (box && ray_near_box(*box, s, o_W, d_W, std::min(hit.t, params_.max_range_m))) {
-    const Pose bp = interpolate(box->start, box->end, s);
+                         const Eigen::Vector3d& d_W, RayHit hit, std::span<const MovingObstacle> moving, double s) {
+  for (const MovingObstacle& m : moving) {
+    if (!ray_near(m, s, o_W, d_W, std::min(hit.t, params_.max_range_m))) continue;
+    const Pose bp = interpolate(m.start, m.end, s);
     const Eigen::Vector3d o_b = bp.q.conjugate() * (o_W - bp.p), d_b = bp.q.conjugate() * d_W;
-    const Primitive local = Primitive::box(Eigen::Vector3d::Zero(), box->half_extents, 0.0, -4);
     double tb;
-    if (ray_intersect(local, o_b, d_b, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, -4};
+    if (ray_intersect(m.local, o_b, d_b, std::min(hit.t, params_.max_range_m), &tb)) hit = {tb, m.local.obstacle};
   }
   ++building_.rays;
   // Noise is drawn only for returns (and only the kinds configured): deterministic for a given
@@ -112,7 +120,7 @@ void LidarSensor::close_frame() {
 }
 
 void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W,
-                             const MovingBox* box) {
+                             std::span<const MovingObstacle> moving) {
   RayBatch& b = *batch_;
   b.n = static_cast<int>(end - next_ray_);
   const double rate = pattern_->rate_hz();
@@ -150,11 +158,12 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   tracer_.cast_batch(b, params_.max_range_m, hits_.data());
   for (int i = 0; i < b.n; ++i)
     record(t_ray[i], {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
-           hits_[i], box, s_ray[i]);
+           hits_[i], moving, s_ray[i]);
   next_ray_ = end;
 }
 
-void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box) {
+void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W,
+                       std::span<const MovingObstacle> moving) {
   if (!params_.enabled) return;
   const double rate = pattern_->rate_hz(), h = t1 - t0, period = 1.0 / params_.frame_rate_hz;
   auto in_step = [&](std::int64_t ray) { return static_cast<double>(ray) / rate < t1; };
@@ -164,7 +173,7 @@ void LidarSensor::cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W,
     // A batch: the rays of this step and frame, at most a batch's capacity.
     std::int64_t end = next_ray_ + 1;
     while (end - next_ray_ < RayBatch::kCapacity && in_step(end) && in_frame(end)) ++end;
-    fire_batch(end, t0, h, S0_W, S1_W, box);
+    fire_batch(end, t0, h, S0_W, S1_W, moving);
   }
   while (t1 >= frame_start_ + period - 1e-12) close_frame();  // every ray of the frame has fired
 }

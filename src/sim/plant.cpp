@@ -28,6 +28,7 @@ Plant::Plant(const Scenario& scenario)
       uav_model_(scenario.uav, scenario.sim.gravity_mps2),
       ugv_model_(scenario.ugv),
       imu_(scenario.ugv.imu, Rng(scenario.sim.seed, "imu_noise")),
+      odometry_(scenario.ugv.odometry, Rng(scenario.sim.seed, "odometry_noise")),
       faults_(scenario.faults, Rng(scenario.sim.seed, "faults")),
       estimator_(scenario.estimate, Rng(scenario.sim.seed, "estimate_noise")) {
   const InitialState& init = scenario.initial;
@@ -54,6 +55,9 @@ Plant::Plant(const Scenario& scenario)
     pattern_ = std::make_shared<const ScanPattern>(ScanPattern::build(scenario.lidar.pattern));
     tracer_ = make_ray_tracer(*world_, scenario.lidar.backend, scenario.lidar.grid_cell_m);
     lidar_ = std::make_unique<LidarSensor>(scenario.lidar, pattern_, *tracer_, Rng(scenario.sim.seed, "lidar_noise"));
+    moving_.push_back(MovingObstacle::box(0.5 * ugv_params_.body_size_m));
+    for (const MovingPrimitive& m : world_->moving())
+      moving_.push_back(MovingObstacle::cylinder(m.at_zero.radius, m.at_zero.half_height, m.at_zero.obstacle));
   }
   update_clearance();
   if (scenario.ugv_driver.type == UgvDriverType::random_goal)
@@ -68,20 +72,27 @@ Pose Plant::sensor_pose_W() const {
   return s;
 }
 
-MovingBox Plant::ugv_box_between(const UgvState& a, const UgvState& b) const {
-  MovingBox box;
-  box.half_extents = 0.5 * ugv_params_.body_size_m;
+void Plant::place_moving(const UgvState& a, const UgvState& b, double t0, double t1) {
+  MovingObstacle& box = moving_[0];
   const Eigen::Vector3d c_N = ugv_box_centre_N();
   for (auto [state, pose] : {std::pair{&a, &box.start}, std::pair{&b, &box.end}}) {
     const FrameKinematics k = ugv_model_.kinematics(*state, ugv_cmd_);
     pose->q = k.q_WN;
     pose->p = k.p_WN_W + k.q_WN * c_N;
   }
-  return box;
+  const auto moving = world_->moving();
+  for (std::size_t i = 0; i < moving.size(); ++i) {
+    moving_[i + 1].start.p = moving[i].at(t0).centre;
+    moving_[i + 1].end.p = moving[i].at(t1).centre;
+  }
 }
 
 void Plant::update_clearance() {
   clearance_ = clearance_query_->sphere(uav_.p_WB_W, uav_radius_m_);
+  for (const MovingPrimitive& m : world_->moving()) {
+    const double d = signed_distance(m.at(t_), uav_.p_WB_W) - uav_radius_m_;
+    if (d < clearance_.distance_m) clearance_ = {d, m.at_zero.obstacle};
+  }
   // The UGV body is a moving obstacle too: exact box distance in N.
   const FrameKinematics k = ugv_kinematics();
   const Primitive body = Primitive::box(ugv_box_centre_N(), 0.5 * ugv_params_.body_size_m, 0.0, -4);
@@ -114,12 +125,21 @@ void Plant::drive_ugv(double t) {
 
 void Plant::sample_imu(double t) { imu_.sample(t, true_noninertial()); }
 
+void Plant::sample_odometry(double t) { odometry_.sample(t, ugv_.v_mps, ugv_.omega_radps); }
+
 SensorData Plant::sense(double t) {
   SensorData d;
   d.t_s = t;
   d.x_hat = estimator_.estimate(true_relative());
   d.n_hat = imu_.last();
   faults_.imu(&d.n_hat);
+  const UgvOdometry& odom = odometry_.delivered(t);
+  if (odom.valid && odom.seq != odometry_seen_) {  // a sample not seen before: through the injector once
+    odometry_seen_ = odom.seq;
+    UgvOdometry o = odom;
+    if (faults_.odometry(&o)) odometry_sent_ = o;
+  }
+  d.odom = odometry_sent_;
   if (lidar_ && lidar_->frames_completed() != scans_delivered_) {
     d.scan = &faults_.frame(lidar_->last_scan());
     scans_delivered_ = lidar_->frames_completed();
@@ -143,9 +163,10 @@ bool Plant::step(double t0, double t1, double h) {
   ugv_model_.step(ugv_, ugv_cmd_, h);
   const Clock::time_point c1 = timed_ ? Clock::now() : c0;
   times_.physics_s += std::chrono::duration<double>(c1 - c0).count();
+  t_ = t1;
   if (lidar_) {
-    const MovingBox box = ugv_box_between(ugv0_, ugv_);
-    lidar_->cast(t0, t1, s0, sensor_pose_W(), &box);
+    place_moving(ugv0_, ugv_, t0, t1);
+    lidar_->cast(t0, t1, s0, sensor_pose_W(), moving_);
   }
   const Clock::time_point c2 = timed_ ? Clock::now() : c1;
   times_.lidar_s += std::chrono::duration<double>(c2 - c1).count();

@@ -45,6 +45,14 @@ const RecordedChannel kLayout[] = {
      "angular acceleration estimate (zero or differenced)",
      "x,y,z",
      {}},
+    {"/ugv/odometry",
+     4,
+     "m/s,m/s,rad/s,-",
+     "N",
+     "UGV wheel odometry the UAV stack received: N's forward and lateral speed, yaw rate; valid 0 (and zeros) "
+     "before the first sample arrives",
+     "v_x,v_y,omega_z,valid",
+     {}},
     {"/input/commanded",
      4,
      "m/s^2,rad/s",
@@ -196,6 +204,7 @@ void RunRecorder::sample(const Simulation& sim) {
   push(*c++, obs.n_hat.segment<3>(0));
   push(*c++, obs.n_hat.segment<3>(3));
   push(*c++, obs.n_hat.segment<3>(6));
+  push(*c++, Eigen::Vector4d(obs.odom.v_x_mps, obs.odom.v_y_mps, obs.odom.omega_z_radps, obs.odom.valid ? 1.0 : 0.0));
   push(*c++, Eigen::Vector4d(u.thrust_mps2, u.omega_B.x(), u.omega_B.y(), u.omega_B.z()));
   push(*c++, plant.achieved_input());
   (c++)->data.push_back(plant.clearance().distance_m);

@@ -13,6 +13,7 @@ TickPlan TickPlan::from(const SimOptions& sim, const QuadrotorParams& uav, const
   p.ugv_control = div(sim.ugv_control_rate_hz);
   p.rate_loop = div(uav.rate_loop.rate_hz);
   p.imu = div(ugv.imu.rate_hz);
+  p.odometry = div(ugv.odometry.rate_hz);
   p.record = div(sim.record_rate_hz);
   p.latency = std::llround(sim.control_latency_s * sim.physics_rate_hz);
   p.total = std::llround(sim.duration_s * sim.physics_rate_hz);
@@ -52,6 +53,7 @@ void Simulation::run_events() {
   const double t = time();
   if (tick_ % plan_.ugv_control == 0) plant_.drive_ugv(t);
   if (tick_ % plan_.imu == 0) plant_.sample_imu(t);
+  if (tick_ % plan_.odometry == 0) plant_.sample_odometry(t);
   if (tick_ % plan_.control == 0) {
     pending_.emplace_back(tick_ + plan_.latency, stack_.step(plant_.sense(t)));
     monitor_.on_control_tick(t, plant_, stack_);

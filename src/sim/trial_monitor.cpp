@@ -26,7 +26,8 @@ TrialMonitor::TrialMonitor(const Scenario& scenario, const TickPlan& plan, const
       ugv_start_xy_W_(scenario.initial.ugv_xy_W_m),
       total_ticks_(plan.total),
       tracking_transient_s_(scenario.sim.tracking_transient_s),
-      reference_query_(std::make_unique<ClearanceQuery>(plant.world())) {
+      reference_query_(std::make_unique<ClearanceQuery>(plant.world())),
+      world_(&plant.world()) {
   // Room for any planner's horizon: the copies below then never allocate.
   tick_view_.plan_p_N.reserve(kMaxPlanPoints);
   at_min_.plan_p_N.reserve(kMaxPlanPoints);
@@ -141,6 +142,8 @@ void TrialMonitor::diagnose_minimum(TrialMetrics* m) const {
     m->min_clearance_plan_clearance_m = plan_min;
   }
   if (!std::isfinite(clearance_min_.distance_m) || !at_min_.p_WB_W.allFinite()) return;
+  // The gradient below is the static world's: a minimum at a moving obstacle keeps NaN speeds.
+  if (world_->is_moving(clearance_min_.obstacle)) return;
   // The clearance's gradient at the UAV's centre, by central differences (h = 1 mm; the world is
   // static in W, so the stored position gives the same field as at the time).
   const double h = 1e-3;

@@ -39,6 +39,7 @@ ControlInput UavStack::step(const SensorData& in) {
     last_good_imu_ = obs_.n_hat;
   else
     obs_.n_hat = last_good_imu_, ++rejected_imu_;
+  obs_.odom = in.odom;
   assembler_.push_estimate(t, obs_.x_hat);
   if (in.scan) {
     const Clock::time_point tp = Clock::now();

@@ -79,6 +79,12 @@ void WorldParams::validate() const {
   within("primitives", [&] { primitives.validate(); });
   if (source == WorldSource::octomap && octomap_file.empty())
     throw ValidationError("octomap_file", "source: octomap needs a .bt or .ot file");
+  check_rows(moving_cylinders, 7, "moving_cylinders", "[x, y, z_lo, z_hi, radius, vx, vy]");
+  for (std::size_t i = 0; i < moving_cylinders.size(); ++i) {
+    const auto& r = moving_cylinders[i];
+    if (!(r[4] > 0.0)) throw ValidationError("moving_cylinders[" + std::to_string(i) + "]", "radius must be > 0");
+    if (!(r[3] > r[2])) throw ValidationError("moving_cylinders[" + std::to_string(i) + "]", "z_hi must be above z_lo");
+  }
 }
 
 void World::add(const Primitive& p) {
@@ -223,6 +229,9 @@ World build_world(const WorldParams& params, Rng& rng) {
     }
   }
   w.set_ground_in_lidar(params.ground_in_lidar);
+  for (const auto& r : params.moving_cylinders)
+    w.add_moving({Primitive::cylinder(r[0], r[1], r[2], r[3], r[4], w.add_obstacle(ShapeType::cylinder, false)),
+                  Eigen::Vector3d(r[5], r[6], 0.0)});
   return w;
 }
 

@@ -43,6 +43,53 @@ TEST_F(CampaignRun, TwoWorkerProcessesGiveTheRecordsOfOne) {
   EXPECT_EQ(h5.number_attribute("/", "complete"), 1.0);
 }
 
+// A campaign's trials load the configuration it started with (DIR/base_resolved.yaml), not the
+// files as they are when each trial starts: a configuration edited while a campaign runs, or
+// before it resumes, must not change a trial (a campaign once lost half its trials that way).
+TEST_F(CampaignRun, EditingTheConfigurationDuringACampaignChangesNoTrial) {
+  const fs::path base = dir_ / "base.yaml";
+  auto write_base = [&](double k_p) {
+    // scenarios/leader_following_sparse.yaml with one gain set here (the parameter sets are the
+    // binary's embedded copies: the scratch directory has no configs/).
+    std::ofstream(base) << "include: [sim, uav, estimate, lidar, perception, planners, task, mpc, ugv_driver, "
+                        << "forest_sparse, ugv_slow, trial]\ntask:\n  type: leader_following\n"
+                        << "planner:\n  coni_oa:\n    k_p: " << k_p << "\n";
+  };
+  write_base(5.0);
+  const fs::path spec = dir_ / "edit.yaml";
+  std::ofstream(spec) << "campaign:\n  name: edit\n  base: base.yaml\n  seed: 3\n  trials: 2\n"
+                      << "  set: [sim.duration_s=2.5]\n  matrix:\n"
+                      << "    - {axis: planner, paired: true, key: planner.type, values: [coni_oa]}\n";
+  const auto reference = run(spec, dir_ / "ref", 1);
+  ASSERT_EQ(reference.size(), 2u);
+  // The same campaign cut after its first trial: the journal keeps one record, the snapshot stays.
+  const fs::path cut = dir_ / "cut";
+  run(spec, cut, 1);
+  {
+    std::ifstream in(cut / "journal.tsv");
+    std::string header, first;
+    std::getline(in, header), std::getline(in, first);
+    in.close();
+    std::ofstream(cut / "journal.tsv") << header << "\n" << first << "\n";
+  }
+  fs::remove(cut / "campaign.h5");
+  write_base(0.5);  // a gain that changes every trajectory
+  const CampaignSpec s = load_campaign(spec);
+  CampaignRunOptions o;
+  o.out_dir = cut;
+  std::ostringstream log;
+  const CampaignRunSummary summary = run_campaign(s, o, log);
+  EXPECT_EQ(summary.already_done, 1);
+  EXPECT_NE(log.str().find("changed since the campaign started"), std::string::npos) << log.str();
+  expect_same_records(reference,
+                      read_journal(cut / "journal.tsv", campaign_fingerprint(s, o), expand_campaign(s)).records);
+  // The header holds the snapshot, and a fresh campaign takes the files as they are now.
+  io::H5Reader h5(cut / "campaign.h5");
+  EXPECT_NE(h5.text("/header/base_resolved_yaml").find("k_p: 5"), std::string::npos);
+  const auto fresh = run(spec, dir_ / "fresh", 1);
+  EXPECT_NE(without_timings(fresh[0]), without_timings(reference[0]));
+}
+
 // The determinism contract (docs/robustness.md): one seed, one set of records, whatever the
 // run -- again, with another worker count, or cut into shards and merged. All four planners and
 // the fault injector draw on their random streams, so any shared or global RNG would show.

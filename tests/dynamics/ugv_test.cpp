@@ -92,5 +92,58 @@ TEST(Ugv, ImuNoiseHasConfiguredSigma) {
   EXPECT_NEAR(std::sqrt(s2 / n), 0.05, 0.001);
 }
 
+// Odometry: 20,000 samples, so the sample mean is within 4 sigma / sqrt(n) = 0.9 mm/s of its
+// expectation and the sample sigma within 2 % of the configured one (its standard error is
+// sigma / sqrt(2n) = 0.5 %).
+TEST(UgvOdometry, NoiseScaleAndBiasHaveTheirConfiguredStatistics) {
+  OdometryParams p;
+  p.speed_scale_error = 0.05, p.speed_bias_mps = -0.02;
+  p.yaw_rate_scale_error = -0.1, p.yaw_rate_bias_radps = 0.01;
+  p.latency_s = 0.0;
+  OdometrySensor odom(p, Rng(7));
+  const int n = 20000;
+  const double v = 1.2, w = 0.4;
+  double sx = 0, sxx = 0, sy = 0, syy = 0, sw = 0, sww = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / p.rate_hz;
+    odom.sample(t, v, w);
+    const UgvOdometry& o = odom.delivered(t);
+    ASSERT_TRUE(o.valid);
+    ASSERT_EQ(o.seq, i + 1);
+    sx += o.v_x_mps, sxx += o.v_x_mps * o.v_x_mps;
+    sy += o.v_y_mps, syy += o.v_y_mps * o.v_y_mps;
+    sw += o.omega_z_radps, sww += o.omega_z_radps * o.omega_z_radps;
+  }
+  const auto mean = [&](double s1) { return s1 / n; };
+  const auto sd = [&](double s1, double s2) { return std::sqrt(s2 / n - (s1 / n) * (s1 / n)); };
+  EXPECT_NEAR(mean(sx), 1.05 * v - 0.02, 4 * p.speed_noise_sigma_mps / std::sqrt(n));
+  EXPECT_NEAR(mean(sy), 0.0, 4 * p.speed_noise_sigma_mps / std::sqrt(n));  // a unicycle does not slip
+  EXPECT_NEAR(mean(sw), 0.9 * w + 0.01, 4 * p.yaw_rate_noise_sigma_radps / std::sqrt(n));
+  EXPECT_NEAR(sd(sx, sxx), p.speed_noise_sigma_mps, 0.02 * p.speed_noise_sigma_mps);
+  EXPECT_NEAR(sd(sy, syy), p.speed_noise_sigma_mps, 0.02 * p.speed_noise_sigma_mps);
+  EXPECT_NEAR(sd(sw, sww), p.yaw_rate_noise_sigma_radps, 0.02 * p.yaw_rate_noise_sigma_radps);
+}
+
+TEST(UgvOdometry, ASampleArrivesOnlyAfterItsLatency) {
+  OdometryParams p;
+  p.speed_noise_sigma_mps = p.yaw_rate_noise_sigma_radps = 0.0;
+  p.rate_hz = 50.0, p.latency_s = 0.05;  // 2.5 periods in flight
+  OdometrySensor odom(p, Rng(1));
+  EXPECT_FALSE(odom.delivered(0.0).valid);
+  for (int i = 0; i < 100; ++i) {
+    const double t = i * 0.02;
+    odom.sample(t, 0.1 * i, 0.0);  // the sample taken at t reads 0.1 i
+    const UgvOdometry& o = odom.delivered(t);
+    if (t < p.latency_s - 1e-12) {
+      EXPECT_FALSE(o.valid) << t;
+      continue;
+    }
+    // The newest sample at least 0.05 s old: taken at step i - 3 (0.06 s ago; i - 2 is 0.04 s old).
+    ASSERT_TRUE(o.valid) << t;
+    EXPECT_NEAR(o.stamp_s, (i - 3) * 0.02, 1e-12) << t;
+    EXPECT_NEAR(o.v_x_mps, 0.1 * (i - 3), 1e-12) << t;
+  }
+}
+
 }  // namespace
 }  // namespace conisim

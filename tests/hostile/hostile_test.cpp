@@ -795,7 +795,8 @@ std::vector<Case> journal_cases() {
     k.exit_status = 0;
     k.message = name == "a_repeated_record" ? "1 journal line discarded (1 duplicate)" : "journal line";
     k.time_limit_s = 60.0;
-    k.may_change = {"o/journal.tsv", "o/campaign.h5", "o/campaign.lock"};
+    // The resume also keeps the configuration it runs in o/base_resolved.yaml (docs/campaign.md).
+    k.may_change = {"o/journal.tsv", "o/campaign.h5", "o/campaign.lock", "o/base_resolved.yaml"};
     k.check = [](const fs::path& d, const std::string& out, const std::string&) {
       EXPECT_NE(out.find("\"finished\":2"), std::string::npos) << out;
       EXPECT_TRUE(fs::exists(d / "o" / "campaign.h5"));

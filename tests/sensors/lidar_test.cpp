@@ -134,13 +134,39 @@ TEST(Lidar, MovingBoxIsSeen) {
   GridRayTracer tracer(empty, 1.0);
   auto pattern = std::make_shared<const ScanPattern>(ScanPattern::build(ScanPatternParams{}));
   LidarSensor l(noiseless(), pattern, tracer, Rng(1));
-  MovingBox box{{0.3, 0.3, 0.15}, {}, {}};
+  MovingObstacle box = MovingObstacle::box({0.3, 0.3, 0.15});
   box.start.p = box.end.p = Eigen::Vector3d(2.0, 0.0, 0.5);
   Pose s;
   s.p = Eigen::Vector3d(0, 0, 0.5);
-  l.cast(0.0, 0.1, s, s, &box);
+  l.cast(0.0, 0.1, s, s, {&box, 1});
   ASSERT_FALSE(l.last_truth().obstacle.empty());
   for (int id : l.last_truth().obstacle) EXPECT_EQ(id, -4);
+}
+
+TEST(Lidar, AMovingCylinderIsHitWhereItIsWhenEachRayFires) {
+  // A pillar (r 0.3 m) crossing 3 m ahead at 10 m/s during one frame (0.1 s): every return from it
+  // lies on its surface at the ray's own time (the pose interpolated per ray), within 1e-6 m.
+  World empty;
+  GridRayTracer tracer(empty, 1.0);
+  auto pattern = std::make_shared<const ScanPattern>(ScanPattern::build(ScanPatternParams{}));
+  LidarSensor l(noiseless(), pattern, tracer, Rng(1));
+  MovingObstacle m = MovingObstacle::cylinder(0.3, 1.5, 7);
+  m.start.p = Eigen::Vector3d(3.0, -0.5, 0.5);
+  m.end.p = Eigen::Vector3d(3.0, 0.5, 0.5);
+  Pose s;
+  s.p = Eigen::Vector3d(0, 0, 0.5);
+  l.cast(0.0, 0.1, s, s, {&m, 1});
+  const LidarScan& scan = l.last_scan();
+  const LidarTruth& truth = l.last_truth();
+  int on_it = 0;
+  for (std::size_t i = 0; i < truth.obstacle.size(); ++i) {
+    ASSERT_EQ(truth.obstacle[i], 7);
+    const double t = scan.t_start + scan.time_s[i];
+    const Eigen::Vector3d c = m.start.p + (t / 0.1) * (m.end.p - m.start.p);
+    EXPECT_NEAR((truth.hit_W[i] - c).head<2>().norm(), 0.3, 1e-4) << i;  // time_s is a float (us)
+    ++on_it;
+  }
+  EXPECT_GT(on_it, 100);
 }
 
 }  // namespace

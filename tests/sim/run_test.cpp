@@ -36,6 +36,7 @@ const std::vector<std::pair<std::string, std::size_t>> kDocumented = {
     {"/noninertial/measured/a_imu_N", 3},
     {"/noninertial/measured/omega_N", 3},
     {"/noninertial/measured/beta_N", 3},
+    {"/ugv/odometry", 4},
     {"/input/commanded", 4},
     {"/input/achieved", 4},
     {"/uav/clearance_m", 1},

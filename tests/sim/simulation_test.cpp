@@ -419,6 +419,39 @@ TEST(SimulationTask, APillarOnTheTaskPathIsAvoidedOnlyWithAPlanner) {
   EXPECT_LT((escape.plant().true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);  // back on its point
 }
 
+TEST(SimulationTask, APillarSweepingThroughTheHeldPointIsAvoidedOnlyWithTheObstacleVelocity) {
+  // scenarios/pillar_sweep.yaml: the fast UGV (1.5 m/s) carries the leader-following point past a
+  // pillar 0.1 m off its line, so in N the pillar comes at 1.5 m/s. CoNi-OA, published or with
+  // conisim's additions, collides (M v_init with v_init ~ 0). coni_oa_dynamic, with N's velocity
+  // from the UGV's odometry (Husky-like noise) and conisim's planar field, keeps clear (measured
+  // 0.32 m) and returns to its point; without the cloud's predicted motion it collides. With the
+  // published 3D field it collides too, 2 mm inside the rule (docs/coni_oa_dynamic.md).
+  for (const char* form : {"planner.coni_oa.paper_form=true", "planner.coni_oa.paper_form=false"}) {
+    const Simulation published = run_scenario_file("pillar_sweep.yaml", {"planner.type=coni_oa", form});
+    EXPECT_EQ(published.outcome(), TrialOutcome::collision) << form << ": " << published.outcome_message();
+  }
+  const Simulation dynamic = run_scenario_file("pillar_sweep.yaml");
+  EXPECT_EQ(dynamic.outcome(), TrialOutcome::completed) << dynamic.outcome_message();
+  EXPECT_GE(dynamic.metrics().min_clearance_m, 0.25);
+  EXPECT_LT((dynamic.plant().true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);
+  const Simulation frozen =
+      run_scenario_file("pillar_sweep.yaml", {"planner.coni_oa_dynamic.predict_cloud_motion=false"});
+  EXPECT_EQ(frozen.outcome(), TrialOutcome::collision) << frozen.outcome_message();
+}
+
+TEST(SimulationTask, APillarMovingInTheWorldIsSeenAndCollidesWhenItsMotionIsUnknown) {
+  // scenarios/pillar_moving.yaml: the UGV at rest, a pillar crossing the held point at 1.5 m/s in
+  // W. The LiDAR sees it and the clearance counts it: `none` collides when the sphere rule's 0.1 m
+  // is reached, at (9 - 1 - sqrt(0.55^2 - 0.1^2)) / 1.5 = 4.97 s. From N's twist every point is
+  // static, so coni_oa_dynamic is CoNi-OA at a goal at rest here, and is carried into it too.
+  const Simulation none = run_scenario_file("pillar_moving.yaml", {"planner.type=none"});
+  ASSERT_EQ(none.outcome(), TrialOutcome::collision) << none.outcome_message();
+  EXPECT_NEAR(none.outcome_time(), 4.97, 0.05);
+  const Simulation dynamic = run_scenario_file("pillar_moving.yaml");
+  EXPECT_EQ(dynamic.outcome(), TrialOutcome::collision) << dynamic.outcome_message();
+  EXPECT_GT(dynamic.stack().observation().points_N.size(), 0u);
+}
+
 TEST(SimulationTask, WorldFrameNavigationCrossesASparseForest) {
   // scenarios/navigation_sparse.yaml: the UGV at rest, 100 pillars between the UAV and its goal
   // 22 m away; seed 1 (measured: arrives after 22.3 s, minimum clearance 0.19 m). Not every map

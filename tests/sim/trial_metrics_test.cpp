@@ -37,6 +37,8 @@ TEST(TrialMetrics, RunMetricsKeepTheirNamesAndOrder) {
                                              "faults_empty_frames",
                                              "faults_nonfinite_imu",
                                              "faults_imu_spikes",
+                                             "faults_odometry_dropouts",
+                                             "faults_odometry_spikes",
                                              "rejected_points",
                                              "rejected_imu",
                                              "min_centre_clearance_m",

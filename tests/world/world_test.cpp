@@ -146,5 +146,41 @@ TEST(World, MalformedOctomapFilesGetAClearError) {
   fs::remove(f);
 }
 
+TEST(World, MovingCylindersFollowTheStaticObstaclesAndMoveAtTheirVelocity) {
+  WorldParams p;
+  p.source = WorldSource::primitives;
+  p.primitives.cylinders = {{0.0, 0.0, 0.0, 3.0, 0.25}};
+  p.moving_cylinders = {{9.0, 0.9, 0.0, 3.0, 0.25, -1.5, 0.5}};
+  p.validate();
+  Rng rng(1);
+  const World w = build_world(p, rng);
+  ASSERT_EQ(w.obstacles().size(), 2u);
+  ASSERT_EQ(w.moving().size(), 1u);
+  EXPECT_FALSE(w.is_moving(0));
+  EXPECT_TRUE(w.is_moving(1));
+  EXPECT_EQ(w.primitives().size(), 1u);  // the static geometry alone: FCL and the ray tracer's grid
+  const Primitive at2 = w.moving()[0].at(2.0);
+  EXPECT_NEAR((at2.centre - Eigen::Vector3d(6.0, 1.9, 1.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(signed_distance(at2, Eigen::Vector3d(6.0, 2.9, 1.0)), 0.75, 1e-12);
+}
+
+TEST(World, MalformedMovingCylindersAreRejectedWithTheirRow) {
+  for (const auto& [row, what] : std::vector<std::pair<std::vector<double>, std::string>>{
+           {{9.0, 0.9, 0.0, 3.0, 0.25, -1.5}, "expected 7 numbers"},
+           {{9.0, 0.9, 0.0, 3.0, 0.0, -1.5, 0.0}, "radius"},
+           {{9.0, 0.9, 3.0, 1.0, 0.25, -1.5, 0.0}, "z_hi"},
+           {{9.0, 0.9, 0.0, 3.0, 0.25, std::nan(""), 0.0}, "finite"}}) {
+    WorldParams p;
+    p.moving_cylinders = {{0.0, 0.0, 0.0, 1.0, 0.1, 0.0, 0.0}, row};
+    try {
+      p.validate();
+      ADD_FAILURE() << what;
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.key, "moving_cylinders[1]");
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace conisim

@@ -53,6 +53,7 @@ struct CampaignRunFacts {
   int jobs = 1;
   TimeSeriesMode time_series = TimeSeriesMode::none;
   std::filesystem::path series_dir;  // per-trial run files (INDEX.h5) to copy into /series
+  std::string base_resolved_yaml;    // the configuration every trial loaded (DIR/base_resolved.yaml)
 };
 
 /// Writes campaign.h5 (atomically) from the records (sorted by index here); returns how many

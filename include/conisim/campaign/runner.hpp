@@ -62,7 +62,10 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
 /// the mode keeps the trial (failures: every outcome but success). Anything going wrong inside the
 /// trial is its record (ran = 0 and the message), except io::WriteError for its series file: the
 /// disk, not the trial, so it throws and the trial gets no record.
+/// `base_yaml`: the campaign's snapshot of its resolved base scenario, which the trial loads
+/// instead of the files (null: spec.base from the files, as they are now).
 TrialRecord run_campaign_trial(const CampaignSpec& spec, const CampaignTrial& trial,
-                               const std::filesystem::path& series_h5 = {}, TimeSeriesMode mode = TimeSeriesMode::none);
+                               const std::filesystem::path& series_h5 = {}, TimeSeriesMode mode = TimeSeriesMode::none,
+                               const std::string* base_yaml = nullptr);
 
 }  // namespace conisim

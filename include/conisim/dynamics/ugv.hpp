@@ -4,9 +4,12 @@
 // Truth side only; the UAV stack sees nothing of this but the IMU output.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "conisim/core/fields.hpp"
+#include "conisim/dynamics/ugv_odometry.hpp"
 #include "conisim/math/rng.hpp"
 
 namespace conisim {
@@ -42,6 +45,37 @@ struct ImuParams {
   }
 };
 
+/// The UGV's wheel odometry: its body twist in N, as a differential-drive controller publishes it
+/// (ros_controllers' diff_drive_controller). Defaults from a commodity UGV's published
+/// configuration, Clearpath's Husky (husky/husky, husky_control/config/control.yaml): publish_rate
+/// 50 Hz and twist_covariance_diagonal 0.001 (m/s)^2 on v_x and 0.03 (rad/s)^2 on omega_z, i.e. the
+/// sigmas below; its velocity_rolling_window_size of 2 samples at that rate sets the latency (one
+/// period). Systematic errors (scale, bias) default to a calibrated base (Borenstein and Feng, IEEE
+/// Trans. Robot. Autom. 12(6), 1996: unequal wheel diameters and an uncertain effective wheelbase
+/// are the dominant ones, and they are calibrated out); docs/coni_oa_dynamic.md measures how much
+/// they matter. The unicycle has no slip, so the lateral speed is zero plus its noise.
+struct OdometryParams {
+  double rate_hz = 50.0;                      // publication rate (Hz); divides the physics rate
+  double speed_noise_sigma_mps = 0.0316;      // white noise on v_x and v_y per sample (m/s)
+  double yaw_rate_noise_sigma_radps = 0.173;  // white noise on omega_z per sample (rad/s)
+  double speed_bias_mps = 0.0;                // constant offset on v_x (m/s)
+  double yaw_rate_bias_radps = 0.0;           // constant offset on omega_z (rad/s)
+  double speed_scale_error = 0.0;             // v_x measured = (1 + e) v_x: wheel radius error (-)
+  double yaw_rate_scale_error = 0.0;          // omega_z measured = (1 + e) omega_z: wheelbase error (-)
+  double latency_s = 0.02;                    // from measurement to the UAV stack (s)
+
+  template <class A> void visit(A& a) {
+    a("rate_hz", rate_hz, "Hz", Check::positive());
+    a("speed_noise_sigma_mps", speed_noise_sigma_mps, "m/s", Check::non_negative());
+    a("yaw_rate_noise_sigma_radps", yaw_rate_noise_sigma_radps, "rad/s", Check::non_negative());
+    a("speed_bias_mps", speed_bias_mps, "m/s", Check::any());
+    a("yaw_rate_bias_radps", yaw_rate_bias_radps, "rad/s", Check::any());
+    a("speed_scale_error", speed_scale_error, "-", Check{-1.0, 10.0, true, true});
+    a("yaw_rate_scale_error", yaw_rate_scale_error, "-", Check{-1.0, 10.0, true, true});
+    a("latency_s", latency_s, "s", Check{0.0, 10.0, true, true});
+  }
+};
+
 struct UgvParams {
   Eigen::Vector3d body_size_m{0.60, 0.45, 0.30};  // box length, width, height (m)
   double frame_height_m = 0.30;                   // N's origin (deck top centre) above ground (m)
@@ -52,6 +86,7 @@ struct UgvParams {
   double velocity_time_constant_s = 0.2;          // speed tracking lag (s)
   double yaw_rate_time_constant_s = 0.1;          // yaw-rate tracking lag (s)
   ImuParams imu;
+  OdometryParams odometry;
 
   template <class A> void visit(A& a) {
     a("body_size_m", body_size_m, "m", Check::positive());
@@ -63,6 +98,7 @@ struct UgvParams {
     a("velocity_time_constant_s", velocity_time_constant_s, "s", Check::positive());
     a("yaw_rate_time_constant_s", yaw_rate_time_constant_s, "s", Check::positive());
     a("imu", imu);
+    a("odometry", odometry);
   }
 };
 
@@ -126,6 +162,25 @@ class ImuSensor {
   Eigen::Vector3d prev_omega_ = Eigen::Vector3d::Zero();
   double prev_t_ = 0.0;
   bool primed_ = false;
+};
+
+/// Wheel odometry sampled at its rate, delivered after its latency. Mutable workspace with its
+/// own random stream; the delay line is sized at construction (no allocation per sample).
+class OdometrySensor {
+ public:
+  OdometrySensor(const OdometryParams& params, Rng rng);
+  /// Measures the true forward speed (m/s) and yaw rate (rad/s) at simulated time t.
+  void sample(double t, double v_true_mps, double omega_true_radps);
+  /// The newest sample whose latency has passed at time t; `valid` false before the first.
+  const UgvOdometry& delivered(double t);
+
+ private:
+  OdometryParams params_;
+  Rng rng_;
+  std::vector<UgvOdometry> line_;  // ring of the samples still in flight, oldest at head_
+  std::size_t head_ = 0, size_ = 0;
+  std::int64_t seq_ = 0;
+  UgvOdometry delivered_;
 };
 
 }  // namespace conisim

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "conisim/dynamics/relative.hpp"
+#include "conisim/dynamics/ugv_odometry.hpp"
 
 namespace conisim {
 
@@ -15,6 +16,7 @@ struct Observation {
   RelativeState x_hat;                 // estimate of B relative to N (mocap-like)
   Eigen::Matrix<double, 9, 1> n_hat =  // measured [a_IMU_N; Omega_N; beta_N] (m/s^2, rad/s, rad/s^2)
       Eigen::Matrix<double, 9, 1>::Zero();
+  UgvOdometry odom;                       // N's own twist from the UGV's wheels (valid false: none yet)
   std::vector<Eigen::Vector3f> points_N;  // the latest LiDAR frame in N (self-filtered, downsampled) (m)
   double points_time_s = 0.0;             // end time of that frame (s)
   std::int64_t frame_seq = 0;             // frames delivered so far (0: none yet)

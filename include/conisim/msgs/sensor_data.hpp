@@ -6,6 +6,7 @@
 
 #include "conisim/dynamics/relative.hpp"
 #include "conisim/msgs/lidar_scan.hpp"
+#include "conisim/dynamics/ugv_odometry.hpp"
 
 namespace conisim {
 
@@ -14,6 +15,7 @@ struct SensorData {
   RelativeState x_hat;                      // relative-state estimate of B in N (mocap-like)
   Eigen::Matrix<double, 9, 1> n_hat =       // UGV IMU [a_IMU_N; Omega_N; beta_N] as received (m/s^2, rad/s,
       Eigen::Matrix<double, 9, 1>::Zero();  // rad/s^2); may be non-finite when a driver fault is injected
+  UgvOdometry odom;                         // the UGV's wheel odometry, latest delivered
   const LidarScan* scan = nullptr;          // a LiDAR frame completed since the last tick, else null
   std::int64_t scan_seq = 0;                // frames completed so far (identifies `scan`)
 };

@@ -5,6 +5,7 @@
 // double-precision reference implementation of every step.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <span>
 
 #include "conisim/planning/planner.hpp"
@@ -55,13 +56,40 @@ struct ConiOaParams {
   }
 };
 
+/// Where coni_oa_dynamic takes N's angular velocity Omega from.
+enum class OmegaSource { imu, odometry };
+inline constexpr EnumLabel<OmegaSource> kOmegaSourceLabels[] = {{OmegaSource::imu, "imu"},
+                                                                {OmegaSource::odometry, "odometry"}};
+inline std::span<const EnumLabel<OmegaSource>> enum_labels(OmegaSource) { return kOmegaSourceLabels; }
+
+/// coni_oa_dynamic's own options (docs/coni_oa_dynamic.md); the field's gains are coni_oa's. Not
+/// the paper's method: the modulation acts on the velocity relative to the obstacles, whose
+/// velocity in N follows from N's twist, v_o = -(v_N + Omega x xi_o), for points fixed in the world.
+struct DynamicFieldParams {
+  OmegaSource omega_source = OmegaSource::imu;  // the IMU's gyro (3D, 200 Hz) or the odometry's yaw rate
+  /// Over the horizon, and from the LiDAR frame's time to now, the cloud moves rigidly with N's
+  /// twist (held constant); false: the cloud stays where the frame saw it, as in CoNi-OA.
+  bool predict_cloud_motion = true;
+  double speed_cap_mps = 0.0;  // bound() of v_init (Eq. 13) (m/s); 0: coni_oa's speed_cap_mps
+  double max_speed_mps = 0.0;  // clip of the modulated velocity (m/s); 0: none
+
+  template <class A> void visit(A& a) {
+    a("omega_source", omega_source, "", Check::any());
+    a("predict_cloud_motion", predict_cloud_motion, "", Check::any());
+    a("speed_cap_mps", speed_cap_mps, "m/s", Check::non_negative());
+    a("max_speed_mps", max_speed_mps, "m/s", Check::non_negative());
+  }
+};
+
 /// The parameters a planner built from `p` runs with: `p`, or with paper_form its published form.
 ConiOaParams effective_params(const ConiOaParams& p);
 
 /// Weighted reference direction r(xi) of Eqs. 5-7 over the points (m, in N). `raw_weight_sum`,
-/// when given, receives the sum of the w_hat_o of Eq. 7 before Eq. 6's normalisation.
+/// when given, receives the sum of the w_hat_o of Eq. 7 before Eq. 6's normalisation; `centroid`
+/// the points' mean under those weights, sum w_o xi_o / sum w_o (m; xi itself without points).
 Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d& xi,
-                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum = nullptr);
+                                    std::span<const Eigen::Vector3f> points, double* raw_weight_sum = nullptr,
+                                    Eigen::Vector3d* centroid = nullptr);
 /// Points as structure-of-arrays floats, the layout the vectorised kernel reads. Reused storage.
 struct PointsSoA {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
@@ -77,7 +105,7 @@ struct PointsSoA {
 /// floor shift reruns the pass. Needs power_s == 2 (the paper's setting); within 1e-5 relative of
 /// the double path (test ConiOa.SimdPathMatchesTheDoubleReference).
 Eigen::Vector3d reference_direction_simd(const ConiOaParams& p, const Eigen::Vector3d& xi, PointsSoA& points,
-                                         double* raw_weight_sum = nullptr);
+                                         double* raw_weight_sum = nullptr, Eigen::Vector3d* centroid = nullptr);
 /// conisim's escape velocity (not in the paper): escape_speed along r / max(1, |r|), faded in as
 /// the raw weight sum rises from escape_onset to w_max (where Eq. 6 saturates).
 Eigen::Vector3d escape_velocity(const ConiOaParams& p, const Eigen::Vector3d& r, double raw_weight_sum);
@@ -91,21 +119,40 @@ double lambda_t(double r_norm);
 Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& r, const Eigen::Vector3d& v);
 /// bound() of Eq. 13: the vector clipped to norm `cap` (the paper: 1).
 Eigen::Vector3d bound_norm(const Eigen::Vector3d& x, double cap = 1.0);
+/// Pose of N(t) in N(0) under N's body twist held constant: v (m/s) and Omega (rad/s), both in N,
+/// over t (s): the SE(3) exponential. A point fixed in the world at x0 in N(0) is at
+/// R^T (x0 - p) in N(t).
+struct FramePrediction {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+FramePrediction predict_frame(const Eigen::Vector3d& v_N, const Eigen::Vector3d& omega_N, double t);
+/// Velocity in N of a point fixed in the world at xi_o in N (m/s): -(v_N + Omega x xi_o).
+inline Eigen::Vector3d static_point_velocity(const Eigen::Vector3d& v_N, const Eigen::Vector3d& omega_N,
+                                             const Eigen::Vector3d& xi_o) {
+  return -(v_N + omega_N.cross(xi_o));
+}
+
 /// Reference attitude from the modulated acceleration (Eq. 15, cone limit, x_C = N's x axis).
 Eigen::Quaterniond reference_attitude(const ConiOaParams& p, const Eigen::Vector3d& a_ref, const Eigen::Vector3d& p_ref,
                                       const Eigen::Vector3d& v_ref, const Eigen::Matrix<double, 9, 1>& n);
 
 class ConiOaPlanner final : public LocalPlanner {
  public:
-  /// `dynamics_aware` false gives the foa_pointmass ablation: same field, level attitude.
-  explicit ConiOaPlanner(const ConiOaParams& params, bool dynamics_aware = true)
-      : params_(effective_params(params)), dynamics_aware_(dynamics_aware) {}
-  const char* name() const override { return dynamics_aware_ ? "coni_oa" : "foa_pointmass"; }
+  /// `dynamics_aware` false gives the foa_pointmass ablation: same field, level attitude. With
+  /// `dynamic`, coni_oa_dynamic: the moving-obstacle form xi_dot = M (v_init - v_obs) + v_obs.
+  explicit ConiOaPlanner(const ConiOaParams& params, bool dynamics_aware = true,
+                         std::optional<DynamicFieldParams> dynamic = std::nullopt)
+      : params_(effective_params(params)), dynamics_aware_(dynamics_aware), dynamic_(dynamic) {}
+  const char* name() const override {
+    return dynamic_ ? "coni_oa_dynamic" : (dynamics_aware_ ? "coni_oa" : "foa_pointmass");
+  }
   PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
 
  private:
   ConiOaParams params_;
   bool dynamics_aware_;
+  std::optional<DynamicFieldParams> dynamic_;
   PointsSoA soa_;  // workspace
 };
 

@@ -17,18 +17,24 @@ namespace conisim {
 /// mass (Eq. 4) with a level attitude, i.e. without the dynamics-aware orientation of Eq. 15 (an
 /// ablation). none: the reference is the task goal itself, no avoidance. ego_planner, vo, avo:
 /// the paper's baselines (docs/baselines.md), planning in N as if it were inertial.
-enum class PlannerType { coni_oa, foa_pointmass, none, ego_planner, vo, avo };
-inline constexpr EnumLabel<PlannerType> kPlannerTypeLabels[] = {
-    {PlannerType::coni_oa, "coni_oa"}, {PlannerType::foa_pointmass, "foa_pointmass"},
-    {PlannerType::none, "none"},       {PlannerType::ego_planner, "ego_planner"},
-    {PlannerType::vo, "vo"},           {PlannerType::avo, "avo"}};
+/// coni_oa_dynamic: beyond the paper, CoNi-OA modulating the velocity relative to the obstacles,
+/// whose motion in N follows from the UGV's odometry (docs/coni_oa_dynamic.md).
+enum class PlannerType { coni_oa, foa_pointmass, none, ego_planner, vo, avo, coni_oa_dynamic };
+inline constexpr EnumLabel<PlannerType> kPlannerTypeLabels[] = {{PlannerType::coni_oa, "coni_oa"},
+                                                                {PlannerType::foa_pointmass, "foa_pointmass"},
+                                                                {PlannerType::none, "none"},
+                                                                {PlannerType::ego_planner, "ego_planner"},
+                                                                {PlannerType::vo, "vo"},
+                                                                {PlannerType::avo, "avo"},
+                                                                {PlannerType::coni_oa_dynamic, "coni_oa_dynamic"}};
 inline std::span<const EnumLabel<PlannerType>> enum_labels(PlannerType) { return kPlannerTypeLabels; }
 
 struct PlannerConfig {
   PlannerType type = PlannerType::coni_oa;
-  ConiOaParams coni_oa;       // also used by foa_pointmass; horizon and dt also by none
-  ReferenceParams reference;  // the baselines' output grid and flatness step
-  GridMapParams grid_map;     // the baselines' local grid map
+  ConiOaParams coni_oa;                // also used by foa_pointmass and coni_oa_dynamic; horizon and dt also by none
+  DynamicFieldParams coni_oa_dynamic;  // coni_oa_dynamic's own options
+  ReferenceParams reference;           // the baselines' output grid and flatness step
+  GridMapParams grid_map;              // the baselines' local grid map
   EgoPlannerParams ego_planner;
   VoParams vo;
   AvoParams avo;
@@ -36,6 +42,7 @@ struct PlannerConfig {
   template <class A> void visit(A& a) {
     a("type", type, "", Check::any());
     a("coni_oa", coni_oa);
+    a("coni_oa_dynamic", coni_oa_dynamic);
     a("reference", reference);
     a("grid_map", grid_map);
     a("ego_planner", ego_planner);

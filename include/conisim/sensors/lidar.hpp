@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "conisim/core/fields.hpp"
@@ -15,6 +16,7 @@
 #include "conisim/msgs/lidar_scan.hpp"
 #include "conisim/sensors/raycaster.hpp"
 #include "conisim/sensors/scan_pattern.hpp"
+#include "conisim/world/primitives.hpp"
 
 namespace conisim {
 
@@ -64,10 +66,16 @@ struct LidarTruth {
   }
 };
 
-/// A moving box obstacle the rays must see (the UGV body), pose given at both ends of a step.
-struct MovingBox {
-  Eigen::Vector3d half_extents;
+/// An obstacle that moves during a step (the UGV body, world.moving_cylinders): its shape in its
+/// own frame and that frame's pose in W at both ends of the step, interpolated per ray.
+struct MovingObstacle {
+  Primitive local;            // centred on its frame's origin
+  double bound_radius_m = 0;  // a sphere about that origin holding the shape (the rays' cheap cull)
   Pose start, end;
+  /// The UGV's body box (half extents, m), obstacle id -4 as in the truth.
+  static MovingObstacle box(const Eigen::Vector3d& half_extents);
+  /// A vertical cylinder of radius r and half height hh, with the world's obstacle id.
+  static MovingObstacle cylinder(double r, double hh, int obstacle);
 };
 
 class LidarSensor {
@@ -76,7 +84,7 @@ class LidarSensor {
 
   /// Fires every ray with time in [t0, t1) from the sensor pose interpolated between S0 (at t0)
   /// and S1 (at t1), both in W. Completes a frame when t1 crosses a frame boundary.
-  void cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, const MovingBox* box = nullptr);
+  void cast(double t0, double t1, const Pose& S0_W, const Pose& S1_W, std::span<const MovingObstacle> moving = {});
   /// The latest completed frame (and its truth), and a counter that changes whenever a new one completes.
   const LidarScan& last_scan() const { return done_; }
   const LidarTruth& last_truth() const { return done_truth_; }
@@ -86,11 +94,12 @@ class LidarSensor {
 
  private:
   /// Fires rays [next_ray_, end) (all in the current frame) as one batch.
-  void fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W, const MovingBox* box);
-  /// The moving box, noise and storage for the ray fired at t (s); inv_ce = 1 / cos(elevation of
-  /// d_S), 0 at the pole.
+  void fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W,
+                  std::span<const MovingObstacle> moving);
+  /// The moving obstacles, noise and storage for the ray fired at t (s); inv_ce = 1 / cos(elevation
+  /// of d_S), 0 at the pole.
   void record(double t, const Eigen::Vector3d& d_S, double inv_ce, const Eigen::Vector3d& o_W,
-              const Eigen::Vector3d& d_W, RayHit hit, const MovingBox* box, double s);
+              const Eigen::Vector3d& d_W, RayHit hit, std::span<const MovingObstacle> moving, double s);
   void close_frame();
   LidarParams params_;
   std::shared_ptr<const ScanPattern> pattern_;

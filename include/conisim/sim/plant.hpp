@@ -1,6 +1,6 @@
 #pragma once
 // The truth side of a trial: the world, both robots in the world frame W (RK4, rotors, body-rate
-// loop), the UGV's driver, and every sensor (UGV IMU, relative-state estimate, LiDAR ray casting,
+// loop), the UGV's driver, and every sensor (UGV IMU and odometry, relative-state estimate, LiDAR ray casting,
 // fault injection), plus the FCL clearance the trial monitor judges by. It is the only owner of
 // world-frame state: the UAV stack sees it only through the SensorData that sense() returns.
 #include <Eigen/Core>
@@ -37,8 +37,10 @@ class Plant {
   /// The UGV driver's command for the next ticks and the check of the UGV body against obstacles.
   void drive_ugv(double t);
   void sample_imu(double t);
-  /// What the UAV receives at a control tick: the relative-state estimate, the latest IMU sample
-  /// and a LiDAR frame completed since the previous call, each through the fault injector.
+  void sample_odometry(double t);
+  /// What the UAV receives at a control tick: the relative-state estimate, the latest IMU sample,
+  /// the latest UGV odometry whose latency has passed and a LiDAR frame completed since the
+  /// previous call, each through the fault injector.
   SensorData sense(double t);
   /// The command the body-rate loop tracks from now on.
   void actuate(const ControlInput& u) { u_cmd_ = u; }
@@ -59,8 +61,8 @@ class Plant {
   /// The UAV position and UGV state before the latest step (for path lengths).
   const Eigen::Vector3d& previous_uav_p_W() const { return uav0_p_W_; }
   const UgvState& previous_ugv() const { return ugv0_; }
-  /// Clearance of the UAV's collision sphere now (FCL), and the signed distance from it to the
-  /// UGV's body box (m).
+  /// Clearance of the UAV's collision sphere now (FCL for the static world; exact for the moving
+  /// obstacles, whichever is nearer), and the signed distance from it to the UGV's body box (m).
   const Clearance& clearance() const { return clearance_; }
   double ugv_clearance() const { return ugv_clearance_; }
   /// Whether the UGV's body box intersects an obstacle (checked at the UGV driver rate).
@@ -86,7 +88,8 @@ class Plant {
 
  private:
   void update_clearance();
-  MovingBox ugv_box_between(const UgvState& a, const UgvState& b) const;
+  /// moving_[0] (the UGV body) between two UGV states, the moving obstacles between t0 and t1.
+  void place_moving(const UgvState& a, const UgvState& b, double t0, double t1);
 
   UgvParams ugv_params_;
   double gravity_mps2_;
@@ -101,6 +104,8 @@ class Plant {
   std::shared_ptr<const ScanPattern> pattern_;
   std::unique_ptr<RayTracer> tracer_;
   std::unique_ptr<LidarSensor> lidar_;
+  std::vector<MovingObstacle> moving_;  // the UGV body, then world.moving_cylinders (sized once)
+  double t_ = 0.0;                      // simulated time of the state (s)
   std::int64_t scans_delivered_ = 0;
   Eigen::Isometry3d T_BS_;
   QuadrotorModel uav_model_;
@@ -113,6 +118,9 @@ class Plant {
   Eigen::Vector4d rotor_cmd_ = Eigen::Vector4d::Zero();
   ControlInput u_cmd_;
   ImuSensor imu_;
+  OdometrySensor odometry_;
+  UgvOdometry odometry_sent_;  // the odometry the stack holds (a dropped sample leaves it as it was)
+  std::int64_t odometry_seen_ = 0;
   FaultInjector faults_;
   RelativeStateEstimator estimator_;
   std::unique_ptr<RandomGoalDriver> driver_;

@@ -156,6 +156,8 @@ struct TrialMetrics {
       n(faults.empty_frames + faults.blackout_frames));
     a({"faults_nonfinite_imu", "-", "non-finite IMU samples injected", U::run, count}, n(faults.nonfinite_imu));
     a({"faults_imu_spikes", "-", "IMU spikes injected", U::run, count}, n(faults.imu_spikes));
+    a({"faults_odometry_dropouts", "-", "UGV odometry samples dropped", U::run, count}, n(faults.odometry_dropouts));
+    a({"faults_odometry_spikes", "-", "UGV odometry spikes injected", U::run, count}, n(faults.odometry_spikes));
     a({"rejected_points", "-", "non-finite LiDAR points the perception dropped", U::run, count}, n(rejected_points));
     a({"rejected_imu", "-", "non-finite IMU samples replaced by the last good one", U::run, count}, n(rejected_imu));
     a({"inputs_rejected", "-", "non-finite LiDAR points and IMU samples the stack's guards caught", U::record, count},

@@ -89,6 +89,7 @@ class TrialMonitor {
   /// Its own query over the plant's world, for the reference's clearance and the gradient at the
   /// minimum: the plant's query is left alone. Mutable: a query object only keeps FCL's scratch.
   mutable std::unique_ptr<ClearanceQuery> reference_query_;
+  const World* world_;  // the plant's, to tell moving obstacles (which the static query leaves out)
   // The end.
   bool ended_ = false;
   TrialOutcome outcome_ = TrialOutcome::completed;

@@ -92,6 +92,10 @@ struct WorldParams {
   std::string octomap_file;      // .bt or .ot, for source: octomap (relative to the working directory)
   bool ground_in_lidar = false;  // LiDAR returns from the ground plane z = 0 (the paper's comparison had none)
   int ring_segments = 24;        // capsules per ring (chord error r (1 - cos(pi/n)))
+  /// Obstacles moving at constant velocity in W, beside any source: vertical cylinders, rows
+  /// [x, y, z_lo, z_hi, radius, vx, vy] at t = 0 (m, m/s). The LiDAR sees them and they count in
+  /// the clearance; the UGV's driver and body check do not see them.
+  std::vector<std::vector<double>> moving_cylinders;
 
   template <class A> void visit(A& a) {
     a("source", source, "", Check::any());
@@ -100,6 +104,7 @@ struct WorldParams {
     a("octomap_file", octomap_file, "", Check::any());
     a("ground_in_lidar", ground_in_lidar, "", Check::any());
     a("ring_segments", ring_segments, "", Check{6.0, 1000.0, false, false});
+    a("moving_cylinders", moving_cylinders, "[x, y, z_lo, z_hi, r] m, [vx, vy] m/s", Check::any());
   }
   void validate() const;
 };
@@ -110,6 +115,18 @@ struct ObstacleInfo {
   bool ring = false;
 };
 
+/// An obstacle moving at constant velocity in W: its primitive at t = 0 and its velocity.
+struct MovingPrimitive {
+  Primitive at_zero;
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();  // (m/s)
+  /// The primitive at time t (s).
+  Primitive at(double t) const {
+    Primitive p = at_zero;
+    p.centre += t * velocity_W, p.end += t * velocity_W;
+    return p;
+  }
+};
+
 class World {
  public:
   World() = default;
@@ -117,6 +134,10 @@ class World {
   std::span<const ObstacleInfo> obstacles() const { return obstacles_; }
   /// Bounds of all static geometry (empty for a world with nothing in it).
   const Aabb& bounds() const { return bounds_; }
+  /// Obstacles that move (world.moving_cylinders); their obstacle indices follow the static ones'.
+  std::span<const MovingPrimitive> moving() const { return moving_; }
+  bool is_moving(int obstacle) const { return !moving_.empty() && obstacle >= moving_.front().at_zero.obstacle; }
+  void add_moving(const MovingPrimitive& m) { moving_.push_back(m); }
   bool ground_in_lidar() const { return ground_in_lidar_; }
   /// The occupancy tree of an OctoMap world (null otherwise).
   const std::shared_ptr<const octomap::OcTree>& octree() const { return octree_; }
@@ -133,6 +154,7 @@ class World {
  private:
   std::vector<Primitive> primitives_;
   std::vector<ObstacleInfo> obstacles_;
+  std::vector<MovingPrimitive> moving_;
   Aabb bounds_;
   bool ground_in_lidar_ = false;
   std::shared_ptr<const octomap::OcTree> octree_;
