@@ -32,6 +32,7 @@ CampaignFileData read_campaign_file(const std::filesystem::path& path) {
       if (!h5.exists(need)) throw InputError(p + ": not a campaign file (no " + need + ")");
     d.fingerprint = h5.text("/header/fingerprint");
     if (h5.exists("/header/campaign_file")) d.campaign_file = h5.text("/header/campaign_file");
+    if (h5.exists("/header/base_resolved_yaml")) d.base_resolved_yaml = h5.text("/header/base_resolved_yaml");
     const double per_cell = h5.number_attribute("/", "trials_per_cell");
     if (!(per_cell >= 1 && per_cell <= static_cast<double>(kMaxCampaignTrials) && per_cell == std::floor(per_cell)))
       throw InputError(p + ": attribute trials_per_cell is not an integer in [1, " +
@@ -119,12 +120,13 @@ TrialRecord CampaignFileData::record(std::size_t row) const {
   return r;
 }
 
-namespace {
-std::string series_group(std::int64_t index) {
+std::string series_group_name(std::int64_t index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "/series/trial_%06lld", static_cast<long long>(index));
   return buf;
 }
+
+namespace {
 
 std::string read_text_file(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -214,8 +216,8 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
       const auto file = facts.series_dir / (std::to_string(r.index) + ".h5");
       std::error_code ec;
       if (!std::filesystem::exists(file, ec)) continue;
-      w.copy_from(file, "/", series_group(r.index));
-      w.attribute(series_group(r.index), "key", r.key);
+      w.copy_from(file, "/", series_group_name(r.index));
+      w.attribute(series_group_name(r.index), "key", r.key);
       ++series;
     }
   }

@@ -11,6 +11,7 @@
 #include "conisim/core/fields.hpp"
 #include "conisim/io/h5.hpp"
 #include "conisim/io/output_file.hpp"
+#include "conisim/math/rng.hpp"
 
 namespace conisim {
 
@@ -122,6 +123,158 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
   return {static_cast<int>(shards.size()), n_shards, static_cast<std::int64_t>(order.size()), complete};
 }
 
+/// The joined file: every input's rows, the join axis' levels renumbered after the inputs before
+/// it, and cell and index recomputed for the joined expansion (row-major, the first axis slowest).
+MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const std::string& axis,
+                        const std::filesystem::path& out) {
+  if (inputs.size() < 2) throw InputError("merge --join: give two or more campaign.h5 files (or their directories)");
+  std::vector<std::filesystem::path> paths;
+  std::vector<CampaignFileData> data;
+  std::vector<std::unique_ptr<io::H5Reader>> readers;
+  for (const auto& in : inputs) {
+    paths.push_back(std::filesystem::is_directory(in) ? in / "campaign.h5" : in);
+    data.push_back(read_campaign_file(paths.back()));
+    readers.push_back(std::make_unique<io::H5Reader>(paths.back()));
+  }
+  const CampaignFileData& first = data.front();
+  const auto where = [&](std::size_t i) { return "merge --join: " + paths[i].string(); };
+  const auto axis_at = std::find(first.axes.begin(), first.axes.end(), axis);
+  if (axis_at == first.axes.end()) throw InputError(where(0) + " has no axis `" + axis + "`");
+  const std::size_t join = static_cast<std::size_t>(axis_at - first.axes.begin());
+  const std::string seed = readers.front()->string_attribute("/", "campaign_seed");
+  std::vector<std::string> levels;
+  std::vector<std::size_t> offset;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const CampaignFileData& d = data[i];
+    if (d.axes != first.axes) throw InputError(where(i) + " has other axes than " + paths[0].string());
+    if (d.trials_per_cell != first.trials_per_cell)
+      throw InputError(where(i) + " has " + std::to_string(d.trials_per_cell) + " trials per cell, not " +
+                       std::to_string(first.trials_per_cell));
+    if (readers[i]->string_attribute("/", "campaign_seed") != seed)
+      throw InputError(where(i) + " has campaign seed " + readers[i]->string_attribute("/", "campaign_seed") +
+                       ", not " + seed + ": not the same trials");
+    for (const auto& a : first.axes)
+      if (a != axis && d.levels.at(a) != first.levels.at(a))
+        throw InputError(where(i) + ": axis `" + a + "` has other levels than in " + paths[0].string());
+    offset.push_back(levels.size());
+    for (const auto& l : d.levels.at(axis)) {
+      if (std::find(levels.begin(), levels.end(), l) != levels.end())
+        throw InputError(where(i) + ": level `" + l + "` of `" + axis + "` is in two inputs");
+      levels.push_back(l);
+    }
+  }
+  // Rows of every input, renumbered; the trials of one (other levels, trial) group must share a
+  // seed across the inputs, as they do within one paired campaign.
+  std::vector<std::string> numeric(std::begin(kExpansionColumns), std::end(kExpansionColumns));
+  for (const RecordColumn& c : record_columns()) numeric.push_back(c.name);
+  for (const auto& a : first.axes) numeric.push_back("level_" + a);
+  std::map<std::string, std::vector<double>> num_cols;
+  std::map<std::string, std::vector<std::string>> str_cols;
+  std::vector<std::pair<std::size_t, std::int64_t>> series;               // (input, old index) per row, for /series
+  std::map<std::string, std::pair<std::string, std::size_t>> group_seed;  // group -> (seed, input)
+  const auto trials = first.trials_per_cell;
+  bool complete = true;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const CampaignFileData& d = data[i];
+    complete = complete && d.complete;
+    for (std::size_t r = 0; r < d.rows; ++r) {
+      std::int64_t cell = 0;
+      std::string group;
+      for (std::size_t k = 0; k < first.axes.size(); ++k) {
+        const std::string& a = first.axes[k];
+        auto level = static_cast<std::int64_t>(d.column("level_" + a)[r]);
+        if (k == join) level += static_cast<std::int64_t>(offset[i]);
+        const auto n = static_cast<std::int64_t>(k == join ? levels.size() : first.levels.at(a).size());
+        cell = cell * n + level;
+        if (k != join) group += std::to_string(level) + "/";
+      }
+      const auto trial = static_cast<std::int64_t>(d.column("trial")[r]);
+      group += std::to_string(trial);
+      const std::string& s = d.strings.at("seed")[r];
+      const auto [it, fresh] = group_seed.emplace(group, std::pair{s, i});
+      if (!fresh && it->second.first != s)
+        throw InputError(where(i) + ": trial '" + d.strings.at("key")[r] + "' has seed " + s +
+                         ", and the same trial of " + paths[it->second.second].string() + " has " + it->second.first +
+                         ": not the same trials (the join needs `" + axis +
+                         "` paired, the same campaign seed and the "
+                         "same levels of every other axis)");
+      for (const auto& c : numeric) {
+        double v = d.column(c)[r];
+        if (c == "level_" + axis) v += static_cast<double>(offset[i]);
+        if (c == "cell") v = static_cast<double>(cell);
+        if (c == "index") v = static_cast<double>(cell * trials + trial);
+        num_cols[c].push_back(v);
+      }
+      for (const char* c : kStringColumns) str_cols[c].push_back(d.strings.at(c)[r]);
+      series.emplace_back(i, static_cast<std::int64_t>(d.column("index")[r]));
+    }
+  }
+  const auto& index = num_cols["index"];
+  std::vector<std::size_t> order(index.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  std::string fingerprints;
+  for (const auto& d : data) fingerprints += d.fingerprint + "\n";
+  char hash[40];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(derive_seed(0, fingerprints)));
+  std::string names;
+  for (const auto& d : data) {
+    const auto f = split_tabs(d.fingerprint);
+    names += (names.empty() ? "" : "+") + (f.size() > 1 ? f[1] : std::string("?"));
+  }
+  io::H5Writer w(out);
+  w.text("/header/fingerprint", std::string(kJournalMagic) + "\t" + names + "\t" + hash + "\tjoined along " + axis,
+         "campaign identity: the inputs' campaigns joined along one paired axis");
+  for (const char* t :
+       {"/header/campaign_file", "/header/base_scenario", "/header/campaign_yaml", "/header/base_resolved_yaml"})
+    w.text(t, readers.front()->text(t), "the first input's (every input's: /header/joined)");
+  w.strings("/header/axis_order", first.axes, "axes, the first slowest");
+  for (const auto& a : first.axes) w.strings("/header/axes/" + a, a == axis ? levels : first.levels.at(a), "levels");
+  w.strings("/enums/trial_outcome", readers.front()->strings("/enums/trial_outcome"),
+            "TrialOutcome labels; /trials/outcome holds the index");
+  for (const char* k : {"format", "conisim_version", "git_commit", "campaign_seed", "time_series"})
+    w.attribute("/", k, readers.front()->string_attribute("/", k));
+  // Each input's own facts, one entry per input in the order given.
+  for (const char* k : {"git_commit", "host", "cpu", "start_time_utc", "end_time_utc"}) {
+    std::vector<std::string> per_input;
+    for (const auto& r : readers) per_input.push_back(r->string_attribute("/", k));
+    w.strings(std::string("/header/joined/") + k, per_input, "per joined input, in the order given");
+  }
+  for (const char* t :
+       {"/header/fingerprint", "/header/campaign_file", "/header/campaign_yaml", "/header/base_resolved_yaml"}) {
+    std::vector<std::string> per_input;
+    for (const auto& r : readers) per_input.push_back(r->text(t));
+    w.strings("/header/joined/" + std::string(t).substr(std::string("/header/").size()), per_input,
+              "per joined input, in the order given");
+  }
+  {
+    std::vector<double> walls;
+    for (const auto& r : readers) walls.push_back(r->number_attribute("/", "wall_time_s"));
+    w.matrix("/header/joined/wall_time_s", walls.data(), walls.size(), 1,
+             {"s", "", "per joined input: wall time of its run", ""});
+  }
+  w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(trials));
+  w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
+  std::vector<double> col(order.size());
+  for (const auto& c : numeric) {
+    for (std::size_t i = 0; i < order.size(); ++i) col[i] = num_cols[c][order[i]];
+    w.matrix("/trials/" + c, col.data(), col.size(), 1, {});
+  }
+  std::vector<std::string> scol(order.size());
+  for (const char* c : kStringColumns) {
+    for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
+    w.strings(std::string("/trials/") + c, scol);
+  }
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto [input, old] = series[order[i]];
+    const std::string from = series_group_name(old), to = series_group_name(static_cast<std::int64_t>(index[order[i]]));
+    if (readers[input]->exists(from)) w.copy_from(paths[input], from, to);
+  }
+  w.commit();
+  return {static_cast<int>(data.size()), static_cast<int>(data.size()), static_cast<std::int64_t>(order.size()),
+          complete};
+}
+
 }  // namespace
 
 MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
@@ -137,6 +290,26 @@ MergeSummary merge_campaign_files(const std::vector<std::filesystem::path>& inpu
     // A shard's header lacking an attribute, or a dataset of the wrong type (H5Reader names it).
     throw InputError(std::string("merge: ") + e.what());
   }
+}
+
+MergeSummary join_campaign_files(const std::vector<std::filesystem::path>& inputs, const std::string& axis,
+                                 const std::filesystem::path& out) {
+  try {
+    return join_files(inputs, axis, out);
+  } catch (const InputError&) {
+    throw;
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const io::WriteError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(std::string("merge --join: ") + e.what());
+  }
+}
+
+bool is_joined_fingerprint(const std::string& fingerprint) {
+  const auto f = split_tabs(fingerprint);
+  return f.size() == 4 && f[3].rfind("joined along ", 0) == 0;
 }
 
 }  // namespace conisim

@@ -4,6 +4,7 @@
 
 #include "conisim/campaign/campaign_file.hpp"
 #include "conisim/campaign/journal.hpp"
+#include "conisim/campaign/merge.hpp"
 #include "conisim/core/fields.hpp"
 
 namespace conisim {
@@ -15,6 +16,10 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   } catch (const InputError& e) {
     throw InputError(std::string("--replay: ") + e.what());
   }
+  if (is_joined_fingerprint(d.fingerprint))
+    throw InputError("--replay: " + campaign_h5.string() +
+                     " joins several campaigns (conisim merge --join): replay the trial from its own campaign's file "
+                     "(/header/joined/campaign_file)");
   const std::filesystem::path file = d.campaign_file;
   std::error_code ec;  // a name too long for the file system is "gone" too, not a throw
   if (file.empty() || !std::filesystem::exists(file, ec))
@@ -42,6 +47,7 @@ ReplaySpec replay_spec(const std::filesystem::path& campaign_h5, const std::stri
   const CampaignTrial& t = trials[at];
   ReplaySpec r;
   r.base = spec.base;
+  r.base_yaml = d.base_resolved_yaml;
   r.overrides = trial_overrides(spec, t);
   r.record = d.record(row);
   if (r.record.seed != t.seed)

@@ -13,10 +13,11 @@ struct RunArgs {
   CommonOptions common;
 };
 
+/// `text`: the scenario itself (a campaign's snapshot), named by `scenario_path`; null: read the path.
 int cmd_run(const std::string& scenario_path, const std::string& out, bool print_config, const CommonOptions& o,
-            std::vector<fs::path> inputs, CliContext& ctx) {
+            std::vector<fs::path> inputs, CliContext& ctx, const std::string* text = nullptr) {
   inputs.emplace_back(scenario_path);
-  const LoadedScenario loaded = load_any(scenario_path, o);
+  const LoadedScenario loaded = text ? load_text(*text, scenario_path, o) : load_any(scenario_path, o);
   if (print_config) {
     ctx.out << loaded.resolved_yaml;
     return kExitOk;
@@ -62,7 +63,8 @@ int run_or_replay(const RunArgs& a, CliContext& ctx) {
   CommonOptions replay = a.common;
   replay.overrides = r.overrides;
   replay.overrides.insert(replay.overrides.end(), a.common.overrides.begin(), a.common.overrides.end());
-  return cmd_run(r.base.string(), a.out, a.print_config, replay, {a.replay_file}, ctx);
+  return cmd_run(r.base.string(), a.out, a.print_config, replay, {a.replay_file}, ctx,
+                 r.base_yaml.empty() ? nullptr : &r.base_yaml);
 }
 
 }  // namespace

@@ -14,10 +14,21 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
       ->type_name("DIR");
 }
 
-LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
+namespace {
+LoadOptions load_options(const CommonOptions& o) {
   LoadOptions opts;
   opts.overrides = o.overrides;
   if (!o.configs_dir.empty()) opts.configs_dir = o.configs_dir;
+  return opts;
+}
+}  // namespace
+
+LoadedScenario load_text(const std::string& text, const std::string& name, const CommonOptions& o) {
+  return load_scenario_text(text, name, load_options(o));
+}
+
+LoadedScenario load_any(const std::string& path, const CommonOptions& o) {
+  const LoadOptions opts = load_options(o);
   if (path.empty()) return load_default_scenario(opts);
   if (fs::path(path).extension() == ".h5") {  // re-run from an output file's own resolved config
     std::string text;

@@ -69,6 +69,8 @@ void add_common(CLI::App* cmd, CommonOptions& o);
 /// A scenario YAML, a run's .h5 (re-run from its stored configuration) or, for an empty path,
 /// the embedded default, with the overrides of `o`.
 LoadedScenario load_any(const std::string& path, const CommonOptions& o);
+/// A scenario from text (a campaign's configuration snapshot), with the options' overrides.
+LoadedScenario load_text(const std::string& text, const std::string& name, const CommonOptions& o);
 
 /// The files a command read for `loaded` (its YAML files, the OctoMap and scan-pattern files it
 /// names) and `extra` (the scenario argument itself, a replayed campaign.h5): what no output may be.

@@ -9,6 +9,7 @@
 
 #include "campaign_run_fixture.hpp"
 #include "conisim/core/fields.hpp"
+#include "conisim/campaign/table.hpp"
 #include "conisim/io/h5.hpp"
 
 namespace conisim {
@@ -48,6 +49,57 @@ TEST_F(CampaignRun, ShardsMergedEqualOneRunAndOverlapsAreRefused) {
   EXPECT_THROW(merge_campaign_files({dir_ / "shard1", dir_ / "whole"}, dir_ / "bad.h5"), InputError);
   EXPECT_FALSE(fs::exists(dir_ / "bad.h5"));
   EXPECT_FALSE(merge_campaign_files({dir_ / "shard2"}, dir_ / "half.h5").complete);
+}
+
+/// A tiny campaign flying `planners`, with its name, seed and trials.
+fs::path write_planners(const fs::path& dir, const std::string& name, const std::string& planners, int seed = 7,
+                        int trials = 2) {
+  fs::create_directories(dir);
+  const fs::path p = dir / (name + ".yaml");
+  std::ofstream(p) << "campaign:\n  name: " << name
+                   << "\n  base: " CONISIM_SOURCE_DIR "/scenarios/leader_following_sparse.yaml\n"
+                   << "  seed: " << seed << "\n  trials: " << trials << "\n  set: [sim.duration_s=2.5]\n  matrix:\n"
+                   << "    - {axis: planner, paired: true, key: planner.type, values: [" << planners << "]}\n"
+                   << "    - {axis: speed, levels: {slow: [ugv.v_max_mps=0.5], fast: [ugv.v_max_mps=1.5]}}\n";
+  return p;
+}
+
+TEST_F(CampaignRun, CampaignsJoinedAlongThePlannerAxisEqualOneCampaignOfAllItsPlanners) {
+  // A new planner flown later on the same seeds (here vo beside coni_oa): the joined file holds
+  // the records one campaign of both planners would, row for row, and its levels pair.
+  const auto both = run(write_planners(dir_, "both", "coni_oa, vo"), dir_ / "both", 2);
+  run(write_planners(dir_, "first", "coni_oa"), dir_ / "first", 2);
+  run(write_planners(dir_, "second", "vo"), dir_ / "second", 2);
+  const MergeSummary m =
+      join_campaign_files({dir_ / "first", dir_ / "second" / "campaign.h5"}, "planner", dir_ / "joined.h5");
+  EXPECT_EQ(m.trials, 8);
+  EXPECT_TRUE(m.complete);
+  const CampaignFileData joined = read_campaign_file(dir_ / "joined.h5");
+  EXPECT_EQ(joined.levels.at("planner"), (std::vector<std::string>{"coni_oa", "vo"}));
+  EXPECT_TRUE(is_joined_fingerprint(joined.fingerprint));
+  ASSERT_EQ(joined.rows, both.size());
+  for (std::size_t i = 0; i < joined.rows; ++i)
+    EXPECT_EQ(without_timings(joined.record(i)), without_timings(both[i])) << i;
+  for (const char* c : {"cell", "trial", "level_planner", "level_speed"})
+    EXPECT_EQ(joined.column(c), read_campaign_file(dir_ / "both" / "campaign.h5").column(c)) << c;
+  const PairedAxisComparison pc = compare_axis_levels(dir_ / "joined.h5", "planner", "coni_oa");
+  ASSERT_EQ(pc.tests.size(), 2u);  // vo against coni_oa, slow and fast
+  EXPECT_EQ(pc.tests[0].pairs, 2);
+  io::H5Reader h5(dir_ / "joined.h5");
+  EXPECT_EQ(h5.strings("/header/joined/campaign_file").size(), 2u);
+  // Refused: other seeds (not the same trials), a level in both, an axis that is not there, and
+  // other trials per cell. Nothing is written then.
+  run(write_planners(dir_ / "s", "seeded", "vo", 8), dir_ / "seeded", 1);
+  run(write_planners(dir_ / "t", "longer", "vo", 7, 1), dir_ / "longer", 1);
+  for (const auto& [inputs, axis] :
+       std::vector<std::pair<std::vector<fs::path>, std::string>>{{{dir_ / "first", dir_ / "seeded"}, "planner"},
+                                                                  {{dir_ / "first", dir_ / "both"}, "planner"},
+                                                                  {{dir_ / "first", dir_ / "second"}, "density"},
+                                                                  {{dir_ / "first", dir_ / "longer"}, "planner"},
+                                                                  {{dir_ / "first"}, "planner"}})
+    EXPECT_THROW(join_campaign_files(inputs, axis, dir_ / "bad.h5"), InputError) << inputs.back() << " " << axis;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.h5"));
+  EXPECT_THROW(replay_spec(dir_ / "joined.h5", "0"), InputError);
 }
 
 }  // namespace

@@ -22,8 +22,9 @@ namespace conisim {
 /// written, e.g. the fault counters) read as zeros.
 struct CampaignFileData {
   std::filesystem::path path;
-  std::string fingerprint;    // /header/fingerprint (the journal's first line)
-  std::string campaign_file;  // /header/campaign_file ("" when absent)
+  std::string fingerprint;         // /header/fingerprint (the journal's first line)
+  std::string campaign_file;       // /header/campaign_file ("" when absent)
+  std::string base_resolved_yaml;  // /header/base_resolved_yaml: the configuration the trials loaded ("" when absent)
   std::int64_t trials_per_cell = 0;
   bool complete = false;
   std::vector<std::string> axes;                           // /header/axis_order, the first slowest
@@ -45,6 +46,9 @@ std::vector<std::string> campaign_numeric_columns();
 inline constexpr const char* kExpansionColumns[] = {"cell", "trial"};
 /// The text columns of /trials.
 inline constexpr const char* kStringColumns[] = {"key", "seed", "message"};
+
+/// The /series group of trial `index` ("/series/trial_000042").
+std::string series_group_name(std::int64_t index);
 
 /// What the header says about the invocation that wrote the file.
 struct CampaignRunFacts {
