@@ -16,6 +16,39 @@
 namespace conisim {
 
 namespace {
+/// The numeric /trials columns of an output file with these axes.
+std::vector<std::string> output_numeric_columns(const std::vector<std::string>& axes) {
+  std::vector<std::string> numeric(std::begin(kExpansionColumns), std::end(kExpansionColumns));
+  for (const RecordColumn& c : record_columns()) numeric.push_back(c.name);
+  for (const auto& a : axes) numeric.push_back("level_" + a);
+  return numeric;
+}
+
+/// Row positions sorted by trial index.
+std::vector<std::size_t> order_by_index(const std::vector<double>& index) {
+  std::vector<std::size_t> order(index.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  return order;
+}
+
+/// Every /trials column, its rows in `order`.
+void write_trial_columns(io::H5Writer& w, const std::vector<std::string>& numeric,
+                         std::map<std::string, std::vector<double>>& num_cols,
+                         std::map<std::string, std::vector<std::string>>& str_cols,
+                         const std::vector<std::size_t>& order) {
+  std::vector<double> col(order.size());
+  for (const auto& c : numeric) {
+    for (std::size_t i = 0; i < order.size(); ++i) col[i] = num_cols[c][order[i]];
+    w.matrix("/trials/" + c, col.data(), col.size(), 1, {});
+  }
+  std::vector<std::string> scol(order.size());
+  for (const char* c : kStringColumns) {
+    for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
+    w.strings(std::string("/trials/") + c, scol);
+  }
+}
+
 MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
   if (inputs.empty()) throw InputError("merge: give the shards' campaign.h5 files (or their directories)");
   struct Shard {
@@ -56,9 +89,7 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
   // Columns, concatenated, then every column permuted by index.
   const io::H5Reader& first = *shards.front().h5;
   const auto axes = first.strings("/header/axis_order");
-  std::vector<std::string> numeric(std::begin(kExpansionColumns), std::end(kExpansionColumns));
-  for (const RecordColumn& c : record_columns()) numeric.push_back(c.name);
-  for (const auto& a : axes) numeric.push_back("level_" + a);
+  const std::vector<std::string> numeric = output_numeric_columns(axes);
   std::map<std::string, std::vector<double>> num_cols;
   std::map<std::string, std::vector<std::string>> str_cols;
   bool complete = static_cast<int>(shards.size()) == n_shards;
@@ -74,9 +105,7 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
     complete = complete && d.complete;
   }
   const auto& index = num_cols["index"];
-  std::vector<std::size_t> order(index.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  const std::vector<std::size_t> order = order_by_index(index);
   for (std::size_t i = 1; i < order.size(); ++i)
     if (index[order[i]] == index[order[i - 1]])
       throw InputError("merge: trial " + std::to_string(static_cast<std::int64_t>(index[order[i]])) +
@@ -107,16 +136,7 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
   }
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(first.number_attribute("/", "trials_per_cell")));
   w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
-  std::vector<double> col(order.size());
-  for (const auto& c : numeric) {
-    for (std::size_t i = 0; i < order.size(); ++i) col[i] = num_cols[c][order[i]];
-    w.matrix("/trials/" + c, col.data(), col.size(), 1, {});
-  }
-  std::vector<std::string> scol(order.size());
-  for (const char* c : kStringColumns) {
-    for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
-    w.strings(std::string("/trials/") + c, scol);
-  }
+  write_trial_columns(w, numeric, num_cols, str_cols, order);
   for (const auto& sh : shards)
     for (const auto& g : sh.h5->children("/series")) w.copy_from(sh.path, "/series/" + g, "/series/" + g);
   w.commit();
@@ -165,9 +185,7 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
   }
   // Rows of every input, renumbered; the trials of one (other levels, trial) group must share a
   // seed across the inputs, as they do within one paired campaign.
-  std::vector<std::string> numeric(std::begin(kExpansionColumns), std::end(kExpansionColumns));
-  for (const RecordColumn& c : record_columns()) numeric.push_back(c.name);
-  for (const auto& a : first.axes) numeric.push_back("level_" + a);
+  const std::vector<std::string> numeric = output_numeric_columns(first.axes);
   std::map<std::string, std::vector<double>> num_cols;
   std::map<std::string, std::vector<std::string>> str_cols;
   std::vector<std::pair<std::size_t, std::int64_t>> series;               // (input, old index) per row, for /series
@@ -210,9 +228,7 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
     }
   }
   const auto& index = num_cols["index"];
-  std::vector<std::size_t> order(index.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  const std::vector<std::size_t> order = order_by_index(index);
   std::string fingerprints;
   for (const auto& d : data) fingerprints += d.fingerprint + "\n";
   char hash[40];
@@ -255,16 +271,7 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
   }
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(trials));
   w.attribute("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
-  std::vector<double> col(order.size());
-  for (const auto& c : numeric) {
-    for (std::size_t i = 0; i < order.size(); ++i) col[i] = num_cols[c][order[i]];
-    w.matrix("/trials/" + c, col.data(), col.size(), 1, {});
-  }
-  std::vector<std::string> scol(order.size());
-  for (const char* c : kStringColumns) {
-    for (std::size_t i = 0; i < order.size(); ++i) scol[i] = str_cols[c][order[i]];
-    w.strings(std::string("/trials/") + c, scol);
-  }
+  write_trial_columns(w, numeric, num_cols, str_cols, order);
   for (std::size_t i = 0; i < order.size(); ++i) {
     const auto [input, old] = series[order[i]];
     const std::string from = series_group_name(old), to = series_group_name(static_cast<std::int64_t>(index[order[i]]));
