@@ -12,8 +12,8 @@
 #   noise_0          no noise at all
 #   noise_x3/x10/x30 sigma x3, x10, x30 (0.095, 0.316, 0.95 m/s per sample; the yaw-rate sigma
 #                    scales too, but it is unused: Omega comes from the IMU, omega_source: imu)
-#   scale_m100       measured v_x = 0: no odometry, only the IMU's Omega (the field of a UGV that
-#                    is thought to rotate in place)
+#   scale_m90        v_x measured 90 % low: little more than the IMU's Omega (the field of a UGV
+#                    thought to be nearly at rest; the range of the key is (-1, 10))
 #   scale_m50/m20    v_x measured 50 % / 20 % low
 #   scale_p20/p50    v_x measured 20 % / 50 % high
 campaign:
@@ -43,7 +43,7 @@ campaign:
         noise_x3: [ugv.odometry.speed_noise_sigma_mps=0.0948, ugv.odometry.yaw_rate_noise_sigma_radps=0.519]
         noise_x10: [ugv.odometry.speed_noise_sigma_mps=0.316, ugv.odometry.yaw_rate_noise_sigma_radps=1.73]
         noise_x30: [ugv.odometry.speed_noise_sigma_mps=0.948, ugv.odometry.yaw_rate_noise_sigma_radps=5.19]
-        scale_m100: [ugv.odometry.speed_scale_error=-1.0]
+        scale_m90: [ugv.odometry.speed_scale_error=-0.9]
         scale_m50: [ugv.odometry.speed_scale_error=-0.5]
         scale_m20: [ugv.odometry.speed_scale_error=-0.2]
         scale_p20: [ugv.odometry.speed_scale_error=0.2]

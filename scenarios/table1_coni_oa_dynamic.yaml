@@ -3,10 +3,6 @@
 # the name), so trial k of a cell flies the same map, UGV start and goals, and noise as trial k of
 # results/table1/; `conisim merge results/table1/campaign.h5 THIS.h5 --join planner` makes the
 # five-planner table (results/table1_coni_oa_dynamic/README.md).
-campaign: {coni_oa, ego_planner, vo, avo} x {leader-following, orbit}
-# x {100, 150, 200 pillars} x {slow, fast UGV} x 100 trials in the 26 x 20 x 3 m map (4,800
-# trials). The planner axis is paired: trial k of a (task, pillars, speed) cell has the same map,
-# UGV start and goals, and noise streams for every planner (docs/campaign.md).
 campaign:
   name: table1_coni_oa_dynamic
   base: leader_following_sparse.yaml   # the paper's map, UGV driver, trial end rules, LF point (1, 0, 0.5)
