@@ -12,12 +12,12 @@ campaign:
     - axis: planner
       paired: true
       levels:
-        coni_oa.w_max=3: [planner.type=coni_oa, planner.coni_oa.w_max=3.0]
-        coni_oa.w_max=2: [planner.type=coni_oa, planner.coni_oa.w_max=2.0]
-        coni_oa.w_max=4+k_p=5: [planner.type=coni_oa, planner.coni_oa.w_max=4.0, planner.coni_oa.k_p=5.0]
-        coni_oa.w_max=3+k_p=5: [planner.type=coni_oa, planner.coni_oa.w_max=3.0, planner.coni_oa.k_p=5.0]
-        coni_oa.w_max=2+k_p=5: [planner.type=coni_oa, planner.coni_oa.w_max=2.0, planner.coni_oa.k_p=5.0]
-        vo.time_horizon_s=3: [planner.type=vo, planner.vo.time_horizon_s=3.0]
+        coni_oa.w_max_3: [planner.type=coni_oa, planner.coni_oa.w_max=3.0]
+        coni_oa.w_max_2: [planner.type=coni_oa, planner.coni_oa.w_max=2.0]
+        coni_oa.w_max_4+k_p_5: [planner.type=coni_oa, planner.coni_oa.w_max=4.0, planner.coni_oa.k_p=5.0]
+        coni_oa.w_max_3+k_p_5: [planner.type=coni_oa, planner.coni_oa.w_max=3.0, planner.coni_oa.k_p=5.0]
+        coni_oa.w_max_2+k_p_5: [planner.type=coni_oa, planner.coni_oa.w_max=2.0, planner.coni_oa.k_p=5.0]
+        vo.time_horizon_s_3: [planner.type=vo, planner.vo.time_horizon_s=3.0]
     - axis: task
       levels:
         leader_following: [task.type=leader_following]

@@ -187,5 +187,70 @@ TEST(Campaign, DuplicateKeysAreRefusedAndUnknownKeysGetASuggestion) {
   fs::remove(typo);
 }
 
+// Every campaign file committed under scenarios/ loads: load_campaign resolves each of its cells'
+// scenarios, so a malformed header or a level value out of range fails here and not at the start
+// of a long run.
+TEST(Campaign, EveryCommittedCampaignFileLoadsWithEveryCell) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(CONISIM_SOURCE_DIR "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    std::string line;
+    bool is_campaign = false;
+    while (std::getline(in, line))
+      if (line.rfind("campaign:", 0) == 0) is_campaign = true;
+    if (!is_campaign) continue;
+    ++files;
+    try {
+      const CampaignSpec spec = load_campaign(e.path());
+      EXPECT_FALSE(expand_campaign(spec).empty()) << e.path();
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << e.path() << ": " << ex.what();
+    }
+  }
+  EXPECT_GE(files, 8);  // table1, its twins, the sensitivity and odometry files, tuning
+}
+
+// "task=orbit/obstacles=100/speed=fast/trial=7": a trial's key without its paired axes' levels,
+// which is what its seed depends on.
+std::string unpaired_key(const CampaignSpec& spec, const CampaignTrial& t) {
+  std::string key;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (spec.axes[a].paired) continue;
+    key += spec.axes[a].name + "=" + spec.axes[a].levels[static_cast<std::size_t>(t.levels[a])].name + "/";
+  }
+  return key + "trial=" + std::to_string(t.trial);
+}
+
+// coni_oa_dynamic's campaigns (issue 21) fly Table I's trials: every trial's seed is the seed of
+// the trial of the same cell and index in table1.yaml (or table1_paper_protocol.yaml), so
+// `conisim merge --join planner` pairs them, and the odometry sweep's variants are Table I's trial.
+TEST(Campaign, CoNiOaDynamicCampaignsFlyTableIsSeeds) {
+  const auto seeds_of = [](const char* file) {
+    const CampaignSpec spec = load_campaign(std::string(CONISIM_SOURCE_DIR "/scenarios/") + file);
+    std::map<std::string, std::uint64_t> seeds;
+    for (const CampaignTrial& t : expand_campaign(spec)) seeds[unpaired_key(spec, t)] = t.seed;
+    return seeds;
+  };
+  const auto table1 = seeds_of("table1.yaml");
+  ASSERT_EQ(table1.size(), 1200u);  // 12 cells x 100 trials: the planner axis is paired
+  EXPECT_EQ(seeds_of("table1_paper_protocol.yaml"), table1);
+  for (const char* file : {"table1_coni_oa_dynamic.yaml", "table1_paper_protocol_coni_oa_dynamic.yaml",
+                           "coni_oa_dynamic_odometry_lf150fast.yaml", "coni_oa_dynamic_odometry_of100fast.yaml"}) {
+    const CampaignSpec spec = load_campaign(std::string(CONISIM_SOURCE_DIR "/scenarios/") + file);
+    int checked = 0;
+    for (const CampaignTrial& t : expand_campaign(spec)) {
+      const auto it = table1.find(unpaired_key(spec, t));
+      ASSERT_NE(it, table1.end()) << file << ": " << t.key;
+      EXPECT_EQ(t.seed, it->second) << file << ": " << t.key;
+      ++checked;
+    }
+    EXPECT_GE(checked, 500) << file;
+    LoadOptions o;
+    o.overrides = trial_overrides(spec, expand_campaign(spec).front());
+    EXPECT_EQ(load_scenario(spec.base, o).scenario.planner.type, PlannerType::coni_oa_dynamic) << file;
+  }
+}
+
 }  // namespace
 }  // namespace conisim
