@@ -3,7 +3,7 @@
 # one key set away from the defaults (configs/ugv.yaml, Husky's diff_drive_controller) at a time.
 # The variant axis is paired and the other axes are Table I's with one level each, so trial k of
 # every variant flies Table I's trial k of this cell (the same map, UGV run and noise streams):
-# the default variant is the trial of results/table1_coni_oa_dynamic, bit for bit.
+# the default variant is the trial of the Table I run with `velocity_part: approach`, bit for bit.
 # The twin file holds the other cell (coni_oa_dynamic_odometry_*.yaml); results and the table:
 # results/coni_oa_dynamic_odometry/README.md.
 #
@@ -21,6 +21,7 @@ campaign:
   base: leader_following_sparse.yaml
   seed: 2025
   trials: 50
+  set: [planner.coni_oa_dynamic.velocity_part=approach]   # Table I measures both parts (docs/coni_oa_dynamic.md)
   matrix:
     - axis: planner
       paired: true

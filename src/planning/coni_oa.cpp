@@ -223,6 +223,13 @@ Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& 
   return E * Eigen::Vector3d(lr_tilde, lt_tilde, lt_tilde).asDiagonal() * E.transpose();
 }
 
+Eigen::Vector3d approach_velocity(const Eigen::Vector3d& r, const Eigen::Vector3d& v_obs) {
+  const double rn = r.norm();
+  if (rn <= 0.0) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d n = r / rn;  // from the points towards the UAV
+  return std::max(0.0, n.dot(v_obs)) * n;
+}
+
 Eigen::Vector3d bound_norm(const Eigen::Vector3d& x, double cap) {
   const double n = x.norm();
   return n >= cap ? Eigen::Vector3d(x / n * cap) : x;  // x / n first: bit-identical to the unit clip at cap 1
@@ -336,8 +343,9 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   // and Slotine, RA-L 4(2), 2019), with the tail effect judged on the relative velocity.
   auto modulated = [&](const Eigen::Vector3d& r, const Eigen::Vector3d& v_init, const Eigen::Vector3d& v_obs) {
     if (!dyn) return Eigen::Vector3d(modulation_matrix(p, r, v_init) * v_init);
-    const Eigen::Vector3d v_rel = v_init - v_obs;
-    const Eigen::Vector3d v = modulation_matrix(p, r, v_rel) * v_rel + v_obs;
+    const Eigen::Vector3d v_o = dyn->velocity_part == VelocityPart::full ? v_obs : approach_velocity(r, v_obs);
+    const Eigen::Vector3d v_rel = v_init - v_o;
+    const Eigen::Vector3d v = modulation_matrix(p, r, v_rel) * v_rel + v_o;
     return dyn->max_speed_mps > 0.0 ? bound_norm(v, dyn->max_speed_mps) : v;
   };
 

@@ -235,8 +235,10 @@ TEST(Campaign, CoNiOaDynamicCampaignsFlyTableIsSeeds) {
   const auto table1 = seeds_of("table1.yaml");
   ASSERT_EQ(table1.size(), 1200u);  // 12 cells x 100 trials: the planner axis is paired
   EXPECT_EQ(seeds_of("table1_paper_protocol.yaml"), table1);
-  for (const char* file : {"table1_coni_oa_dynamic.yaml", "table1_paper_protocol_coni_oa_dynamic.yaml",
-                           "coni_oa_dynamic_odometry_lf150fast.yaml", "coni_oa_dynamic_odometry_of100fast.yaml"}) {
+  for (const char* file :
+       {"table1_coni_oa_dynamic.yaml", "table1_paper_protocol_coni_oa_dynamic.yaml",
+        "table1_coni_oa_dynamic_approach.yaml", "table1_paper_protocol_coni_oa_dynamic_approach.yaml",
+        "coni_oa_dynamic_odometry_lf150fast.yaml", "coni_oa_dynamic_odometry_of100fast.yaml"}) {
     const CampaignSpec spec = load_campaign(std::string(CONISIM_SOURCE_DIR "/scenarios/") + file);
     int checked = 0;
     for (const CampaignTrial& t : expand_campaign(spec)) {

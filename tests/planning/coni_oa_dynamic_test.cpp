@@ -153,23 +153,71 @@ bool bitwise_equal(const ReferenceTrajectory& a, const ReferenceTrajectory& b) {
 TEST(ConiOaDynamic, IsCoNiOaBitForBitWhenTheUgvIsAtRest) {
   // v_N = 0 and Omega = 0: v_obs = 0, the cloud does not move, and M (v_init - 0) + 0 is M v_init.
   Rng rng(23, "rest");
-  for (const bool paper_form : {false, true}) {
-    ConiOaParams p;
-    p.paper_form = paper_form;
-    for (int k = 0; k < 20; ++k) {
-      const Observation obs = observation(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.5),
-                                          pillar_cloud(rng, {rng.uniform(1, 3), rng.uniform(-1, 1)}, 0.3, 800), 0.0,
-                                          Eigen::Vector3d::Zero());
-      PlannerInput in;
-      in.observation = &obs;
-      in.goal_N = Eigen::Vector3d(4.0, rng.uniform(-1, 1), 0.5);
-      ConiOaPlanner published(p), dynamic(p, true, DynamicFieldParams{});
-      ReferenceTrajectory a, b;
-      const PlanSummary sa = published.plan(in, &a), sb = dynamic.plan(in, &b);
-      EXPECT_EQ(sa.status, sb.status);
-      ASSERT_TRUE(bitwise_equal(a, b)) << "paper_form " << paper_form << ", case " << k;
+  for (const bool paper_form : {false, true})
+    for (const VelocityPart part : {VelocityPart::full, VelocityPart::approach}) {
+      ConiOaParams p;
+      p.paper_form = paper_form;
+      DynamicFieldParams dp;
+      dp.velocity_part = part;
+      for (int k = 0; k < 20; ++k) {
+        const Observation obs = observation(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.5),
+                                            pillar_cloud(rng, {rng.uniform(1, 3), rng.uniform(-1, 1)}, 0.3, 800), 0.0,
+                                            Eigen::Vector3d::Zero());
+        PlannerInput in;
+        in.observation = &obs;
+        in.goal_N = Eigen::Vector3d(4.0, rng.uniform(-1, 1), 0.5);
+        ConiOaPlanner published(p), dynamic(p, true, dp);
+        ReferenceTrajectory a, b;
+        const PlanSummary sa = published.plan(in, &a), sb = dynamic.plan(in, &b);
+        EXPECT_EQ(sa.status, sb.status);
+        ASSERT_TRUE(bitwise_equal(a, b)) << "paper_form " << paper_form << ", part " << static_cast<int>(part)
+                                         << ", case " << k;
+      }
     }
+}
+
+TEST(ConiOaDynamic, ApproachVelocityIsThePartOfTheObstacleVelocityTowardsTheUav) {
+  // r points from the points towards the UAV: a velocity along +r brings them closer.
+  const Eigen::Vector3d r(2.0, 0.0, 0.0);
+  EXPECT_TRUE(approach_velocity(r, Eigen::Vector3d(1.5, 0.7, -0.3)).isApprox(Eigen::Vector3d(1.5, 0.0, 0.0), 1e-15));
+  EXPECT_EQ(approach_velocity(r, Eigen::Vector3d(-1.5, 0.7, 0.0)), Eigen::Vector3d::Zero());  // receding
+  EXPECT_EQ(approach_velocity(Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 1.0, 1.0)), Eigen::Vector3d::Zero());
+  Rng rng(25, "approach_part");
+  for (int k = 0; k < 1000; ++k) {
+    const Eigen::Vector3d rk(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    const Eigen::Vector3d v(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+    const Eigen::Vector3d a = approach_velocity(rk, v);
+    EXPECT_LT(a.cross(rk).norm(), 1e-12 * (1.0 + rk.norm() * v.norm()));  // along r
+    EXPECT_GE(a.dot(rk), 0.0);                                            // never away from the UAV
+    EXPECT_NEAR(a.dot(rk), std::max(0.0, v.dot(rk)), 1e-12 * (1.0 + rk.norm() * v.norm()));
   }
+}
+
+TEST(ConiOaDynamic, APillarPassingSidewaysMovesTheUavAgainstItOnlyWithTheFullVelocity) {
+  // The UGV turns in place at 1.5 rad/s. A pillar 1.5 m beyond the UAV on the same ray from N's
+  // origin (|r| about 1, where lambda_t is about 2) passes it at -(Omega x xi), about 4 m/s along
+  // -y: across r (which is -x), so it makes no collision. The full form turns the tangential gain lambda_t > 1 onto
+  // that velocity and moves the UAV along +y, against the pillar's motion. The approach part is about 0 there, so the
+  // UAV stays at its goal as with CoNi-OA.
+  Rng rng(26, "sideways");
+  const Eigen::Vector3d p_uav(1.0, 0.0, 0.5);
+  const Observation obs =
+      observation(p_uav, pillar_cloud(rng, {2.75, 0.0}, 0.25, 300), 0.0, Eigen::Vector3d(0.0, 0.0, 1.5));
+  PlannerInput in;
+  in.observation = &obs;
+  in.goal_N = p_uav;
+  ConiOaParams p;
+  DynamicFieldParams full, approach;
+  approach.velocity_part = VelocityPart::approach;
+  approach.predict_cloud_motion = full.predict_cloud_motion = false;  // the pillar stays on the ray
+  ConiOaPlanner a(p, true, full), b(p, true, approach);
+  ReferenceTrajectory ta, tb;
+  a.plan(in, &ta);
+  b.plan(in, &tb);
+  const Eigen::Vector3d v_a = ta.points.front().v_NB_N, v_b = tb.points.front().v_NB_N;
+  EXPECT_GT(v_a.y(), 0.3) << v_a.transpose();
+  EXPECT_LT(std::abs(v_a.x()), 0.2 * v_a.y()) << v_a.transpose();
+  EXPECT_LT(v_b.norm(), 0.1 * v_a.norm()) << v_b.transpose();
 }
 
 TEST(ConiOaDynamic, AtAGoalAtRestItMovesWithAnApproachingPillarWhereCoNiOaStays) {

@@ -62,6 +62,16 @@ inline constexpr EnumLabel<OmegaSource> kOmegaSourceLabels[] = {{OmegaSource::im
                                                                 {OmegaSource::odometry, "odometry"}};
 inline std::span<const EnumLabel<OmegaSource>> enum_labels(OmegaSource) { return kOmegaSourceLabels; }
 
+/// Which part of the obstacles' velocity v_obs coni_oa_dynamic modulates against: all of it (the
+/// moving-obstacle form as written), or only its component towards the UAV along r, max(0, n.v_obs) n
+/// with n = r/|r| (docs/coni_oa_dynamic.md, "Which velocity": the tangential part makes no
+/// collision, yet the tangential gain lambda_t up to 2 turns it into a reference velocity of up to
+/// |v_obs| against it).
+enum class VelocityPart { full, approach };
+inline constexpr EnumLabel<VelocityPart> kVelocityPartLabels[] = {{VelocityPart::full, "full"},
+                                                                  {VelocityPart::approach, "approach"}};
+inline std::span<const EnumLabel<VelocityPart>> enum_labels(VelocityPart) { return kVelocityPartLabels; }
+
 /// coni_oa_dynamic's own options (docs/coni_oa_dynamic.md); the field's gains are coni_oa's. Not
 /// the paper's method: the modulation acts on the velocity relative to the obstacles, whose
 /// velocity in N follows from N's twist, v_o = -(v_N + Omega x xi_o), for points fixed in the world.
@@ -72,9 +82,11 @@ struct DynamicFieldParams {
   bool predict_cloud_motion = true;
   double speed_cap_mps = 0.0;  // bound() of v_init (Eq. 13) (m/s); 0: coni_oa's speed_cap_mps
   double max_speed_mps = 0.0;  // clip of the modulated velocity (m/s); 0: none
+  VelocityPart velocity_part = VelocityPart::full;
 
   template <class A> void visit(A& a) {
     a("omega_source", omega_source, "", Check::any());
+    a("velocity_part", velocity_part, "", Check::any());
     a("predict_cloud_motion", predict_cloud_motion, "", Check::any());
     a("speed_cap_mps", speed_cap_mps, "m/s", Check::non_negative());
     a("max_speed_mps", max_speed_mps, "m/s", Check::non_negative());
@@ -117,6 +129,9 @@ double lambda_r(double r_norm, bool flip);
 double lambda_t(double r_norm);
 /// M(xi, v) = E D E^T with the tail-effect blend of Eqs. 11-12; identity when r = 0.
 Eigen::Matrix3d modulation_matrix(const ConiOaParams& p, const Eigen::Vector3d& r, const Eigen::Vector3d& v);
+/// coni_oa_dynamic's `approach` velocity: the part of v_obs (m/s) along n = r/|r| that moves the
+/// points towards the UAV, max(0, n.v_obs) n; zero when r = 0.
+Eigen::Vector3d approach_velocity(const Eigen::Vector3d& r, const Eigen::Vector3d& v_obs);
 /// bound() of Eq. 13: the vector clipped to norm `cap` (the paper: 1).
 Eigen::Vector3d bound_norm(const Eigen::Vector3d& x, double cap = 1.0);
 /// Pose of N(t) in N(0) under N's body twist held constant: v (m/s) and Omega (rad/s), both in N,
