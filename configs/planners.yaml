@@ -30,7 +30,7 @@ planner:
                                       # modulating the velocity relative to the obstacles, M (v_init - v_obs) + v_obs,
                                       # v_obs from the UGV's odometry: -(v_N + Omega x xi_o) for points fixed in W
     omega_source: imu                 # imu (the gyro, 3D) | odometry (the wheels' yaw rate)
-    velocity_part: full               # full (M (v_init - v_obs) + v_obs) | approach (v_obs's part towards the UAV along r)
+    velocity_part: approach           # approach (v_obs's part towards the UAV along r) | full (M (v_init - v_obs) + v_obs): Table I, docs/coni_oa_dynamic.md
     predict_cloud_motion: true        # the cloud moves with N's twist from its frame's time over the horizon
     speed_cap_mps: 0.0                # bound() of v_init (m/s); 0: coni_oa's (the paper: 1)
     max_speed_mps: 0.0                # clip of the modulated velocity (m/s); 0: none

@@ -1,7 +1,7 @@
-# Issue 21: scenarios/table1_paper_protocol_coni_oa_dynamic.yaml with coni_oa_dynamic's `velocity_part: approach` (the obstacles'
-# velocity towards the UAV along r only; docs/coni_oa_dynamic.md, "Which velocity"). Everything
-# else, seeds included, is that file's, so `conisim table THIS.h5 --against THAT.h5` measures the
-# option trial by trial.
+# Issue 21 (the default part since this run): scenarios/table1_paper_protocol_coni_oa_dynamic.yaml
+# with coni_oa_dynamic's `velocity_part: approach` (the obstacles' velocity towards the UAV along r
+# only; docs/coni_oa_dynamic.md, "Which velocity"). Everything else, seeds included, is that file's,
+# so `conisim table THIS.h5 --against THAT.h5` measures the option trial by trial.
 campaign:
   name: table1_paper_protocol_coni_oa_dynamic_approach
   base: leader_following_sparse.yaml

@@ -31,7 +31,9 @@ mkdir -p "$out"
 "$conisim" table "$h5" --format csv > "$out/table.csv.tmp" && mv "$out/table.csv.tmp" "$out/table.csv"
 "$conisim" table "$h5" --format json > "$out/table.json.tmp" && mv "$out/table.json.tmp" "$out/table.json"
 "$py" "$root/scripts/plot_campaign.py" "$h5" --out "$out" --conisim "$conisim" > /dev/null
-"$py" - "$h5" "$command" "$(basename "$out")" > "$out/provenance.md.tmp" <<'PY'
+name="$(realpath -m --relative-to="$root/results" "$out")"  # results/NAME; outside results/, its basename
+[[ "$name" == ..* ]] && name="$(basename "$out")"
+"$py" - "$h5" "$command" "$name" > "$out/provenance.md.tmp" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")
 a = f.attrs

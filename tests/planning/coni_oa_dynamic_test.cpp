@@ -208,6 +208,7 @@ TEST(ConiOaDynamic, APillarPassingSidewaysMovesTheUavAgainstItOnlyWithTheFullVel
   in.goal_N = p_uav;
   ConiOaParams p;
   DynamicFieldParams full, approach;
+  full.velocity_part = VelocityPart::full;
   approach.velocity_part = VelocityPart::approach;
   approach.predict_cloud_motion = full.predict_cloud_motion = false;  // the pillar stays on the ray
   ConiOaPlanner a(p, true, full), b(p, true, approach);

@@ -423,17 +423,21 @@ TEST(SimulationTask, APillarSweepingThroughTheHeldPointIsAvoidedOnlyWithTheObsta
   // scenarios/pillar_sweep.yaml: the fast UGV (1.5 m/s) carries the leader-following point past a
   // pillar 0.1 m off its line, so in N the pillar comes at 1.5 m/s. CoNi-OA, published or with
   // conisim's additions, collides (M v_init with v_init ~ 0). coni_oa_dynamic, with N's velocity
-  // from the UGV's odometry (Husky-like noise) and conisim's planar field, keeps clear (measured
-  // 0.32 m) and returns to its point; without the cloud's predicted motion it collides. With the
-  // published 3D field it collides too, 2 mm inside the rule (docs/coni_oa_dynamic.md).
+  // from the UGV's odometry (Husky-like noise) and conisim's planar field, keeps clear and returns
+  // to its point: measured 0.49 m with the approach part (the default), 0.32 m with the full
+  // velocity. Without the cloud's predicted motion it collides. With the published 3D field it
+  // collides too, at the rule's edge (docs/coni_oa_dynamic.md).
   for (const char* form : {"planner.coni_oa.paper_form=true", "planner.coni_oa.paper_form=false"}) {
     const Simulation published = run_scenario_file("pillar_sweep.yaml", {"planner.type=coni_oa", form});
     EXPECT_EQ(published.outcome(), TrialOutcome::collision) << form << ": " << published.outcome_message();
   }
   const Simulation dynamic = run_scenario_file("pillar_sweep.yaml");
   EXPECT_EQ(dynamic.outcome(), TrialOutcome::completed) << dynamic.outcome_message();
-  EXPECT_GE(dynamic.metrics().min_clearance_m, 0.25);
+  EXPECT_GE(dynamic.metrics().min_clearance_m, 0.4);
   EXPECT_LT((dynamic.plant().true_relative().p_NB_N - Eigen::Vector3d(1.0, 0.8, 0.5)).norm(), 0.3);
+  const Simulation full = run_scenario_file("pillar_sweep.yaml", {"planner.coni_oa_dynamic.velocity_part=full"});
+  EXPECT_EQ(full.outcome(), TrialOutcome::completed) << full.outcome_message();
+  EXPECT_GE(full.metrics().min_clearance_m, 0.25);
   const Simulation frozen =
       run_scenario_file("pillar_sweep.yaml", {"planner.coni_oa_dynamic.predict_cloud_motion=false"});
   EXPECT_EQ(frozen.outcome(), TrialOutcome::collision) << frozen.outcome_message();

@@ -82,7 +82,7 @@ struct DynamicFieldParams {
   bool predict_cloud_motion = true;
   double speed_cap_mps = 0.0;  // bound() of v_init (Eq. 13) (m/s); 0: coni_oa's speed_cap_mps
   double max_speed_mps = 0.0;  // clip of the modulated velocity (m/s); 0: none
-  VelocityPart velocity_part = VelocityPart::full;
+  VelocityPart velocity_part = VelocityPart::approach;  // measured in Table I (docs/coni_oa_dynamic.md)
 
   template <class A> void visit(A& a) {
     a("omega_source", omega_source, "", Check::any());
