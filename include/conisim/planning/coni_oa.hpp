@@ -80,8 +80,8 @@ struct DynamicFieldParams {
   /// Over the horizon, and from the LiDAR frame's time to now, the cloud moves rigidly with N's
   /// twist (held constant); false: the cloud stays where the frame saw it, as in CoNi-OA.
   bool predict_cloud_motion = true;
-  double speed_cap_mps = 0.0;  // bound() of v_init (Eq. 13) (m/s); 0: coni_oa's speed_cap_mps
-  double max_speed_mps = 0.0;  // clip of the modulated velocity (m/s); 0: none
+  double speed_cap_mps = 0.0;                           // bound() of v_init (Eq. 13) (m/s); 0: coni_oa's speed_cap_mps
+  double max_speed_mps = 0.0;                           // clip of the modulated velocity (m/s); 0: none
   VelocityPart velocity_part = VelocityPart::approach;  // measured in Table I (docs/coni_oa_dynamic.md)
 
   template <class A> void visit(A& a) {
