@@ -240,16 +240,15 @@ TEST(Campaign, CoNiOaDynamicCampaignsFlyTableIsSeeds) {
         "table1_coni_oa_dynamic_approach.yaml", "table1_paper_protocol_coni_oa_dynamic_approach.yaml",
         "coni_oa_dynamic_odometry_lf150fast.yaml", "coni_oa_dynamic_odometry_of100fast.yaml"}) {
     const CampaignSpec spec = load_campaign(std::string(CONISIM_SOURCE_DIR "/scenarios/") + file);
-    int checked = 0;
-    for (const CampaignTrial& t : expand_campaign(spec)) {
+    const std::vector<CampaignTrial> trials = expand_campaign(spec);
+    for (const CampaignTrial& t : trials) {
       const auto it = table1.find(unpaired_key(spec, t));
       ASSERT_NE(it, table1.end()) << file << ": " << t.key;
       EXPECT_EQ(t.seed, it->second) << file << ": " << t.key;
-      ++checked;
     }
-    EXPECT_GE(checked, 500) << file;
+    EXPECT_GE(trials.size(), 500u) << file;
     LoadOptions o;
-    o.overrides = trial_overrides(spec, expand_campaign(spec).front());
+    o.overrides = trial_overrides(spec, trials.front());
     EXPECT_EQ(load_scenario(spec.base, o).scenario.planner.type, PlannerType::coni_oa_dynamic) << file;
   }
 }
