@@ -260,15 +260,16 @@ Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3
   const double r = combined_radius();
   const int n = static_cast<int>(rx_.size());
   const float kz = c.planar ? 0.0f : 1.0f;  // planar: vertical motion does not clear a column
-  auto penalty = [&](const Eigen::Vector3d& cand) {
+  auto penalty = [&](const Eigen::Vector3d& cand, double to_pref) {
     const double tc = least_time_to_collision(rx_.data(), ry_.data(), rz_.data(), vx_.data(), vy_.data(), vz_.data(), n,
                                               cand.cast<float>(), static_cast<float>(r * r), kz);
     const double collision = tc <= c.time_horizon_s ? c.safety_factor / std::max(tc, 1e-3) : 0.0;
-    return collision + (v_pref - cand).norm();
+    return collision + to_pref;
   };
   // The preferred velocity itself when reachable, else its nearest reachable point, then the samples.
   Eigen::Vector3d best = v + (v_pref - v) * std::min(1.0, reach / std::max((v_pref - v).norm(), 1e-12));
-  double best_cost = best.norm() <= c.max_speed_mps + 1e-9 ? penalty(best) : std::numeric_limits<double>::infinity();
+  double best_cost = best.norm() <= c.max_speed_mps + 1e-9 ? penalty(best, (v_pref - best).norm())
+                                                           : std::numeric_limits<double>::infinity();
   // Planar: every candidate climbs as the preference does; the disc gets the rest of the reach.
   const double dz = std::clamp(v_pref.z() - v.z(), -0.5 * reach, 0.5 * reach);  // half for the climb at most
   const double reach_xy = c.planar ? std::sqrt(std::max(0.0, reach * reach - dz * dz)) : reach;
@@ -276,7 +277,11 @@ Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3
     Eigen::Vector3d cand = v + reach_xy * s;
     if (c.planar) cand.z() = v.z() + dz;
     if (cand.norm() > c.max_speed_mps + 1e-9) continue;
-    const double cost = penalty(cand);
+    // The collision term is >= 0 and rounding is monotone, so a candidate whose distance term alone
+    // reaches the best cost cannot win: skipping it changes no decision and no bit.
+    const double to_pref = (v_pref - cand).norm();
+    if (!exhaustive_ && to_pref >= best_cost) continue;
+    const double cost = penalty(cand, to_pref);
     if (cost < best_cost) best_cost = cost, best = cand;
   }
   if (!std::isfinite(best_cost)) best = v - reach * v.normalized();  // faster than the limit: slow down
@@ -389,6 +394,7 @@ AvoPlanner::AvoPlanner(const AvoParams& params, const ReferenceParams& ref)
     const double t = params_.time_horizon_s * k / params_.time_samples;
     const double e = 1.0 - std::exp(-t / params_.delta_s);
     samples_.push_back({t, e, t - params_.delta_s * e});
+    t_max_s_ = std::max(t_max_s_, t), kt_max_s_ = std::max(kt_max_s_, samples_.back().kt);
   }
 }
 
@@ -399,6 +405,12 @@ bool AvoPlanner::half_space(const Eigen::Vector3d& p_BA, const Eigen::Vector3d& 
   const double reach = c.delta_s * c.max_accel_mps2;
   // Collision at time t <=> |v_new - c(t)| < r / k(t), k(t) = t - delta (1 - exp(-t / delta)):
   // the agent's velocity relaxes to v_new, the obstacle moves with v_B and a_B.
+  // Every sample's |v_A - c(t)| - r / k(t) >= reach <=> |t (v_A - v_B) - p_BA - t^2 a_B / 2| >= r + reach k(t),
+  // since k(t) c(t) = p_BA + t v_B + t^2 a_B / 2 - delta e v_A and k(t) + delta e = t. The triangle
+  // inequality bounds the left side from below for all t <= t_max at once: an obstacle that far is
+  // never active. The margin dwarfs the loop's rounding, so this skip changes no result.
+  const double lower = p_BA.norm() - t_max_s_ * (v_A - v_B).norm() - 0.5 * t_max_s_ * t_max_s_ * a_B.norm();
+  if (!exhaustive_ && lower >= (r + reach * kt_max_s_) * (1.0 + 1e-9) + 1e-9) return false;
   double best = std::numeric_limits<double>::infinity();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double rho_best = 0.0;

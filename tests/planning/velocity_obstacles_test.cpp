@@ -8,6 +8,7 @@
 
 #include "conisim/dynamics/noninertial_model.hpp"
 #include "conisim/math/rng.hpp"
+#include "conisim/math/rotation.hpp"
 
 namespace conisim {
 namespace {
@@ -245,6 +246,85 @@ TEST(VelocityObstacles, WithoutObstacleVelocitiesTheFrameIsPlannedAsIfAtRest) {
     }
     EXPECT_GT(diff_filtered, 1e-6) << which;
   }
+}
+
+/// A rotating, drifting forest of pillars seen from a UAV at a random velocity, frame after frame,
+/// planned by two planners that differ only in set_exhaustive: every reference must agree bit for
+/// bit (the skipped candidates and obstacles provably could not change a decision).
+template <class Planner, class Params> void expect_pruning_changes_no_bit(bool planar, std::uint64_t seed) {
+  Rng rng(seed);
+  Params params;
+  params.planar = planar;
+  Planner pruned(params, ReferenceParams{}), exhaustive(params, ReferenceParams{});
+  exhaustive.set_exhaustive(true);
+  std::vector<Eigen::Vector3d> pillars;
+  for (int k = 0; k < 25; ++k) pillars.emplace_back(rng.uniform(-7.0, 7.0), rng.uniform(-7.0, 7.0), 0.0);
+  const double omega = rng.uniform(-1.0, 1.0);                                       // the frame's yaw rate (rad/s)
+  const Eigen::Vector3d drift(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), 0.0);  // (m/s)
+  Observation obs;
+  obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
+  obs.n_hat = inertial_noninertial(9.81);
+  PlannerInput in;
+  in.observation = &obs;
+  ReferenceTrajectory a, b;
+  int differing = 0, planned = 0;
+  for (int f = 0; f < 30; ++f) {
+    const double t = 0.1 * f;
+    obs.t_s = obs.points_time_s = t;
+    obs.frame_seq = f + 1;
+    obs.x_hat.v_NB_N = Eigen::Vector3d(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-0.3, 0.3));
+    in.goal_N = Eigen::Vector3d(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), 0.5);
+    const Eigen::AngleAxisd yaw(omega * t, Eigen::Vector3d::UnitZ());
+    obs.points_N.clear();
+    for (const Eigen::Vector3d& c : pillars)
+      for (int k = 0; k < 12; ++k) {
+        const double phi = 2.0 * kPi * (k + rng.uniform()) / 12.0;
+        const Eigen::Vector3d q =
+            yaw * c + drift * t + Eigen::Vector3d(0.15 * std::cos(phi), 0.15 * std::sin(phi), rng.uniform(0.0, 1.5));
+        obs.points_N.push_back(q.cast<float>());
+      }
+    const PlanSummary sa = pruned.plan(in, &a), sb = exhaustive.plan(in, &b);
+    ASSERT_EQ(sa.status, sb.status) << "frame " << f;
+    ASSERT_EQ(a.points.size(), b.points.size());
+    planned += sa.status == PlanStatus::ok;
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      const bool same = a.points[i].p_NB_N == b.points[i].p_NB_N && a.points[i].v_NB_N == b.points[i].v_NB_N &&
+                        a.points[i].q_NB.coeffs() == b.points[i].q_NB.coeffs() && a.points[i].u == b.points[i].u;
+      differing += same ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(differing, 0) << "seed " << seed << (planar ? " planar" : " 3D");
+  EXPECT_GT(planned, 20) << "the obstacles must be near enough to shape the plans";
+}
+
+TEST(VelocityObstacles, SkippingCandidatesThatCannotWinChangesNoVoDecision) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    for (bool planar : {true, false}) expect_pruning_changes_no_bit<VoPlanner, VoParams>(planar, seed);
+}
+
+TEST(VelocityObstacles, RejectingObstaclesBeyondTheDistanceBoundChangesNoAvoDecision) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    for (bool planar : {true, false}) expect_pruning_changes_no_bit<AvoPlanner, AvoParams>(planar, seed);
+  // And obstacle by obstacle, over distances where the bound rejects most and where it cannot.
+  AvoPlanner pruned(AvoParams{}, ReferenceParams{}), exhaustive(AvoParams{}, ReferenceParams{});
+  exhaustive.set_exhaustive(true);
+  Rng rng(7);
+  int active = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    const Eigen::Vector3d p_BA = rng.uniform(0.2, 5.0) * dir;
+    const Eigen::Vector3d v_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+        a_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+        v_A(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+    VelocityHalfSpace ha{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, hb = ha;
+    const bool a = pruned.half_space(p_BA, v_B, a_B, v_A, &ha), b = exhaustive.half_space(p_BA, v_B, a_B, v_A, &hb);
+    ASSERT_EQ(a, b) << "case " << k;
+    ASSERT_EQ(ha.n, hb.n);
+    ASSERT_EQ(ha.q, hb.q);
+    active += a;
+  }
+  EXPECT_GT(active, 1000);   // near obstacles are active ...
+  EXPECT_LT(active, 19000);  // ... and far ones are not
 }
 
 }  // namespace

@@ -168,6 +168,10 @@ class VoPlanner final : public VelocityObstaclePlanner {
  public:
   VoPlanner(const VoParams& params, const ReferenceParams& ref);
   const char* name() const override { return "vo"; }
+  /// true: evaluate every candidate velocity. The default skips candidates that provably cannot
+  /// win (their distance term alone reaches the best cost); this is the reference it is tested
+  /// against, bit for bit.
+  void set_exhaustive(bool exhaustive) { exhaustive_ = exhaustive; }
 
  private:
   Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
@@ -177,6 +181,7 @@ class VoPlanner final : public VelocityObstaclePlanner {
   VoParams params_;
   std::vector<Eigen::Vector3d> ball_;               // unit-ball samples (deterministic)
   std::vector<float> rx_, ry_, rz_, vx_, vy_, vz_;  // neighbours relative to p at t_s (SoA)
+  bool exhaustive_ = false;
 };
 
 /// Half-space n . (v - q) >= 0 in velocity space (n unit).
@@ -197,6 +202,9 @@ class AvoPlanner final : public VelocityObstaclePlanner {
   /// an agent at velocity v_A; false when the obstacle's AVO lies beyond every sphere sample.
   bool half_space(const Eigen::Vector3d& p_BA, const Eigen::Vector3d& v_B, const Eigen::Vector3d& a_B,
                   const Eigen::Vector3d& v_A, VelocityHalfSpace* h) const;
+  /// true: visit every time sample of every obstacle. The default first rejects obstacles that a
+  /// distance bound proves inactive; this is the reference it is tested against, bit for bit.
+  void set_exhaustive(bool exhaustive) { exhaustive_ = exhaustive; }
 
  private:
   Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
@@ -207,7 +215,9 @@ class AvoPlanner final : public VelocityObstaclePlanner {
     double t, e, kt;  // t, 1 - exp(-t / delta), k(t) = t - delta e
   };
   std::vector<TimeSample> samples_;
+  double t_max_s_ = 0.0, kt_max_s_ = 0.0;  // the largest sample time and k(t) (s)
   std::vector<VelocityHalfSpace> planes_;
+  bool exhaustive_ = false;
 };
 
 /// n deterministic samples filling the unit ball uniformly (spherical Fibonacci shells); the

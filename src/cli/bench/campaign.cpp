@@ -49,21 +49,39 @@ BenchResult bench_campaign(const BenchOptions& o, std::ostream& log) {
     identical = identical && records[k].size() == records[0].size();
     for (std::size_t i = 0; identical && i < records[k].size(); ++i) identical = same(records[0][i], records[k][i]);
   }
+  // A slice's wall time holds one tail: the last trials run while other workers idle. The whole
+  // campaign has one tail too, not one per slice, so besides wall x shards (an upper estimate) the
+  // campaign is projected from the trials' own wall times: their sum x shards / jobs. The
+  // steady-state speed-up compares those sums (what parallel work costs each trial); `balance` is
+  // the share of the workers' time the slice spent in trials.
   const double full_factor = static_cast<double>(base.shards);
+  std::vector<double> trial_s(runs.size(), 0.0);
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    for (const TrialRecord& r : records[k]) trial_s[k] += r.wall_time_s;
   std::vector<BenchObject> run_objects;
   std::ostringstream text;
-  for (const Run& r : runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Run& r = runs[k];
     const double trials_per_s = static_cast<double>(r.trials) / r.wall_s, speedup = runs[0].wall_s / r.wall_s;
     const double whole_s = r.wall_s * full_factor;
-    run_objects.push_back({{"jobs", std::int64_t{r.jobs}},
-                           {"trials", r.trials},
-                           {"wall_s", BenchFigure{"wall_s", r.wall_s, "s"}},
-                           {"trials_per_s", trials_per_s},
-                           {"speedup", BenchFigure{"speedup", speedup, "x"}},
-                           {"whole_campaign_estimate_s", BenchFigure{"whole_campaign_estimate_s", whole_s, "s"}}});
+    const double per_worker_s = trial_s[k] / r.jobs, per_worker_0_s = trial_s[0] / runs[0].jobs;
+    const double steady_s = per_worker_s * full_factor, steady_speedup = per_worker_0_s / per_worker_s;
+    const double balance = per_worker_s / r.wall_s;
+    run_objects.push_back(
+        {{"jobs", std::int64_t{r.jobs}},
+         {"trials", r.trials},
+         {"wall_s", BenchFigure{"wall_s", r.wall_s, "s"}},
+         {"trials_per_s", trials_per_s},
+         {"speedup", BenchFigure{"speedup", speedup, "x"}},
+         {"whole_campaign_estimate_s", BenchFigure{"whole_campaign_estimate_s", whole_s, "s"}},
+         {"trial_wall_sum_s", BenchFigure{"trial_wall_sum_s", trial_s[k], "s"}},
+         {"balance", balance},
+         {"steady_state_speedup", BenchFigure{"steady_state_speedup", steady_speedup, "x"}},
+         {"whole_campaign_steady_estimate_s", BenchFigure{"whole_campaign_steady_estimate_s", steady_s, "s"}}});
     text << "campaign " << spec.name << " shard " << shard << ", -j " << r.jobs << ": " << r.trials << " trials in "
          << r.wall_s << " s (" << trials_per_s << " trials/s, " << speedup << "x; whole campaign ~" << whole_s / 3600.0
-         << " h)\n";
+         << " h); trials " << trial_s[k] << " s, balance " << balance << ", steady state " << steady_speedup
+         << "x, whole campaign ~" << steady_s / 3600.0 << " h\n";
   }
   text << "records " << (identical ? "identical" : "DIFFER") << " across worker counts\n";
   BenchRecord rec;
