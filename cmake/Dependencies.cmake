@@ -9,6 +9,7 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)         # hdf5::hdf5 hdf5::hdf5_cpp
 find_package(CLI11 REQUIRED)                         # CLI11::CLI11
 find_package(ZLIB REQUIRED)                          # ZLIB::ZLIB (the journal's line checksums, crc32)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # PkgConfig::ZSTD (MCAP chunks)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # PkgConfig::IPOPT, carries -DHAVE_CSTDDEF
 
 # liblbfgs ships neither a CMake config nor a pkg-config file.

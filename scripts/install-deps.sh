@@ -8,6 +8,8 @@ build_pkgs=(
   libeigen3-dev libfcl-dev libccd-dev liboctomap-dev coinor-libipopt-dev
   libyaml-cpp-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev liblbfgs-dev
   zlib1g-dev
+  # MCAP recordings' chunk compression (conisim export, docs/visualisation.md).
+  libzstd-dev
   # Optimised BLAS for MUMPS' dense fronts (the condensed NMPC's KKT is dense): Debian's
   # alternatives make it libblas.so.3 on install; serial, so no threads compete with campaigns.
   # Measured: 2.0 -> 1.2 ms median per NMPC solve (docs/mpc.md).
@@ -18,7 +20,8 @@ build_pkgs=(
   # The style check (ctest Style.CodeFollowsClangFormat; .clang-format names clang-format 14).
   clang-format-14
 )
-plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib)
+# ffmpeg: scripts/render_trial.py's MP4 encoder and the test's ffprobe.
+plot_pkgs=(python3 python3-numpy python3-h5py python3-matplotlib ffmpeg)
 
 # scripts/sanitize.sh: clang with its sanitizer and libFuzzer runtimes, llvm-symbolizer for stacks,
 # lld to link the instrumented executables.

@@ -53,6 +53,9 @@ conisim_component(config SOURCES config/loader.cpp config/scenario.cpp ${GEN}/em
 conisim_component(io SOURCES io/h5.cpp io/host.cpp io/json.cpp io/output_file.cpp io/pointcloud.cpp ${GEN}/build_info.cpp
                   DEPENDS conisim::core Eigen3::Eigen PRIVATE_DEPENDS hdf5::hdf5_cpp hdf5::hdf5)
 add_dependencies(conisim_io conisim_build_info_gen)
+# Recordings for the field's viewers: MCAP with ROS 2 messages (docs/visualisation.md).
+conisim_component(export SOURCES export/mcap.cpp export/ros2_msgs.cpp export/run_mcap.cpp
+                  DEPENDS conisim::io conisim::core Eigen3::Eigen PRIVATE_DEPENDS PkgConfig::ZSTD ZLIB::ZLIB)
 conisim_component(sim SOURCES sim/trial_metrics.cpp sim/plant.cpp sim/trial_monitor.cpp sim/simulation.cpp sim/run.cpp
                   DEPENDS conisim::config conisim::stack conisim::ugv conisim::dynamics conisim::io conisim::world
                           conisim::sensors)
@@ -80,12 +83,13 @@ target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
 add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_version.cpp cli/cmd_run.cpp cli/cmd_world.cpp
             cli/cmd_lidar.cpp cli/cmd_calibrate.cpp cli/cmd_campaign.cpp cli/cmd_regress.cpp cli/cmd_merge.cpp
-            cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp
+            cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp cli/cmd_export.cpp
             cli/bench/registry.cpp cli/bench/printer.cpp cli/bench/support.cpp cli/bench/physics.cpp cli/bench/lidar.cpp
             cli/bench/planner.cpp cli/bench/gridmap.cpp cli/bench/mpc.cpp cli/bench/trial.cpp cli/bench/campaign.cpp
-            cli/bench/scale.cpp)
+            cli/bench/scale.cpp cli/bench/export.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning CLI11::CLI11)
+target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning conisim::export
+                                              CLI11::CLI11)
 conisim_settings(conisim_cli_lib)
 conisim_unity(conisim_cli_lib)
 # CLI11 is header-only and its parsing was about half of each command file's compile time.

@@ -125,6 +125,15 @@ grep -q '\"outcome\":\"collision\"' '${_pillar_dir}/paper.json'; grep -q '\"outc
   '${_pillar_dir}/escape.h5:escape' --out '${_pillar_dir}/pillar_at_rest.png'")
 set_tests_properties(Plots.PillarAtRestFigureShowsThePublishedFieldColliding PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*pillar_at_rest.png")
 conisim_test(sim/faults_test.cpp CLOSED_LOOP LIBS conisim::sim)
+# The MCAP export read by readers that are not conisim's (npm packages of tests/node, installed by
+# scripts/test.sh): counts, schemas, every message decoded, a PointCloud2 and transforms against the
+# HDF5 file, every CRC.
+add_test(NAME Export.McapOfTheDefaultTrialIsReadByIndependentReaders
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/node/mcap_export_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../mcap_export)
+set_tests_properties(Export.McapOfTheDefaultTrialIsReadByIndependentReaders PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ok: .*every CRC valid.*ok: .*every CRC valid" TIMEOUT 300)
+conisim_test(export/mcap_test.cpp LIBS conisim::export PkgConfig::ZSTD ZLIB::ZLIB)
+conisim_test(export/ros2_msgs_test.cpp LIBS conisim::export)
 
 # Fuzz harnesses (tests/fuzz/README.md): with CONISIM_FUZZ they are libFuzzer binaries that
 # scripts/sanitize.sh runs for a bounded time; in every build each runs its seed corpus and its

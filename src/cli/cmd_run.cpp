@@ -8,15 +8,17 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RunArgs {
-  std::string scenario, out, replay_file, replay_trial;
+  std::string scenario, out, replay_file, replay_trial, mcap;
   bool print_config = false;
   CommonOptions common;
 };
 
 /// `text`: the scenario itself (a campaign's snapshot), named by `scenario_path`; null: read the path.
-int cmd_run(const std::string& scenario_path, const std::string& out, bool print_config, const CommonOptions& o,
-            std::vector<fs::path> inputs, CliContext& ctx, const std::string* text = nullptr) {
+int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& mcap, bool print_config,
+            CommonOptions o, std::vector<fs::path> inputs, CliContext& ctx, const std::string* text = nullptr) {
   inputs.emplace_back(scenario_path);
+  // A recording shows every frame the UAV planned on, so the run stores every one.
+  if (!mcap.empty()) o.overrides.push_back("sim.record_lidar_every=1");
   const LoadedScenario loaded = text ? load_text(*text, scenario_path, o) : load_any(scenario_path, o);
   if (print_config) {
     ctx.out << loaded.resolved_yaml;
@@ -26,9 +28,20 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
   if (out.empty()) io::check_file_name(loaded.scenario.name, "scenario name (the default --out <name>.h5)");
   const fs::path out_path = out.empty() ? fs::path(loaded.scenario.name + ".h5") : fs::path(out);
   check_out(out_path, scenario_inputs(loaded, inputs));
+  if (!mcap.empty()) {
+    if (fs::path(mcap).extension() != ".mcap") throw InputError("--mcap: an MCAP file's name ends in .mcap");
+    check_out(mcap, scenario_inputs(loaded, inputs), "--mcap");
+    if (fs::weakly_canonical(mcap) == fs::weakly_canonical(out_path))
+      throw InputError("--mcap and --out name one file");
+  }
   ctx.log << "conisim run: scenario '" << loaded.scenario.name << "' (" << loaded.sources.front() << "), "
           << loaded.scenario.sim.duration_s << " s simulated, seed " << loaded.scenario.sim.seed << "\n";
   const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, out_path);
+  if (!mcap.empty()) {
+    const RunMcapSummary m = export_run_file(out_path, mcap, McapCompression::zstd, nullptr);
+    ctx.log << "conisim run: wrote " << mcap << " (" << m.bytes << " bytes, " << m.statistics.message_count
+            << " messages, " << m.lidar_frames_exported << " LiDAR frames)\n";
+  }
   if (o.json) {
     io::JsonWriter w(ctx.out, kSummaryNumbers);
     w.begin_object().field("outcome", to_string(s.outcome)).field("message", s.message);
@@ -55,7 +68,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool print
 
 int run_or_replay(const RunArgs& a, CliContext& ctx) {
   if (a.replay_file.empty() != a.replay_trial.empty()) throw InputError("--replay and --trial go together");
-  if (a.replay_file.empty()) return cmd_run(a.scenario, a.out, a.print_config, a.common, {}, ctx);
+  if (a.replay_file.empty()) return cmd_run(a.scenario, a.out, a.mcap, a.print_config, a.common, {}, ctx);
   // The trial's own scenario: the base and its overrides, then any --set given here.
   const ReplaySpec r = replay_spec(a.replay_file, a.replay_trial);
   ctx.log << "conisim run: replaying " << r.record.key << " (seed " << r.record.seed << "; recorded outcome "
@@ -63,7 +76,7 @@ int run_or_replay(const RunArgs& a, CliContext& ctx) {
   CommonOptions replay = a.common;
   replay.overrides = r.overrides;
   replay.overrides.insert(replay.overrides.end(), a.common.overrides.begin(), a.common.overrides.end());
-  return cmd_run(r.base.string(), a.out, a.print_config, replay, {a.replay_file}, ctx,
+  return cmd_run(r.base.string(), a.out, a.mcap, a.print_config, replay, {a.replay_file}, ctx,
                  r.base_yaml.empty() ? nullptr : &r.base_yaml);
 }
 
@@ -77,6 +90,10 @@ void add_run_command(CLI::App& app, CliContext& ctx) {
                   "Scenario YAML, or an output .h5 file to re-run from its stored configuration "
                   "(default: the embedded scenarios/default.yaml)");
   run->add_option("--out,-o", a.out, "Output HDF5 file (default: <scenario name>.h5)")->type_name("FILE.h5");
+  run->add_option("--mcap", a.mcap,
+                  "Also write the run as an MCAP recording of ROS 2 messages (docs/visualisation.md); the run then "
+                  "stores every LiDAR frame (sim.record_lidar_every=1)")
+      ->type_name("FILE.mcap");
   run->add_flag("--print-config", a.print_config, "Print the resolved configuration as YAML and exit");
   run->add_option("--replay", a.replay_file, "Re-run one trial of a campaign.h5 alone, with its full time series")
       ->type_name("CAMPAIGN.h5");

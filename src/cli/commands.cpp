@@ -25,7 +25,7 @@ int cli_main(int argc, char** argv) {
   constexpr AddCommand kCommands[] = {add_version_command, add_run_command,       add_world_command,
                                       add_lidar_command,   add_calibrate_command, add_campaign_command,
                                       add_regress_command, add_merge_command,     add_table_command,
-                                      add_plan_command,    add_bench_command};
+                                      add_plan_command,    add_bench_command,     add_export_command};
   CliContext ctx(std::cout, std::cerr);
   for (const AddCommand add : kCommands) add(app, ctx);
 

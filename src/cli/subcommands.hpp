@@ -6,6 +6,7 @@
 #include "common.hpp"
 
 #include "conisim/campaign/table.hpp"
+#include "conisim/export/run_mcap.hpp"
 
 namespace conisim::cli {
 
@@ -31,5 +32,12 @@ void add_merge_command(CLI::App& app, CliContext& ctx);
 void add_table_command(CLI::App& app, CliContext& ctx);
 void add_plan_command(CLI::App& app, CliContext& ctx);
 void add_bench_command(CLI::App& app, CliContext& ctx);
+void add_export_command(CLI::App& app, CliContext& ctx);
+
+/// The run file `run` as MCAP (`out` written atomically unless empty; the bytes to `bytes` when
+/// given). InputError, naming the file, when it is not a conisim run file.
+RunMcapSummary export_run_file(const std::filesystem::path& run, const std::filesystem::path& out,
+                               McapCompression compression, std::string* bytes);
+void print_export_summary(const RunMcapSummary& s, const std::string& out, bool json, CliContext& ctx);
 
 }  // namespace conisim::cli

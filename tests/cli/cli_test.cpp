@@ -88,6 +88,47 @@ TEST_F(Cli, EverySubcommandHasHelp) {
   }
 }
 
+TEST_F(Cli, ExportOfAFileThatIsNotARunExits2WithTheReasonAndLeavesTheTargetAlone) {
+  const fs::path target = dir_ / "keep.mcap";
+  std::ofstream(target) << "an earlier file";
+  const auto untouched = [&] {
+    std::ifstream in(target);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(text, "an earlier file");
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+  };
+  Result r = run("export " + write("notes.txt", "not hdf5") + " --out " + target.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not a readable HDF5 file"), std::string::npos) << r.err;
+  untouched();
+  {
+    conisim::io::H5Writer w(dir_ / "other.h5");
+    w.text("/note", "an HDF5 file of someone else's");
+    w.attribute("/", "format", std::string("conisim-campaign"));
+    w.commit();
+  }
+  r = run("export " + (dir_ / "other.h5").string() + " --out " + target.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not a conisim run file: its format is 'conisim-campaign'"), std::string::npos) << r.err;
+  untouched();
+  const fs::path run_file = dir_ / "hover.h5";
+  ASSERT_EQ(
+      run("run " CONISIM_SOURCE_DIR "/scenarios/mpc_hover.yaml --set sim.duration_s=0.2 --out " + run_file.string())
+          .status,
+      0);
+  r = run("export " + run_file.string() + " --out " + (dir_ / "hover.txt").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("ends in .mcap"), std::string::npos) << r.err;
+  r = run("export " + run_file.string() + " --out " + target.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"status\":\"complete\""), std::string::npos) << r.out;
+  std::ifstream in(target, std::ios::binary);
+  std::string head(8, '\0');
+  in.read(head.data(), 8);
+  EXPECT_EQ(head, std::string("\x89MCAP0\r\n", 8));
+}
+
 TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
   Result r = run("table " + (dir_ / "no_such.h5").string());
   EXPECT_EQ(r.status, 2) << r.err;

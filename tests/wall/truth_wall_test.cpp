@@ -29,6 +29,7 @@ const std::vector<std::pair<std::string, std::set<std::string>>> kLayers = {
     {"mpc", {"core", "math", "dynamics", "msgs", "control", "mpc"}},
     {"stack", {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack"}},
     {"io", {"core", "math", "io"}},
+    {"export", {"core", "math", "io", "export"}},
     {"world", {"core", "math", "world"}},
     {"sensors", {"core", "math", "dynamics", "msgs", "io", "world", "sensors"}},
     {"ugv", {"core", "math", "dynamics", "control", "world", "ugv"}},

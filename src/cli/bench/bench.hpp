@@ -104,5 +104,6 @@ BenchResult bench_mpc(const BenchOptions& o, std::ostream& log);
 BenchResult bench_trial(const BenchOptions& o, std::ostream& log);
 BenchResult bench_campaign(const BenchOptions& o, std::ostream& log);
 BenchResult bench_scale(const BenchOptions& o, std::ostream& log);
+BenchResult bench_export(const BenchOptions& o, std::ostream& log);
 
 }  // namespace conisim::cli

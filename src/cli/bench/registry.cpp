@@ -24,6 +24,8 @@ constexpr std::array kTargets{
                 "a 1,000,000-point cloud file and a 10,000-obstacle map, each figure against a stated "
                 "time or memory limit (exit 1 over one)",
                 bench_scale},
+    BenchTarget{"export", "the default trial with every LiDAR frame as MCAP: export wall time (limit 1 s), file size",
+                bench_export},
 };
 
 }  // namespace
