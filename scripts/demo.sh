@@ -6,13 +6,18 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 conisim_build
 out_dir="$CONISIM_BUILD/demo"
 mkdir -p "$out_dir"
-"$CONISIM_BUILD/conisim" run "$CONISIM_ROOT/scenarios/default.yaml" --out "$out_dir/default.h5"
+"$CONISIM_BUILD/conisim" run "$CONISIM_ROOT/scenarios/default.yaml" --out "$out_dir/default.h5" \
+  --mcap "$out_dir/default.mcap"
 echo
 echo "demo: time series of the default scenario written to $out_dir/default.h5"
+echo "demo: the same trial as a ROS 2 recording for Foxglove, Lichtblick, rerun or ros2 bag: $out_dir/default.mcap"
+echo "      (topics and frames: docs/visualisation.md)"
 echo "demo: its layout is described in docs/output.md; read it with h5py as shown in the README."
 if /usr/bin/python3 -c "import h5py, matplotlib, numpy" 2>/dev/null; then
   echo "demo: plots of the trial:"
   /usr/bin/python3 "$CONISIM_ROOT/scripts/plot_trial.py" "$out_dir/default.h5" --out-prefix "$out_dir/default"
+  echo "demo: a video of the trial, in real time:"
+  /usr/bin/python3 "$CONISIM_ROOT/scripts/render_trial.py" "$out_dir/default.h5" --out "$out_dir/default.mp4"
 else
   echo "demo: Debian's python3-h5py / python3-matplotlib missing, no plots (scripts/install-deps.sh installs them)"
 fi
