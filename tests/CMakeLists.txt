@@ -131,7 +131,7 @@ conisim_test(sim/faults_test.cpp CLOSED_LOOP LIBS conisim::sim)
 add_test(NAME Export.McapOfTheDefaultTrialIsReadByIndependentReaders
          COMMAND ${PROJECT_SOURCE_DIR}/tests/node/mcap_export_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../mcap_export)
 set_tests_properties(Export.McapOfTheDefaultTrialIsReadByIndependentReaders PROPERTIES
-                     PASS_REGULAR_EXPRESSION "ok: .*every CRC valid.*ok: .*every CRC valid" TIMEOUT 300)
+                     PASS_REGULAR_EXPRESSION "ok: .*every CRC valid.*ok: .*every CRC valid.*ok: .*every CRC valid" TIMEOUT 300)
 # scripts/render_trial.py: the MP4's frame count and duration from ffprobe (Debian's ffmpeg).
 add_test(NAME Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives
          COMMAND ${PROJECT_SOURCE_DIR}/tests/render/render_trial_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../render_trial)

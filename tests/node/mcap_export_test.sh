@@ -2,7 +2,7 @@
 # ctest Export.McapOfTheDefaultTrialIsReadByIndependentReaders: `conisim run --mcap` on the default
 # scenario (every LiDAR frame), facts from the HDF5 file with h5py, then the MCAP file read by
 # @mcap/core and decoded by @foxglove/rosmsg2-serialization (tests/node/check_mcap.mjs), with zstd
-# chunks and stored ones.
+# chunks and stored ones; then one campaign trial replayed alone with --mcap.
 #   mcap_export_test.sh CONISIM WORKDIR
 set -euo pipefail
 conisim=$1 work=$2
@@ -17,3 +17,9 @@ rm -rf "$work" && mkdir -p "$work"
 node "$here/check_mcap.mjs" "$work/default.mcap" "$work/facts.json"
 "$conisim" export "$work/default.h5" --out "$work/stored.mcap" --compression none --json > "$work/stored.json"
 node "$here/check_mcap.mjs" "$work/stored.mcap" "$work/facts.json"
+# A campaign's trial: one trial of scenarios/quick.yaml, replayed alone into a recording.
+root=$(cd "$here/../.." && pwd)
+"$conisim" campaign "$root/scenarios/quick.yaml" --shard 1/24 --out "$work/quick" > "$work/campaign.log" 2>&1
+"$conisim" run --replay "$work/quick/campaign.h5" --trial 0 -o "$work/replay.h5" --mcap "$work/replay.mcap" > "$work/replay.log"
+/usr/bin/python3 "$here/run_facts.py" "$work/replay.h5" "$work/replay.json"
+node "$here/check_mcap.mjs" "$work/replay.mcap" "$work/replay.json"
