@@ -9,6 +9,7 @@ set(CONISIM_ARCH "x86-64-v2" CACHE STRING "-march baseline when CONISIM_NATIVE i
 option(CONISIM_WERROR "Treat warnings in conisim's own code as errors (CI)" OFF)
 option(CONISIM_UNITY_BUILD "Compile each library as a few unity sources: a fresh build in about half the CPU time (docs/building.md); OFF for quicker incremental rebuilds" ON)
 option(CONISIM_SANITIZE "Instrument every target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+option(CONISIM_PYTHON "Build the conisim Python module (pybind11, Debian's /usr/bin/python3) into build/python (docs/python.md)" ON)
 option(CONISIM_FUZZ "Link the tests/fuzz harnesses with libFuzzer (needs clang; scripts/sanitize.sh)" OFF)
 set(CONISIM_ALLOCATOR "jemalloc" CACHE STRING "malloc of the conisim executable: jemalloc (Debian's libjemalloc-dev; Ipopt's per-solve allocations cost ~8 % fewer instructions, docs/mpc.md) or system (glibc); never changes a result")
 set_property(CACHE CONISIM_ALLOCATOR PROPERTY STRINGS jemalloc system)
@@ -32,6 +33,9 @@ include(Dependencies)
 include(ConisimTarget)
 
 add_subdirectory(src)
+if(CONISIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

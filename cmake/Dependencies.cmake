@@ -43,3 +43,13 @@ if(CONISIM_ALLOCATOR STREQUAL "jemalloc" AND NOT CONISIM_SANITIZE AND NOT CONISI
   endif()
   set(CONISIM_ALLOCATOR_USED "jemalloc")
 endif()
+
+if(CONISIM_PYTHON)
+  # Debian's interpreter, whatever python3 comes first on PATH (python3-dev, pybind11-dev).
+  if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module Development.Embed REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)              # pybind11::module (Debian's pybind11-dev)
+endif()

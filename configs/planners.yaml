@@ -6,7 +6,7 @@
 # `unmodulated`); every point of the frame enters the sum (no far-point cutoff); the hover input
 # uses sim.gravity_mps2; a thrust axis below theta_low is lifted to it, keeping its azimuth.
 planner:
-  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo | coni_oa_dynamic
+  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo | coni_oa_dynamic | python
   coni_oa:
     d_scal_m: 0.1122                  # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
@@ -104,3 +104,7 @@ planner:
     planar: true
     delta_s: 0.2                      # control time constant delta (s): the reach delta a_max is 0.6 m/s
     time_samples: 16                  # spheres per AVO over (0, time_horizon]
+  python:                             # planner.type python (docs/python.md): module.callable(observation) -> reference
+    module: ""                        # the module to import, e.g. foa_numpy (examples/foa_numpy.py)
+    callable: plan                    # the function in it, called at the planner's rate
+    path: ""                          # directories put first on sys.path, ':'-separated (e.g. examples)

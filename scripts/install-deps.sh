@@ -10,6 +10,9 @@ build_pkgs=(
   zlib1g-dev
   # MCAP recordings' chunk compression (conisim export, docs/visualisation.md).
   libzstd-dev
+  # The conisim Python module and planner.type python (docs/python.md): pybind11 and Debian's
+  # Python headers; pytest runs its tests.
+  pybind11-dev python3-dev python3-pytest
   # Optimised BLAS for MUMPS' dense fronts (the condensed NMPC's KKT is dense): Debian's
   # alternatives make it libblas.so.3 on install; serial, so no threads compete with campaigns.
   # Measured: 2.0 -> 1.2 ms median per NMPC solve (docs/mpc.md).

@@ -81,6 +81,12 @@ target_compile_definitions(conisim_deps PRIVATE CONISIM_OCTOMAP_VERSION="${octom
                            CONISIM_YAMLCPP_VERSION="${yaml-cpp_VERSION}" CONISIM_LBFGS_VERSION="${CONISIM_LBFGS_PKG_VERSION}")
 target_include_directories(conisim_deps PRIVATE ${HDF5_INCLUDE_DIRS})
 
+# planner.type python (src/pybridge): the planner that calls a Python function. The executable
+# embeds an interpreter (pybind11::embed, libpython); the Python module uses the running one.
+if(CONISIM_PYTHON)
+  conisim_component(pybridge SOURCES pybridge/python_planner.cpp DEPENDS conisim::planning PRIVATE_DEPENDS pybind11::pybind11)
+endif()
+
 add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_version.cpp cli/cmd_run.cpp cli/cmd_world.cpp
             cli/cmd_lidar.cpp cli/cmd_calibrate.cpp cli/cmd_campaign.cpp cli/cmd_regress.cpp cli/cmd_merge.cpp
             cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp cli/cmd_export.cpp
@@ -90,6 +96,10 @@ add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_versi
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning conisim::export
                                               CLI11::CLI11)
+if(CONISIM_PYTHON)
+  target_link_libraries(conisim_cli_lib PUBLIC conisim::pybridge pybind11::embed)
+  target_compile_definitions(conisim_cli_lib PRIVATE CONISIM_WITH_PYTHON=1)
+endif()
 conisim_settings(conisim_cli_lib)
 conisim_unity(conisim_cli_lib)
 # CLI11 is header-only and its parsing was about half of each command file's compile time.

@@ -137,6 +137,19 @@ add_test(NAME Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives
          COMMAND ${PROJECT_SOURCE_DIR}/tests/render/render_trial_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../render_trial)
 set_tests_properties(Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives PROPERTIES PASS_REGULAR_EXPRESSION "ok: 17 frames"
                      TIMEOUT 300)
+# The Python module (docs/python.md): pytest from Debian (python3-pytest) on Debian's interpreter.
+if(CONISIM_PYTHON)
+  foreach(suite module env)
+    string(SUBSTRING ${suite} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${suite} 1 -1 rest)
+    add_test(NAME Python.${first}${rest}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python/test_${suite}.py)
+    set_tests_properties(Python.${first}${rest} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tests/python;CONISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};CONISIM_BINARY=$<TARGET_FILE:conisim>"
+      PASS_REGULAR_EXPRESSION "[0-9]+ passed" FAIL_REGULAR_EXPRESSION "[0-9]+ (failed|error)")
+  endforeach()
+endif()
 conisim_test(export/mcap_test.cpp LIBS conisim::export PkgConfig::ZSTD ZLIB::ZLIB)
 conisim_test(export/ros2_msgs_test.cpp LIBS conisim::export)
 

@@ -8,11 +8,17 @@
 #include "conisim/io/build_info.hpp"
 #include "conisim/io/output_file.hpp"
 #include "subcommands.hpp"
+#ifdef CONISIM_WITH_PYTHON
+#include "conisim/pybridge/python_planner.hpp"
+#endif
 
 namespace conisim {
 
 int cli_main(int argc, char** argv) {
   using namespace cli;
+#ifdef CONISIM_WITH_PYTHON
+  install_python_planner(true);  // planner.type python: an interpreter embedded on first use
+#endif
   CLI::App app{
       "conisim: closed-loop simulation of quadrotor obstacle avoidance in UAV-UGV cooperation "
       "(CoNi-OA + CoNi-MPC, with baselines), headless."};

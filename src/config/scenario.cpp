@@ -53,7 +53,7 @@ void Scenario::validate() const {
     within("uav_controller.mpc", [&] { uav_controller.mpc.validate(); });
     // The planner's trajectory is the NMPC's reference, point for point.
     if (planner.type != PlannerType::none && std::abs(planner.output().dt_s - uav_controller.mpc.dt_s) > 1e-12)
-      throw ValidationError(planner.baseline() ? "planner.reference.dt_s" : "planner.coni_oa.dt_s",
+      throw ValidationError(planner.reference_grid() ? "planner.reference.dt_s" : "planner.coni_oa.dt_s",
                             "must equal uav_controller.mpc.dt_s (" + format_number(uav_controller.mpc.dt_s) +
                                 " s): the planner's points are the NMPC's reference");
   }

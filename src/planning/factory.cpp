@@ -1,8 +1,12 @@
 #include "conisim/planning/factory.hpp"
 
+#include <stdexcept>
+
 namespace conisim {
 
 void PlannerConfig::validate() const {
+  if (type == PlannerType::python && python.module.empty())
+    throw ValidationError("python.module", "planner.type python needs the module to import (planner.python.module)");
   try {
     grid_map.validate();
   } catch (const ValidationError& e) {
@@ -10,8 +14,24 @@ void PlannerConfig::validate() const {
   }
 }
 
+namespace {
+// Set once at start-up (set_external_planner_factory), read when trials build their planners.
+ExternalPlannerFactory python_factory = nullptr;
+}  // namespace
+
+void set_external_planner_factory(PlannerType type, ExternalPlannerFactory factory) {
+  if (type != PlannerType::python) throw std::invalid_argument("only planner.type python is made outside planning/");
+  python_factory = factory;
+}
+
 std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config) {
   switch (config.type) {
+    case PlannerType::python:
+      if (!python_factory)
+        throw InputError(
+            "planner.type python needs the Python bridge, which this program does not have "
+            "(the conisim executable and the conisim Python module do; docs/python.md)");
+      return python_factory(config);
     case PlannerType::coni_oa:
       return std::make_unique<ConiOaPlanner>(config.coni_oa, true);
     case PlannerType::coni_oa_dynamic:

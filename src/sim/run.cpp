@@ -243,39 +243,74 @@ void RunRecorder::sample_frame(const Simulation& sim, int every) {
   frame_p_NB_N.insert(frame_p_NB_N.end(), {obs.x_hat.p_NB_N.x(), obs.x_hat.p_NB_N.y(), obs.x_hat.p_NB_N.z()});
 }
 
-RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5,
-                        const std::function<bool(const RunSummary&)>& write_if) {
-  const std::string start = utc_now_iso8601();
-  const auto wall0 = std::chrono::steady_clock::now();
-  Simulation sim(scenario);
-  RunRecorder recorder(sim.plan().total / sim.plan().record + 2, scenario.uav_controller.mpc.horizon);
-  do {
-    sim.run_events();
-    if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);
-    if (sim.tick() % sim.plan().control == 0) recorder.sample_frame(sim, scenario.sim.record_lidar_every);
-    sim.step_physics();
-  } while (!sim.ended());
-  if (sim.tick() % sim.plan().record == 0) recorder.sample(sim);  // the final state
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+TrialRun::TrialRun(const Scenario& scenario, std::string resolved_yaml)
+    : construct_start_(std::chrono::steady_clock::now()),
+      scenario_(scenario),
+      resolved_yaml_(std::move(resolved_yaml)),
+      start_utc_(utc_now_iso8601()),
+      sim_(scenario_),
+      recorder_(sim_.plan().total / sim_.plan().record + 2, scenario_.uav_controller.mpc.horizon) {
+  // The wall time counts building the trial (world, planner, solver) as run_scenario always did.
+  wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - construct_start_).count();
+}
 
+void TrialRun::advance() {
+  sim_.run_events();
+  if (sim_.tick() % sim_.plan().record == 0) recorder_.sample(sim_);
+  if (sim_.tick() % sim_.plan().control == 0) recorder_.sample_frame(sim_, scenario_.sim.record_lidar_every);
+  sim_.step_physics();
+  if (sim_.ended() && sim_.tick() % sim_.plan().record == 0) recorder_.sample(sim_);  // the final state
+}
+
+bool TrialRun::step() {
+  if (sim_.ended()) return false;
+  const auto wall0 = std::chrono::steady_clock::now();
+  advance();
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return !sim_.ended();
+}
+
+void TrialRun::run() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  while (!sim_.ended()) advance();
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+RunSummary TrialRun::summary() const {
+  const Simulation& sim = sim_;
   RunSummary s;
   s.outcome = sim.outcome();
   s.message = sim.outcome_message();
   s.outcome_time_s = sim.outcome_time();
   s.sim_time_s = sim.time();
-  s.wall_time_s = wall;
-  s.real_time_factor = wall > 0.0 ? s.sim_time_s / wall : 0.0;
+  s.wall_time_s = wall_s_;
+  s.real_time_factor = wall_s_ > 0.0 ? s.sim_time_s / wall_s_ : 0.0;
   s.physics_ticks = sim.tick();
-  s.samples = recorder.rows();
+  s.samples = recorder_.rows();
   s.metrics = sim.metrics();
   s.controller_failures = s.metrics.controller_failures;
-  s.seed = scenario.sim.seed;
+  s.seed = scenario_.sim.seed;
   s.min_clearance_m = sim.monitor().min_clearance().distance_m;
   s.min_clearance_time_s = sim.monitor().min_clearance_time();
   s.lidar_frames = sim.plant().lidar() ? sim.plant().lidar()->frames_completed() : 0;
   s.obstacles = static_cast<std::int64_t>(sim.plant().world().obstacles().size());
+  return s;
+}
+
+void TrialRun::write(const std::filesystem::path& out_h5) const {
+  if (!sim_.ended()) throw InputError("the run has not ended: step it to its end before writing " + out_h5.string());
+  RunSummary s = summary();
+  s.output = out_h5.string();
+  write_run_file(out_h5, scenario_, resolved_yaml_, recorder_, s, start_utc_, sim_.plant().world());
+}
+
+RunSummary run_scenario(const Scenario& scenario, const std::string& resolved_yaml, const std::filesystem::path& out_h5,
+                        const std::function<bool(const RunSummary&)>& write_if) {
+  TrialRun run(scenario, resolved_yaml);
+  run.run();
+  RunSummary s = run.summary();
   if (!out_h5.empty() && (!write_if || write_if(s))) {
-    write_run_file(out_h5, scenario, resolved_yaml, recorder, s, start, sim.plant().world());
+    run.write(out_h5);
     s.output = out_h5.string();
   }
   return s;

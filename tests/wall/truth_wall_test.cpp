@@ -28,6 +28,7 @@ const std::vector<std::pair<std::string, std::set<std::string>>> kLayers = {
     {"planning", {"core", "math", "dynamics", "msgs", "planning"}},
     {"mpc", {"core", "math", "dynamics", "msgs", "control", "mpc"}},
     {"stack", {"core", "math", "dynamics", "msgs", "control", "perception", "planning", "mpc", "stack"}},
+    {"pybridge", {"core", "math", "dynamics", "msgs", "planning", "pybridge"}},
     {"io", {"core", "math", "io"}},
     {"export", {"core", "math", "io", "export"}},
     {"world", {"core", "math", "world"}},
@@ -132,7 +133,8 @@ TEST(Wall, EveryComponentDirectoryIsInTheLayerTable) {
   const fs::path root(CONISIM_SOURCE_DIR);
   std::set<std::string> known;
   for (const auto& [name, deps] : kLayers) known.insert(name);
-  for (const char* exempt : {"cli", "deps"}) known.insert(exempt);  // the top: the program and its self-test
+  for (const char* exempt : {"cli", "deps", "python"})
+    known.insert(exempt);  // the top: the program, its self-test, the Python module
   for (const fs::path& dir : {root / "include" / "conisim", root / "src"})
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_directory()) {

@@ -18,11 +18,14 @@ namespace conisim {
 /// ok: a plan; unmodulated: nothing to avoid, the goal-directed motion; invalid_input: non-finite
 /// state or goal; emergency_stop: no collision-free plan and a collision ahead, so the reference
 /// holds the UAV where it is (Ego-Planner's emergency stop).
-enum class PlanStatus { ok, unmodulated, invalid_input, emergency_stop };
+/// failed: the planner raised or returned an unusable plan (planner.type python: wrong shapes,
+/// non-finite values); the reference is then the task's own.
+enum class PlanStatus { ok, unmodulated, invalid_input, emergency_stop, failed };
 inline constexpr EnumLabel<PlanStatus> kPlanStatusLabels[] = {{PlanStatus::ok, "ok"},
                                                               {PlanStatus::unmodulated, "unmodulated"},
                                                               {PlanStatus::invalid_input, "invalid_input"},
-                                                              {PlanStatus::emergency_stop, "emergency_stop"}};
+                                                              {PlanStatus::emergency_stop, "emergency_stop"},
+                                                              {PlanStatus::failed, "failed"}};
 inline std::span<const EnumLabel<PlanStatus>> enum_labels(PlanStatus) { return kPlanStatusLabels; }
 
 struct PlanSummary {

@@ -1,5 +1,6 @@
 #pragma once
 // `conisim run`: simulate one scenario for its duration and write the HDF5 time series.
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -58,6 +59,35 @@ class RunRecorder {
   std::vector<RecordedChannel> channels_;
   std::int64_t rows_ = 0;
   std::int64_t last_frame_ = 0;
+};
+
+/// One run of a scenario as `conisim run` does it, a physics tick at a time: the trial's events,
+/// the recording at sim.record_rate_hz and of the LiDAR frames, then the physics step. Stepping
+/// it to the end is run_scenario, so a run driven from elsewhere (the Python module) records and
+/// writes the same file bit for bit.
+class TrialRun {
+ public:
+  TrialRun(const Scenario& scenario, std::string resolved_yaml);
+  /// One physics tick (no-op once ended); false when the run has ended.
+  bool step();
+  /// Steps to the end.
+  void run();
+  bool ended() const { return sim_.ended(); }
+  const Simulation& sim() const { return sim_; }
+  const RunRecorder& recorder() const { return recorder_; }
+  /// The summary so far (the final one once ended); wall time counts only the time spent stepping.
+  RunSummary summary() const;
+  /// Writes the HDF5 file of the run (docs/output.md); InputError before the end.
+  void write(const std::filesystem::path& out_h5) const;
+
+ private:
+  void advance();
+  std::chrono::steady_clock::time_point construct_start_;
+  Scenario scenario_;
+  std::string resolved_yaml_, start_utc_;
+  Simulation sim_;
+  RunRecorder recorder_;
+  double wall_s_ = 0.0;
 };
 
 /// Runs the scenario to its end. With a non-empty `out_h5` writes the time series, the resolved

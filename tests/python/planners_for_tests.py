@@ -1,0 +1,32 @@
+"""Python planners for tests/python: one that holds the task, and every way one can go wrong."""
+import numpy as np
+
+calls = {"hold": 0}
+
+
+def hold_task(obs):
+    calls["hold"] += 1
+    return {"p": obs["task_p_N"], "v": obs["task_v_N"]}
+
+
+def raises(obs):
+    raise RuntimeError("a planner that raises")
+
+
+def returns_nan(obs):
+    p = np.array(obs["task_p_N"], dtype=float)
+    p[3, 1] = np.nan
+    return {"p": p, "v": obs["task_v_N"]}
+
+
+def wrong_shape(obs):
+    return {"p": np.zeros((obs["horizon"] - 1, 3)), "v": obs["task_v_N"]}
+
+
+def not_a_dict(obs):
+    return 42
+
+
+def only_q(obs):
+    H = obs["horizon"]
+    return {"p": obs["task_p_N"], "v": obs["task_v_N"], "q": np.tile([1.0, 0, 0, 0], (H, 1))}
