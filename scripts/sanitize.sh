@@ -37,7 +37,7 @@ if ((run_build)); then
   # the time of GNU ld (docs/robustness.md, "What CI pays").
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Sanitize \
     -DCMAKE_CXX_FLAGS_SANITIZE="-O2 -g1 -DEIGEN_NO_DEBUG" -DCMAKE_C_FLAGS_SANITIZE="-O2 -g1" -DCONISIM_SANITIZE=ON -DCONISIM_FUZZ=ON \
-    -DCONISIM_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld-14 >&2
+    -DCONISIM_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld-14 -DCONISIM_PYTHON=OFF >&2
   cmake --build "$BUILD" -j "$JOBS" >&2
 fi
 
@@ -53,7 +53,9 @@ if ((run_tests)); then
   # All but the success-rate regression (label `regression`): its floors describe the default
   # GCC Release build's numerics, which this clang build does not reproduce trajectory for
   # trajectory, and its 80 closed-loop trials take over an hour instrumented. The closed loop
-  # still runs here, in the campaign, run, fault and controller tests.
+  # still runs here, in the campaign, run, fault and controller tests. The Python module is not
+  # built here (CONISIM_PYTHON=OFF): an instrumented extension cannot load into Debian's
+  # uninstrumented interpreter, and the bridge's tests (Python.*) run in the Release suite.
   # The style check (clang-format over the sources) runs no instrumented code: the Release suite has it.
   (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" --timeout 1800 -LE "regression|style")
 fi
