@@ -12,6 +12,7 @@
 #include "conisim/config/loader.hpp"
 #include "conisim/io/h5.hpp"
 #include "conisim/io/output_file.hpp"
+#include "conisim/mpc/ipopt_process.hpp"
 #include "conisim/pybridge/python_planner.hpp"
 #include "conisim/sim/run.hpp"
 
@@ -237,6 +238,8 @@ PYBIND11_MODULE(_conisim, m) {
       .def_property_readonly("metrics", &PySimulation::metrics)
       .def_property_readonly("summary", &PySimulation::summary);
 
+  m.def("fast_clock_calls", &ipopt_process::fast_clock_calls,
+        "Calls of Ipopt's timer answered by conisim's fast clock so far (docs/mpc.md, fast_ipopt_clock)");
   m.def(
       "run_campaign",
       [](const std::string& path, const std::string& out, int jobs, const std::string& shard) {

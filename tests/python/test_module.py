@@ -151,3 +151,12 @@ def test_the_example_planner_runs_in_a_campaign_and_its_table(tmp_path):
     assert set(np.unique(records["level_planner"])) == {0.0, 1.0, 2.0}
     table = subprocess.run([BINARY, "table", str(out / "campaign.h5")], capture_output=True, text=True, check=True)
     assert "foa_numpy" in table.stdout
+
+
+def test_ipopts_timer_reaches_the_fast_clock_as_in_the_executable():
+    # Loaded with RTLD_DEEPBIND (conisim/__init__.py), libipopt's getrusage binds to conisim's.
+    assert conisim.FAST_IPOPT_CLOCK
+    before = conisim._conisim.fast_clock_calls()
+    sim = conisim.Simulation(conisim.load_scenario("", {"sim.duration_s": 0.5}))
+    sim.run()
+    assert conisim._conisim.fast_clock_calls() - before > 1000  # several per solve, 50 solves
