@@ -98,6 +98,7 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
   const auto& axes = d.axes;
   t.campaign = d.fingerprint;
   t.trials_per_cell = d.trials_per_cell;
+  t.complete = d.complete;
   std::map<std::string, std::vector<double>> level;
   std::map<std::string, std::vector<std::string>> names = d.levels;
   for (const auto& a : axes) level[a] = d.column("level_" + a);
@@ -481,6 +482,7 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
   w.begin_object()
       .field("scoring", t.scoring)
       .field("trials_per_cell", t.trials_per_cell)
+      .field("complete", t.complete)
       .key("row_axes")
       .begin_array();
   for (const std::string& axis : t.row_axes) w.value(axis);

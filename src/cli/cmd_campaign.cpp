@@ -13,6 +13,7 @@ namespace {
 struct CampaignArgs {
   std::string file, out, shard = "1/1", time_series;
   int jobs = 1;
+  bool dry_run = false;
 };
 
 // SIGINT/SIGTERM during `conisim campaign`: the runner polls this flag and stops its workers.
@@ -25,6 +26,19 @@ int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
   o.out_dir = a.out;
   o.jobs = a.jobs;
   parse_shard(a.shard, o);
+  if (a.dry_run) {
+    // Every cell's scenario resolved (load_campaign), the shard's trials counted, the output
+    // checked: what a cluster submission verifies before it queues any work.
+    io::check_output_directory(o.out_dir);
+    const auto trials = expand_campaign(spec);
+    std::int64_t selected = 0;
+    for (const auto& t : trials) selected += t.index % o.shards == o.shard - 1;
+    io::JsonWriter w(ctx.out, kStreamNumbers);
+    w.begin_object().field("campaign", spec.name).field("trials", static_cast<std::int64_t>(trials.size()));
+    w.field("shard", a.shard).field("selected", selected).field("dry_run", true).end_object();
+    ctx.out << "\n";
+    return kExitOk;
+  }
   o.progress_bar = ::isatty(STDERR_FILENO) == 1;
   if (!a.time_series.empty())
     for (const auto& e : enum_labels(TimeSeriesMode{}))
@@ -60,6 +74,8 @@ void add_campaign_command(CLI::App& app, CliContext& ctx) {
                   "none | failures | all: trials whose full time series go into "
                   "campaign.h5 (default: the file's campaign.time_series, else none)")
       ->check(CLI::IsMember({"none", "failures", "all"}));
+  cmd->add_flag("--dry-run", a.dry_run,
+                "Load the campaign and every cell's scenario, count the shard's trials, check --out, run nothing");
   cmd->callback([&ctx, &a] { ctx.exit_status = cmd_campaign(a, ctx); });
 }
 

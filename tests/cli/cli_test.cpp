@@ -129,6 +129,23 @@ TEST_F(Cli, ExportOfAFileThatIsNotARunExits2WithTheReasonAndLeavesTheTargetAlone
   EXPECT_EQ(head, std::string("\x89MCAP0\r\n", 8));
 }
 
+TEST_F(Cli, CampaignDryRunCountsTheShardsTrialsAndRunsNothing) {
+  const fs::path out = dir_ / "dry";
+  Result r =
+      run("campaign " CONISIM_SOURCE_DIR "/scenarios/quick.yaml --out " + out.string() + " --shard 2/3 --dry-run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"trials\":24,\"shard\":\"2/3\",\"selected\":8,\"dry_run\":true"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << "a dry run writes nothing";
+  // A bad level is refused at load time, as a real run would be.
+  const std::string bad = write("bad.yaml", "campaign:\n  name: bad\n  base: " CONISIM_SOURCE_DIR
+                                            "/scenarios/default.yaml\n  seed: 1\n  trials: 2\n  matrix:\n"
+                                            "    - axis: planner\n      key: planner.type\n      values: [coni_oa, "
+                                            "no_such_planner]\n");
+  r = run("campaign " + bad + " --out " + out.string() + " --dry-run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("no_such_planner"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, TableOfAMissingOrForeignFileExits2) {
   Result r = run("table " + (dir_ / "no_such.h5").string());
   EXPECT_EQ(r.status, 2) << r.err;
