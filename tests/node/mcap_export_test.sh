@@ -17,9 +17,9 @@ rm -rf "$work" && mkdir -p "$work"
 node "$here/check_mcap.mjs" "$work/default.mcap" "$work/facts.json"
 "$conisim" export "$work/default.h5" --out "$work/stored.mcap" --compression none --json > "$work/stored.json"
 node "$here/check_mcap.mjs" "$work/stored.mcap" "$work/facts.json"
-# A campaign's trial: one trial of scenarios/quick.yaml, replayed alone into a recording.
+# A campaign's trial: one trial of tests/slurm/cluster.yaml (fast UGV, short), replayed alone into a recording.
 root=$(cd "$here/../.." && pwd)
-"$conisim" campaign "$root/scenarios/quick.yaml" --shard 1/24 --out "$work/quick" > "$work/campaign.log" 2>&1
+"$conisim" campaign "$root/tests/slurm/cluster.yaml" --shard 1/8 --out "$work/quick" > "$work/campaign.log" 2>&1
 "$conisim" run --replay "$work/quick/campaign.h5" --trial 0 -o "$work/replay.h5" --mcap "$work/replay.mcap" > "$work/replay.log"
 /usr/bin/python3 "$here/run_facts.py" "$work/replay.h5" "$work/replay.json"
 node "$here/check_mcap.mjs" "$work/replay.mcap" "$work/replay.json"
