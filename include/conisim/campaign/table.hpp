@@ -61,7 +61,7 @@ struct CampaignTable {
   std::vector<std::string> speeds;  // {""} without a speed axis
   std::vector<std::string> planners;
   std::int64_t trials_per_cell = 0;
-  bool complete = false;  // the file's `complete` attribute: every trial of its shard is in
+  bool complete = false;         // the file's `complete` attribute: every trial of its shard is in
   std::vector<TableCell> cells;  // rows x speeds x planners, in that order
   const TableCell& at(std::size_t row, std::size_t speed, std::size_t planner) const {
     return cells[(row * speeds.size() + speed) * planners.size() + planner];
