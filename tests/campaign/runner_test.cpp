@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 
 #include <cstring>
@@ -41,6 +42,33 @@ TEST_F(CampaignRun, TwoWorkerProcessesGiveTheRecordsOfOne) {
   ASSERT_EQ(rows, 6u);
   for (std::size_t i = 0; i < rows; ++i) EXPECT_EQ(clr[i], one[i].metric("min_clearance_m"));
   EXPECT_EQ(h5.number_attribute("/", "complete"), 1.0);
+}
+
+// Workers take trials in a permutation fixed by the campaign seed and the shard (so the costliest
+// cells, adjacent in index order, do not all come last); the file is in index order regardless.
+TEST_F(CampaignRun, TrialsAreHandedOutInASeededShuffleAndFiledInIndexOrder) {
+  const fs::path spec = write_tiny(dir_, 3);
+  auto journal_order = [](const fs::path& dir) {
+    std::vector<std::int64_t> order;
+    std::ifstream in(dir / "journal.tsv");
+    std::string line;
+    while (std::getline(in, line)) {
+      std::int64_t index = -1;
+      if (line.rfind("R\t", 0) != 0 || std::sscanf(line.c_str() + 2, "%ld", &index) != 1) continue;  // records
+      order.push_back(index);
+    }
+    return order;
+  };
+  const auto a = run(spec, dir_ / "a", 1), b = run(spec, dir_ / "b", 1);
+  const auto order_a = journal_order(dir_ / "a"), order_b = journal_order(dir_ / "b");
+  ASSERT_EQ(order_a.size(), 6u) << "journal lines";
+  EXPECT_EQ(order_a, order_b) << "the hand-out order is a function of the seed";
+  std::vector<std::int64_t> sorted = order_a;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5})) << "each trial once";
+  EXPECT_NE(order_a, sorted) << "not index order";
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].index, static_cast<std::int64_t>(i));
+  expect_same_records(a, b);
 }
 
 // A campaign's trials load the configuration it started with (DIR/base_resolved.yaml), not the
