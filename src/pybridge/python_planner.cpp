@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "conisim/planning/reference.hpp"
+#include "conisim/pybridge/observation_dict.hpp"
 
 namespace py = pybind11;
 
@@ -22,12 +23,6 @@ void ensure_interpreter() {
   // The executable's own interpreter, for the rest of the process (never finalised: numpy and
   // friends do not survive re-initialisation). The main thread keeps the GIL.
   py::initialize_interpreter();
-}
-
-py::array_t<double> vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  py::array_t<double> a(v.size());
-  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
-  return a;
 }
 
 // A (rows, cols) float64 C-contiguous copy of `x`, or an error naming what is wrong.
@@ -110,22 +105,9 @@ class PythonPlanner final : public LocalPlanner {
     const auto H = static_cast<py::ssize_t>(grid_.horizon);
     py::gil_scoped_acquire gil;
     try {
-      py::dict obs;
-      obs["t_s"] = o.t_s;
-      // The stack's buffer itself, read-only, for the call's duration.
-      py::array_t<float> pts({static_cast<py::ssize_t>(o.points_N.size()), py::ssize_t{3}},
-                             {static_cast<py::ssize_t>(sizeof(Eigen::Vector3f)), py::ssize_t{sizeof(float)}},
-                             o.points_N.empty() ? nullptr : o.points_N.front().data(), py::none());
-      py::detail::array_proxy(pts.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-      obs["points_N"] = pts;
-      obs["points_time_s"] = o.points_time_s;
-      obs["frame_seq"] = o.frame_seq;
-      obs["p_NB_N"] = vec(o.x_hat.p_NB_N);
-      obs["v_NB_N"] = vec(o.x_hat.v_NB_N);
-      obs["q_NB"] = vec(Eigen::Vector4d(o.x_hat.q_NB.w(), o.x_hat.q_NB.x(), o.x_hat.q_NB.y(), o.x_hat.q_NB.z()));
-      obs["n_hat"] = vec(o.n_hat);
-      obs["goal_N"] = vec(in.goal_N);
-      obs["goal_v_N"] = vec(in.goal_v_N);
+      py::dict obs = observation_dict(o, py::none());  // the points: the stack's buffer, for the call's duration
+      obs["goal_N"] = numpy_vector(in.goal_N);
+      obs["goal_v_N"] = numpy_vector(in.goal_v_N);
       py::array_t<double> task_p({H, py::ssize_t{3}}), task_v({H, py::ssize_t{3}});
       for (py::ssize_t i = 0; i < H; ++i) {
         const bool on = static_cast<std::size_t>(i) < in.task_N.size();

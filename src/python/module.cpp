@@ -13,6 +13,7 @@
 #include "conisim/io/h5.hpp"
 #include "conisim/io/output_file.hpp"
 #include "conisim/mpc/ipopt_process.hpp"
+#include "conisim/pybridge/observation_dict.hpp"
 #include "conisim/pybridge/python_planner.hpp"
 #include "conisim/sim/run.hpp"
 
@@ -67,11 +68,6 @@ PyScenario load(const std::string& path, const py::dict& overrides) {
   return s;
 }
 
-template <class V> py::array_t<double> vec(const V& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  for (py::ssize_t i = 0; i < a.size(); ++i) a.mutable_at(i) = v[static_cast<Eigen::Index>(i)];
-  return a;
-}
 py::array_t<double> quat(const Eigen::Quaterniond& q) {  // w, x, y, z (as the HDF5 files)
   py::array_t<double> a(4);
   a.mutable_at(0) = q.w(), a.mutable_at(1) = q.x(), a.mutable_at(2) = q.y(), a.mutable_at(3) = q.z();
@@ -100,39 +96,22 @@ class PySimulation {
   }
   /// The UAV stack's view. `points_N` is a read-only view of the stack's buffer (no copy): valid
   /// until the next step; copy it (np.array(p)) to keep it.
-  py::dict observation(py::object self) const {
-    const Observation& o = run_.sim().stack().observation();
-    py::dict d;
-    d["t_s"] = o.t_s;
-    py::array_t<float> pts({static_cast<py::ssize_t>(o.points_N.size()), py::ssize_t{3}},
-                           {static_cast<py::ssize_t>(sizeof(Eigen::Vector3f)), py::ssize_t{sizeof(float)}},
-                           o.points_N.empty() ? nullptr : o.points_N.front().data(), self);
-    py::detail::array_proxy(pts.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-    d["points_N"] = pts;
-    d["points_time_s"] = o.points_time_s;
-    d["frame_seq"] = o.frame_seq;
-    d["p_NB_N"] = vec(o.x_hat.p_NB_N);
-    d["v_NB_N"] = vec(o.x_hat.v_NB_N);
-    d["q_NB"] = quat(o.x_hat.q_NB);
-    d["n_hat"] = vec(o.n_hat);  // [a_IMU_N; Omega_N; beta_N]
-    d["odometry_valid"] = o.odom.valid;
-    return d;
-  }
+  py::dict observation(py::object self) const { return observation_dict(run_.sim().stack().observation(), self); }
   /// World-frame truth: what the stack never sees (kept apart from observation()).
   py::dict truth() const {
     const Plant& p = run_.sim().plant();
     const RelativeState rel = p.true_relative();
     py::dict d;
     d["t_s"] = run_.sim().time();
-    d["p_WB_W"] = vec(p.uav().p_WB_W);
-    d["v_WB_W"] = vec(p.uav().v_WB_W);
+    d["p_WB_W"] = numpy_vector(p.uav().p_WB_W);
+    d["v_WB_W"] = numpy_vector(p.uav().v_WB_W);
     d["q_WB"] = quat(p.uav().q_WB);
-    d["omega_B"] = vec(p.uav().omega_B);
+    d["omega_B"] = numpy_vector(p.uav().omega_B);
     const UgvState& g = p.ugv();
-    d["ugv_xy_yaw"] = vec(Eigen::Vector3d(g.x_m, g.y_m, g.yaw_rad));
-    d["ugv_v_omega"] = vec(Eigen::Vector2d(g.v_mps, g.omega_radps));
-    d["p_NB_N"] = vec(rel.p_NB_N);
-    d["v_NB_N"] = vec(rel.v_NB_N);
+    d["ugv_xy_yaw"] = numpy_vector(Eigen::Vector3d(g.x_m, g.y_m, g.yaw_rad));
+    d["ugv_v_omega"] = numpy_vector(Eigen::Vector2d(g.v_mps, g.omega_radps));
+    d["p_NB_N"] = numpy_vector(rel.p_NB_N);
+    d["v_NB_N"] = numpy_vector(rel.v_NB_N);
     d["q_NB"] = quat(rel.q_NB);
     d["clearance_m"] = p.clearance().distance_m;
     return d;
