@@ -132,10 +132,12 @@ add_test(NAME Export.McapOfTheDefaultTrialIsReadByIndependentReaders
          COMMAND ${PROJECT_SOURCE_DIR}/tests/node/mcap_export_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../mcap_export)
 set_tests_properties(Export.McapOfTheDefaultTrialIsReadByIndependentReaders PROPERTIES
                      PASS_REGULAR_EXPRESSION "ok: .*every CRC valid.*ok: .*every CRC valid.*ok: .*every CRC valid" TIMEOUT 300)
-# scripts/render_trial.py: the MP4's frame count and duration from ffprobe (Debian's ffmpeg).
+# scripts/render_trial.py: the MP4's frame count and duration from ffprobe (Debian's ffmpeg). The
+# script derives the expected count from the run's own time axis: a clang build reaches the UGV's
+# goal at a different time than g++ (rounding in the closed loop), so no count is fixed here.
 add_test(NAME Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives
          COMMAND ${PROJECT_SOURCE_DIR}/tests/render/render_trial_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../render_trial)
-set_tests_properties(Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives PROPERTIES PASS_REGULAR_EXPRESSION "ok: 17 frames"
+set_tests_properties(Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ frames"
                      TIMEOUT 300)
 # The Python module (docs/python.md): pytest from Debian (python3-pytest) on Debian's interpreter.
 if(CONISIM_PYTHON)
