@@ -7,7 +7,7 @@ function(conisim_settings target)
   # vectorise; neither changes a computed value (floating-point traps are never enabled).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-array-bounds
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
-                         -fopenmp-simd -fno-math-errno -fno-trapping-math)
+                         -fopenmp-simd -fno-math-errno -fno-trapping-math -ffp-contract=off)
   if(CONISIM_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   elseif(CONISIM_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

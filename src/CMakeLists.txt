@@ -3,7 +3,7 @@ set(GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(conisim_build_info_gen
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/io/build_info.cpp.in
           -DOUT=${GEN}/build_info.cpp -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
-          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -DARCH=${CONISIM_BUILD_ARCH}
           -P ${PROJECT_SOURCE_DIR}/cmake/gen_build_info.cmake
   BYPRODUCTS ${GEN}/build_info.cpp VERBATIM
   COMMENT "conisim build info")
@@ -19,7 +19,7 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
 # stack) never links the truth side (world, sensors, ugv, sim) or the YAML loader (config):
 # conisim_check_truth_wall below and the Wall.* ctest enforce it.
 # The shared vocabulary: field visitors, enum label tables, error types.
-conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp)
+conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp core/simd.cpp)
 conisim_component(math SOURCES math/rng.cpp math/stats.cpp math/bunch_kaufman.cpp DEPENDS conisim::core Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
@@ -92,7 +92,7 @@ add_library(conisim_cli_lib STATIC cli/commands.cpp cli/common.cpp cli/cmd_versi
             cli/cmd_table.cpp cli/cmd_plan.cpp cli/cmd_bench.cpp cli/cmd_export.cpp
             cli/bench/registry.cpp cli/bench/printer.cpp cli/bench/support.cpp cli/bench/physics.cpp cli/bench/lidar.cpp
             cli/bench/planner.cpp cli/bench/gridmap.cpp cli/bench/mpc.cpp cli/bench/trial.cpp cli/bench/campaign.cpp
-            cli/bench/scale.cpp cli/bench/export.cpp)
+            cli/bench/scale.cpp cli/bench/export.cpp cli/bench/simd.cpp)
 target_include_directories(conisim_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(conisim_cli_lib PUBLIC conisim::campaign conisim::sim conisim::deps conisim::planning conisim::export
                                               CLI11::CLI11)

@@ -36,6 +36,7 @@ function(conisim_test source)
                        PROPERTIES LABELS ${dir} COST ${cost} ENVIRONMENT_MODIFICATION "${env}")
 endfunction()
 
+conisim_test(core/simd_test.cpp LIBS conisim::core Eigen3::Eigen)
 conisim_test(math/rotation_test.cpp LIBS conisim::math)
 conisim_test(math/rng_test.cpp LIBS conisim::math)
 conisim_test(math/stats_test.cpp LIBS conisim::math)
@@ -139,6 +140,11 @@ add_test(NAME Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives
          COMMAND ${PROJECT_SOURCE_DIR}/tests/render/render_trial_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../render_trial)
 set_tests_properties(Render.TrialVideoHasTheFrameCountAndDurationItsSpeedGives PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ frames"
                      TIMEOUT 300)
+# The kernels' vector variants change no bit of a trial (tests/simd/run_levels_test.sh).
+add_test(NAME Simd.TrialsAtEveryLevelWriteIdenticalRunFiles
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/simd/run_levels_test.sh $<TARGET_FILE:conisim> ${CMAKE_CURRENT_BINARY_DIR}/../simd_levels)
+set_tests_properties(Simd.TrialsAtEveryLevelWriteIdenticalRunFiles PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ok: coni_oa at [a-z0-9]+ identical|ok: only the baseline" LABELS sim TIMEOUT 600)
 # The Python module (docs/python.md): pytest from Debian (python3-pytest) on Debian's interpreter.
 if(CONISIM_PYTHON)
   foreach(suite module env)

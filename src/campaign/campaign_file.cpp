@@ -147,6 +147,7 @@ std::int64_t write_campaign_file(const std::filesystem::path& path, const Campai
   w.attribute("/", "format", std::string("conisim-campaign"));
   w.attribute("/", "host", host_name());
   w.attribute("/", "cpu", cpu_model());
+  w.attribute("/", "build", std::string(b.compiler) + ", " + build_target_description());
   w.attribute("/", "start_time_utc", facts.start_utc);
   w.attribute("/", "end_time_utc", facts.end_utc);
   w.attribute("/", "wall_time_s", facts.wall_time_s);

@@ -129,6 +129,14 @@ MergeSummary merge_files(const std::vector<std::filesystem::path>& inputs, const
     w.strings(std::string("/header/shards/") + k, per_shard, "per merged shard, in the order given");
   }
   {
+    std::vector<std::string> per_shard;
+    for (const auto& sh : shards) per_shard.push_back(sh.h5->string_attribute_or("/", "build", "unknown"));
+    w.strings("/header/shards/build", per_shard, "per merged shard: compiler, -march level, kernels' SIMD level");
+    const bool one =
+        std::all_of(per_shard.begin(), per_shard.end(), [&](const std::string& x) { return x == per_shard.front(); });
+    w.attribute("/", "build", one ? per_shard.front() : std::string("mixed: /header/shards/build"));
+  }
+  {
     std::vector<double> walls;
     for (const auto& sh : shards) walls.push_back(sh.h5->number_attribute("/", "wall_time_s"));
     w.matrix("/header/shards/wall_time_s", walls.data(), walls.size(), 1,
@@ -255,6 +263,14 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
     std::vector<std::string> per_input;
     for (const auto& r : readers) per_input.push_back(r->string_attribute("/", k));
     w.strings(std::string("/header/joined/") + k, per_input, "per joined input, in the order given");
+  }
+  {
+    std::vector<std::string> per_input;
+    for (const auto& r : readers) per_input.push_back(r->string_attribute_or("/", "build", "unknown"));
+    w.strings("/header/joined/build", per_input, "per joined input: compiler, -march level, kernels' SIMD level");
+    const bool one =
+        std::all_of(per_input.begin(), per_input.end(), [&](const std::string& x) { return x == per_input.front(); });
+    w.attribute("/", "build", one ? per_input.front() : std::string("mixed: /header/joined/build"));
   }
   for (const char* t :
        {"/header/fingerprint", "/header/campaign_file", "/header/campaign_yaml", "/header/base_resolved_yaml"}) {

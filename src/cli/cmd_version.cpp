@@ -1,4 +1,5 @@
 // `conisim version`: the version, commit and the libraries linked, each exercised once.
+#include "conisim/core/simd.hpp"
 #include "conisim/deps/libraries.hpp"
 #include "conisim/io/build_info.hpp"
 #include "subcommands.hpp"
@@ -15,13 +16,15 @@ int cmd_version(bool json, CliContext& ctx) {
   if (json) {
     io::JsonWriter w(ctx.out, kSummaryNumbers);
     w.begin_object().field("version", b.version).field("git_commit", commit).field("build_type", b.build_type);
-    w.field("compiler", b.compiler).key("libraries").begin_array();
+    w.field("compiler", b.compiler).field("arch", b.arch).field("simd", std::string(to_string(simd_level())));
+    w.field("cpu_simd", std::string(to_string(cpu_simd_level()))).key("libraries").begin_array();
     for (const auto& l : libs)
       w.begin_object().field("name", l.name).field("version", l.version).field("ok", l.ok).end_object();
     w.end_array().end_object();
     ctx.out << "\n";
   } else {
-    ctx.out << "conisim " << b.version << " (commit " << commit << ", " << b.build_type << ", " << b.compiler << ")\n";
+    ctx.out << "conisim " << b.version << " (commit " << commit << ", " << b.build_type << ", " << b.compiler << ", "
+            << build_target_description() << ")\n";
     for (const auto& l : libs)
       ctx.out << "  " << l.name << " " << l.version << (l.ok ? "  ok: " : "  FAILED: ") << l.detail << "\n";
   }

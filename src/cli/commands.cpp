@@ -5,6 +5,7 @@
 
 #include "conisim/core/error.hpp"
 #include "conisim/core/fields.hpp"
+#include "conisim/core/simd.hpp"
 #include "conisim/io/build_info.hpp"
 #include "conisim/io/output_file.hpp"
 #include "subcommands.hpp"
@@ -34,6 +35,13 @@ int cli_main(int argc, char** argv) {
                                       add_plan_command,    add_bench_command,     add_export_command};
   CliContext ctx(std::cout, std::cerr);
   for (const AddCommand add : kCommands) add(app, ctx);
+  // The environment's SIMD cap is read once, here, so a bad value stops every command at start.
+  try {
+    simd_level();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
 
   // CLI11 runs the chosen subcommand's callback at the end of parse(), after every option is
   // checked: a ParseError is a bad command line, anything else came from the command itself.

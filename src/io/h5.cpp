@@ -305,6 +305,18 @@ std::string H5Reader::string_attribute(const std::string& object, const std::str
   }
 }
 
+std::string H5Reader::string_attribute_or(const std::string& object, const std::string& key,
+                                          const std::string& fallback) const {
+  try {
+    H5::Attribute a = impl_->open_attribute(object, key);
+    std::string s;
+    a.read(a.getStrType(), s);
+    return s;
+  } catch (const H5::Exception&) {
+    return fallback;
+  }
+}
+
 double H5Reader::number_attribute(const std::string& object, const std::string& key) const {
   try {
     H5::Attribute a = impl_->open_attribute(object, key);

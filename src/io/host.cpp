@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "conisim/core/simd.hpp"
 #include "conisim/io/build_info.hpp"
 
 namespace conisim {
@@ -13,6 +14,10 @@ std::string host_name() {
   char buf[256] = {0};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
   return buf;
+}
+
+std::string build_target_description() {
+  return std::string(build_info().arch) + ", kernels " + std::string(to_string(simd_level()));
 }
 
 std::string cpu_model() {

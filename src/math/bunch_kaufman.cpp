@@ -14,7 +14,7 @@ namespace {
 /// Swaps rows and columns kk < kp of the trailing lower triangle (columns >= k), as the
 /// symmetric permutation P_k of step k; for a 2x2 step (kk = k + 1) also the two entries of
 /// column k. The columns of L before k keep their rows: solve() applies P_k in step order.
-void swap_symmetric(double* a, int n, int lda, int k, int kk, int kp, int kstep) {
+CONISIM_SIMD_INLINE void swap_symmetric(double* a, int n, int lda, int k, int kk, int kp, int kstep) {
   double* col_kk = a + static_cast<std::ptrdiff_t>(kk) * lda;
   double* col_kp = a + static_cast<std::ptrdiff_t>(kp) * lda;
   for (int i = kp + 1; i < n; ++i) std::swap(col_kk[i], col_kp[i]);
@@ -29,7 +29,8 @@ void swap_symmetric(double* a, int n, int lda, int k, int kk, int kp, int kstep)
 /// target[i] += f_t * source_t[i] for i in [from, n), t in order: the rank-1 updates of a run of
 /// 1x1 pivots, applied to one column with the additions in the order the column-by-column
 /// algorithm makes them (each element's sum runs over t ascending; vectorised across i).
-void apply_run(double* target, int from, int n, const double* const* source, const double* f, int m) {
+CONISIM_SIMD_INLINE void apply_run(double* target, int from, int n, const double* const* source, const double* f,
+                                   int m) {
   int t = 0;
   for (; t + 4 <= m; t += 4) {
     const double *c0 = source[t], *c1 = source[t + 1], *c2 = source[t + 2], *c3 = source[t + 3];
@@ -55,7 +56,7 @@ void apply_run(double* target, int from, int n, const double* const* source, con
 /// The updates of the run's columns p0 .. p0 + len - 1 (unscaled, with reciprocal pivots r) that
 /// column j receives, rows j' >= from: f_t = -r_t a(j, t), skipping f_t = 0 as the
 /// column-by-column update does.
-void update_from_run(double* a, int n, int lda, int p0, int len, const double* r, int j, int from) {
+CONISIM_SIMD_INLINE void update_from_run(double* a, int n, int lda, int p0, int len, const double* r, int j, int from) {
   const double* source[BunchKaufmanOptions::kMaxPanelColumns];
   double f[BunchKaufmanOptions::kMaxPanelColumns];
   int m = 0;
@@ -78,7 +79,10 @@ void BunchKaufmanOptions::validate() const {
                                 std::to_string(kMaxPanelColumns) + "]");
 }
 
-BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots, const BunchKaufmanOptions& options) {
+namespace {
+
+CONISIM_SIMD_INLINE BunchKaufmanInertia factor(double* a, int n, int lda, int* pivots,
+                                               const BunchKaufmanOptions& options) {
   options.validate();
   const double alpha = (1.0 + std::sqrt(17.0)) / 8.0;  // minimises the growth bound (Bunch & Kaufman 1977)
   double amax = 0.0;
@@ -194,7 +198,7 @@ BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots,
   return inertia;
 }
 
-void bunch_kaufman_solve(const double* a, int n, int lda, const int* pivots, double* b) {
+CONISIM_SIMD_INLINE void solve(const double* a, int n, int lda, const int* pivots, double* b) {
   // L D y = P b, step by step in the order of factorization (LAPACK's dsytrs, lower).
   int k = 0;
   while (k < n) {
@@ -238,6 +242,44 @@ void bunch_kaufman_solve(const double* a, int n, int lda, const int* pivots, dou
       k -= 2;
     }
   }
+}
+
+BunchKaufmanInertia factor_baseline(double* a, int n, int lda, int* pivots, const BunchKaufmanOptions& options) {
+  return factor(a, n, lda, pivots, options);
+}
+CONISIM_TARGET_AVX2 BunchKaufmanInertia factor_avx2(double* a, int n, int lda, int* pivots,
+                                                    const BunchKaufmanOptions& options) {
+  return factor(a, n, lda, pivots, options);
+}
+CONISIM_TARGET_AVX512 BunchKaufmanInertia factor_avx512(double* a, int n, int lda, int* pivots,
+                                                        const BunchKaufmanOptions& options) {
+  return factor(a, n, lda, pivots, options);
+}
+void solve_baseline(const double* a, int n, int lda, const int* pivots, double* b) { solve(a, n, lda, pivots, b); }
+CONISIM_TARGET_AVX2 void solve_avx2(const double* a, int n, int lda, const int* pivots, double* b) {
+  solve(a, n, lda, pivots, b);
+}
+CONISIM_TARGET_AVX512 void solve_avx512(const double* a, int n, int lda, const int* pivots, double* b) {
+  solve(a, n, lda, pivots, b);
+}
+
+}  // namespace
+
+BunchKaufmanFactorKernel bunch_kaufman_factor_kernel(SimdLevel level) {
+  return simd_variant<BunchKaufmanFactorKernel>(level, factor_baseline, factor_avx2, factor_avx512);
+}
+BunchKaufmanSolveKernel bunch_kaufman_solve_kernel(SimdLevel level) {
+  return simd_variant<BunchKaufmanSolveKernel>(level, solve_baseline, solve_avx2, solve_avx512);
+}
+
+BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots, const BunchKaufmanOptions& options) {
+  static const BunchKaufmanFactorKernel kernel = bunch_kaufman_factor_kernel(simd_level());
+  return kernel(a, n, lda, pivots, options);
+}
+
+void bunch_kaufman_solve(const double* a, int n, int lda, const int* pivots, double* b) {
+  static const BunchKaufmanSolveKernel kernel = bunch_kaufman_solve_kernel(simd_level());
+  kernel(a, n, lda, pivots, b);
 }
 
 }  // namespace conisim

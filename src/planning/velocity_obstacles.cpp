@@ -231,13 +231,13 @@ void VoPlanner::load_neighbours(const Eigen::Vector3d& p, double t_s) {
 }
 
 namespace {
-/// Least time to collision over SoA neighbours for one candidate velocity (inf: none).
-float least_time_to_collision(const float* rx, const float* ry, const float* rz, const float* vx, const float* vy,
-                              const float* vz, int n, const Eigen::Vector3f& vc, float r2, float kz) {
+CONISIM_SIMD_INLINE float least_time_to_collision(const float* rx, const float* ry, const float* rz, const float* vx,
+                                                  const float* vy, const float* vz, int n, float vcx, float vcy,
+                                                  float vcz, float r2, float kz) {
   float tc = std::numeric_limits<float>::infinity();
 #pragma omp simd reduction(min : tc)
   for (int j = 0; j < n; ++j) {
-    const float ux = vc.x() - vx[j], uy = vc.y() - vy[j], uz = kz * (vc.z() - vz[j]);  // relative velocity
+    const float ux = vcx - vx[j], uy = vcy - vy[j], uz = kz * (vcz - vz[j]);  // relative velocity
     const float a = ux * ux + uy * uy + uz * uz;
     const float b = rx[j] * ux + ry[j] * uy + rz[j] * uz;  // > 0: closing in
     const float c = rx[j] * rx[j] + ry[j] * ry[j] + rz[j] * rz[j] - r2;
@@ -250,7 +250,24 @@ float least_time_to_collision(const float* rx, const float* ry, const float* rz,
   }
   return tc;
 }
+float ltc_baseline(const float* rx, const float* ry, const float* rz, const float* vx, const float* vy, const float* vz,
+                   int n, float vcx, float vcy, float vcz, float r2, float kz) {
+  return least_time_to_collision(rx, ry, rz, vx, vy, vz, n, vcx, vcy, vcz, r2, kz);
+}
+CONISIM_TARGET_AVX2 float ltc_avx2(const float* rx, const float* ry, const float* rz, const float* vx, const float* vy,
+                                   const float* vz, int n, float vcx, float vcy, float vcz, float r2, float kz) {
+  return least_time_to_collision(rx, ry, rz, vx, vy, vz, n, vcx, vcy, vcz, r2, kz);
+}
+CONISIM_TARGET_AVX512 float ltc_avx512(const float* rx, const float* ry, const float* rz, const float* vx,
+                                       const float* vy, const float* vz, int n, float vcx, float vcy, float vcz,
+                                       float r2, float kz) {
+  return least_time_to_collision(rx, ry, rz, vx, vy, vz, n, vcx, vcy, vcz, r2, kz);
+}
 }  // namespace
+
+TimeToCollisionKernel time_to_collision_kernel(SimdLevel level) {
+  return simd_variant<TimeToCollisionKernel>(level, ltc_baseline, ltc_avx2, ltc_avx512);
+}
 
 Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
                                   double t_s) {
@@ -261,8 +278,9 @@ Eigen::Vector3d VoPlanner::choose(const Eigen::Vector3d& p, const Eigen::Vector3
   const int n = static_cast<int>(rx_.size());
   const float kz = c.planar ? 0.0f : 1.0f;  // planar: vertical motion does not clear a column
   auto penalty = [&](const Eigen::Vector3d& cand, double to_pref) {
-    const double tc = least_time_to_collision(rx_.data(), ry_.data(), rz_.data(), vx_.data(), vy_.data(), vz_.data(), n,
-                                              cand.cast<float>(), static_cast<float>(r * r), kz);
+    const double tc = time_to_collision_(rx_.data(), ry_.data(), rz_.data(), vx_.data(), vy_.data(), vz_.data(), n,
+                                         static_cast<float>(cand.x()), static_cast<float>(cand.y()),
+                                         static_cast<float>(cand.z()), static_cast<float>(r * r), kz);
     const double collision = tc <= c.time_horizon_s ? c.safety_factor / std::max(tc, 1e-3) : 0.0;
     return collision + to_pref;
   };

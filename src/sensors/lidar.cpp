@@ -119,6 +119,52 @@ void LidarSensor::close_frame() {
   ++frames_;
 }
 
+namespace {
+
+/// One batch's rays: their times, poses interpolated between the step's two sensor poses, and
+/// directions in W. Element-wise arithmetic only, so every vector level gives the same bits.
+struct RayInterpolation {
+  int n;
+  double first_ray, rate, t0, h;
+  double p0x, p0y, p0z, dpx, dpy, dpz;
+  Quat4 qa4, dq4;
+  double dq2;
+  const double *sx, *sy, *sz;
+  double *inv_ce, *t_ray, *s_ray;
+  RayBatch* b;
+};
+
+CONISIM_SIMD_INLINE void interpolate_rays(const RayInterpolation& w) {
+  const double *sx = w.sx, *sy = w.sy, *sz = w.sz;
+  double *inv_ce = w.inv_ce, *t_ray = w.t_ray, *s_ray = w.s_ray;
+  RayBatch& b = *w.b;
+#pragma omp simd
+  for (int i = 0; i < w.n; ++i) {
+    const double ce = std::sqrt(sx[i] * sx[i] + sy[i] * sy[i]);  // cos(elevation), for the angular noise
+    inv_ce[i] = ce > 1e-9 ? 1.0 / ce : 0.0;
+    // Both integers and their sum are exact in a double (below 2^53): the value of
+    // double(next_ray + i), written so the loop vectorises (SSE and AVX2 have no packed
+    // int64 -> double conversion).
+    const double t = (w.first_ray + static_cast<double>(i)) / w.rate;
+    const double s = w.h > 0.0 ? (t - w.t0) / w.h : 0.0;
+    t_ray[i] = t, s_ray[i] = s;
+    b.ox[i] = w.p0x + s * w.dpx, b.oy[i] = w.p0y + s * w.dpy, b.oz[i] = w.p0z + s * w.dpz;
+    const Quat4 q = nlerp(w.qa4, w.dq4, w.dq2, s);
+    const double qx = q.x, qy = q.y, qz = q.z, qw = q.w;
+    // v + 2 w (u x v) + 2 u x (u x v), u = (qx, qy, qz): the rotation Eigen's q * v computes.
+    const double vx = sx[i], vy = sy[i], vz = sz[i];
+    const double cx = 2.0 * (qy * vz - qz * vy), cy = 2.0 * (qz * vx - qx * vz), cz = 2.0 * (qx * vy - qy * vx);
+    b.dx[i] = vx + qw * cx + (qy * cz - qz * cy);
+    b.dy[i] = vy + qw * cy + (qz * cx - qx * cz);
+    b.dz[i] = vz + qw * cz + (qx * cy - qy * cx);
+  }
+}
+void interpolate_rays_baseline(const RayInterpolation& w) { interpolate_rays(w); }
+CONISIM_TARGET_AVX2 void interpolate_rays_avx2(const RayInterpolation& w) { interpolate_rays(w); }
+CONISIM_TARGET_AVX512 void interpolate_rays_avx512(const RayInterpolation& w) { interpolate_rays(w); }
+
+}  // namespace
+
 void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& S0_W, const Pose& S1_W,
                              std::span<const MovingObstacle> moving) {
   RayBatch& b = *batch_;
@@ -133,28 +179,16 @@ void LidarSensor::fire_batch(std::int64_t end, double t0, double h, const Pose& 
   alignas(64) double t_ray[RayBatch::kCapacity], s_ray[RayBatch::kCapacity], sx[RayBatch::kCapacity],
       sy[RayBatch::kCapacity], sz[RayBatch::kCapacity], inv_ce[RayBatch::kCapacity];
   const std::size_t period = pattern_->size();
+  const double first_ray = static_cast<double>(next_ray_);
   for (int i = 0; i < b.n; ++i) {
     const Eigen::Vector3d& d_S = pattern_->entry(pattern_pos_);
     if (++pattern_pos_ == period) pattern_pos_ = 0;
     sx[i] = d_S.x(), sy[i] = d_S.y(), sz[i] = d_S.z();
   }
-#pragma omp simd
-  for (int i = 0; i < b.n; ++i) {
-    const double ce = std::sqrt(sx[i] * sx[i] + sy[i] * sy[i]);  // cos(elevation), for the angular noise
-    inv_ce[i] = ce > 1e-9 ? 1.0 / ce : 0.0;
-    const double t = static_cast<double>(next_ray_ + i) / rate;
-    const double s = h > 0.0 ? (t - t0) / h : 0.0;
-    t_ray[i] = t, s_ray[i] = s;
-    b.ox[i] = p0.x() + s * dp.x(), b.oy[i] = p0.y() + s * dp.y(), b.oz[i] = p0.z() + s * dp.z();
-    const Quat4 q = nlerp(qa4, dq4, dq2, s);
-    const double qx = q.x, qy = q.y, qz = q.z, qw = q.w;
-    // v + 2 w (u x v) + 2 u x (u x v), u = (qx, qy, qz): the rotation Eigen's q * v computes.
-    const double vx = sx[i], vy = sy[i], vz = sz[i];
-    const double cx = 2.0 * (qy * vz - qz * vy), cy = 2.0 * (qz * vx - qx * vz), cz = 2.0 * (qx * vy - qy * vx);
-    b.dx[i] = vx + qw * cx + (qy * cz - qz * cy);
-    b.dy[i] = vy + qw * cy + (qz * cx - qx * cz);
-    b.dz[i] = vz + qw * cz + (qx * cy - qy * cx);
-  }
+  const RayInterpolation work{b.n, first_ray, rate, t0, h,  p0.x(), p0.y(), p0.z(), dp.x(), dp.y(), dp.z(),
+                              qa4, dq4,       dq2,  sx, sy, sz,     inv_ce, t_ray,  s_ray,  &b};
+  simd_variant<void (*)(const RayInterpolation&)>(simd_, interpolate_rays_baseline, interpolate_rays_avx2,
+                                                  interpolate_rays_avx512)(work);
   tracer_.cast_batch(b, params_.max_range_m, hits_.data());
   for (int i = 0; i < b.n; ++i)
     record(t_ray[i], {sx[i], sy[i], sz[i]}, inv_ce[i], {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},

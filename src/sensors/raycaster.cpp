@@ -1,3 +1,4 @@
+#include "conisim/core/simd.hpp"
 #include "conisim/sensors/raycaster.hpp"
 
 #include <octomap/OcTree.h>
@@ -241,8 +242,8 @@ struct RaySetup {
   int kind;  // 0: trace candidates, 1: nothing to hit (only the ground), 2: steep ray (grid walk)
 };
 
-inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy, double dz, double t_max,
-                          bool ground_in_lidar, double z_lo, double z_hi, double to_bucket, int buckets) {
+CONISIM_SIMD_INLINE RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy, double dz, double t_max,
+                                       bool ground_in_lidar, double z_lo, double z_hi, double to_bucket, int buckets) {
   const double inf = std::numeric_limits<double>::infinity();
   RaySetup r;
   r.A = dx * dx + dy * dy;
@@ -266,6 +267,31 @@ inline RaySetup setup_ray(double ox, double oy, double oz, double dx, double dy,
   r.kind = r.A < 1e-8 ? 2 : (outside ? 1 : 0);
   return r;
 }
+
+/// setup_ray for every ray of a batch; element-wise, so every vector level gives the same bits.
+struct RaySetupBatch {
+  const RayBatch* rays;
+  double t_max;
+  bool with_ground;
+  double z_lo, z_hi, to_bucket;
+  int buckets;
+  double *A, *inv_dz, *ground, *limit;
+  int *bucket, *kind;
+};
+CONISIM_SIMD_INLINE void setup_rays(const RaySetupBatch& w) {
+  const RayBatch& rays = *w.rays;
+  double *A = w.A, *inv_dz = w.inv_dz, *ground = w.ground, *limit = w.limit;
+  int *bucket = w.bucket, *kind = w.kind;
+#pragma omp simd
+  for (int i = 0; i < rays.n; ++i) {
+    const RaySetup r = setup_ray(rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i], w.t_max,
+                                 w.with_ground, w.z_lo, w.z_hi, w.to_bucket, w.buckets);
+    A[i] = r.A, inv_dz[i] = r.inv_dz, ground[i] = r.ground, limit[i] = r.limit, bucket[i] = r.bucket, kind[i] = r.kind;
+  }
+}
+void setup_rays_baseline(const RaySetupBatch& w) { setup_rays(w); }
+CONISIM_TARGET_AVX2 void setup_rays_avx2(const RaySetupBatch& w) { setup_rays(w); }
+CONISIM_TARGET_AVX512 void setup_rays_avx512(const RaySetupBatch& w) { setup_rays(w); }
 
 }  // namespace
 
@@ -324,12 +350,10 @@ void PolarRayTracer::cast_batch(const RayBatch& rays, double t_max, RayHit* out)
   alignas(64) int bucket[RayBatch::kCapacity], kind[RayBatch::kCapacity];
   const bool with_ground = world_.ground_in_lidar();
   const double to_bucket = buckets_ / 4.0;
-#pragma omp simd
-  for (int i = 0; i < n; ++i) {
-    const RaySetup r = setup_ray(rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i], t_max,
-                                 with_ground, z_lo_, z_hi_, to_bucket, buckets_);
-    A[i] = r.A, inv_dz[i] = r.inv_dz, ground[i] = r.ground, limit[i] = r.limit, bucket[i] = r.bucket, kind[i] = r.kind;
-  }
+  const RaySetupBatch work{&rays, t_max,  with_ground, z_lo_, z_hi_,  to_bucket, buckets_,
+                           A,     inv_dz, ground,      limit, bucket, kind};
+  simd_variant<void (*)(const RaySetupBatch&)>(simd_level(), setup_rays_baseline, setup_rays_avx2,
+                                               setup_rays_avx512)(work);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d o(rays.ox[i], rays.oy[i], rays.oz[i]), d(rays.dx[i], rays.dy[i], rays.dz[i]);
     const RayHit g = ground[i] < t_max ? RayHit{ground[i], -2} : RayHit{};

@@ -355,6 +355,7 @@ void write_run_file(const std::filesystem::path& out_h5, const Scenario& scenari
   w.attribute("/", "conisim_version", std::string(b.version));
   w.attribute("/", "git_commit", std::string(b.git_commit) + (b.git_dirty ? "-dirty" : ""));
   w.attribute("/", "host", host_name());
+  w.attribute("/", "build", std::string(b.compiler) + ", " + build_target_description());
   w.attribute("/", "start_time_utc", start_time_utc);
   w.attribute("/", "scenario", scenario.name);
   w.attribute("/", "seed", std::to_string(summary.seed));  // decimal string: seeds are unsigned 64-bit

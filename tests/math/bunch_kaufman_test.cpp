@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cstring>
+#include <iostream>
 #include <stdexcept>
 #include <vector>
 
@@ -207,6 +208,55 @@ TEST(BunchKaufman, ThePanelWidthChangesNoBit) {
       EXPECT_EQ(inertia.two_by_two, ref_inertia.two_by_two);
       EXPECT_EQ(std::memcmp(f.data(), ref.data(), sizeof(double) * static_cast<std::size_t>(f.size())), 0)
           << "case " << c << " (n = " << n << "), panel " << panel;
+    }
+  }
+}
+
+// The AVX2 and AVX-512 variants (conisim/core/simd.hpp) against the baseline, bit for bit: the
+// factors, pivots, inertia and solutions of SPD, indefinite, KKT and rank-deficient matrices, with
+// and without a padded leading dimension. Levels this CPU cannot run are skipped (and said so).
+TEST(BunchKaufman, EveryVectorLevelGivesTheBaselinesBits) {
+  Rng rng(23);
+  std::vector<Matrix> cases;
+  for (int n : {1, 2, 3, 7, 16, 33, 80, 121}) {
+    cases.push_back(random_symmetric(n, rng));
+    cases.push_back(random_symmetric(n, rng) + 4.0 * n * Matrix::Identity(n, n));
+  }
+  cases.push_back(test::random_kkt(80, 20, 1e-8, rng));
+  cases.push_back(test::random_kkt(60, 0, 0.0, rng));
+  const Matrix b = Matrix::NullaryExpr(40, 25, [&] { return rng.normal(); });
+  cases.push_back(b * b.transpose());
+  for (int l = 1; l <= static_cast<int>(SimdLevel::avx512); ++l) {
+    const auto level = static_cast<SimdLevel>(l);
+    if (l > static_cast<int>(cpu_simd_level())) {
+      std::cout << "[ SKIPPED  ] " << to_string(level) << ": this CPU cannot run it\n";
+      continue;
+    }
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      const Matrix& m = cases[c];
+      const int n = static_cast<int>(m.rows());
+      for (int lda : {n, n + 5}) {
+        auto run = [&](SimdLevel at) {
+          Matrix storage = Matrix::Constant(lda, n, 7.0);
+          storage.topRows(n) = m;
+          std::vector<int> pivots(static_cast<std::size_t>(n));
+          const BunchKaufmanInertia in =
+              bunch_kaufman_factor_kernel(at)(storage.data(), n, lda, pivots.data(), BunchKaufmanOptions{});
+          Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+          bunch_kaufman_solve_kernel(at)(storage.data(), n, lda, pivots.data(), x.data());
+          return std::tuple{storage, pivots, in, x};
+        };
+        const auto [ref, ref_pivots, ref_inertia, ref_x] = run(SimdLevel::baseline);
+        const auto [f, pivots, inertia, x] = run(level);
+        const std::string what =
+            std::string(to_string(level)) + ", case " + std::to_string(c) + ", lda " + std::to_string(lda);
+        EXPECT_EQ(pivots, ref_pivots) << what;
+        EXPECT_EQ(inertia.positive, ref_inertia.positive) << what;
+        EXPECT_EQ(inertia.negative, ref_inertia.negative) << what;
+        EXPECT_EQ(inertia.zero, ref_inertia.zero) << what;
+        EXPECT_EQ(std::memcmp(f.data(), ref.data(), sizeof(double) * static_cast<std::size_t>(f.size())), 0) << what;
+        EXPECT_EQ(std::memcmp(x.data(), ref_x.data(), sizeof(double) * static_cast<std::size_t>(n)), 0) << what;
+      }
     }
   }
 }

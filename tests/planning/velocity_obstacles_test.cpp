@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <iostream>
 #include <memory>
 #include <vector>
 
@@ -325,6 +328,78 @@ TEST(VelocityObstacles, RejectingObstaclesBeyondTheDistanceBoundChangesNoAvoDeci
   }
   EXPECT_GT(active, 1000);   // near obstacles are active ...
   EXPECT_LT(active, 19000);  // ... and far ones are not
+}
+
+// VO's inner loop at every vector level this CPU runs, against the baseline, bit for bit: random
+// neighbours and candidates, with the cases the branches separate (inside the combined radius,
+// moving away, grazing, a candidate equal to a neighbour's velocity) and every count 0 .. 67 (the
+// vector loops' tails). Then whole plans over rotating forests, planar and 3D.
+TEST(VelocityObstacles, EveryVectorLevelGivesTheBaselinesBits) {
+  Rng rng(31);
+  const TimeToCollisionKernel base = time_to_collision_kernel(SimdLevel::baseline);
+  for (int l = 1; l <= static_cast<int>(SimdLevel::avx512); ++l) {
+    const auto level = static_cast<SimdLevel>(l);
+    if (l > static_cast<int>(cpu_simd_level())) {
+      std::cout << "[ SKIPPED  ] " << to_string(level) << ": this CPU cannot run it\n";
+      continue;
+    }
+    const TimeToCollisionKernel f = time_to_collision_kernel(level);
+    int finite = 0, zero = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const int n = k % 68;
+      std::vector<float> r[3], v[3];
+      for (int j = 0; j < n; ++j)
+        for (int d = 0; d < 3; ++d) {
+          r[d].push_back(static_cast<float>(rng.uniform(-3.0, 3.0)));
+          v[d].push_back(static_cast<float>(rng.uniform(-1.0, 1.0)));
+        }
+      float c[3];
+      for (float& x : c) x = static_cast<float>(rng.uniform(-2.0, 2.0));
+      if (n > 0 && k % 7 == 0)  // zero relative velocity with the first neighbour
+        for (int d = 0; d < 3; ++d) c[d] = v[d][0];
+      const float r2 = static_cast<float>(rng.uniform(0.01, 2.0)), kz = k % 3 == 0 ? 0.0f : 1.0f;
+      const float a = base(r[0].data(), r[1].data(), r[2].data(), v[0].data(), v[1].data(), v[2].data(), n, c[0], c[1],
+                           c[2], r2, kz);
+      const float b =
+          f(r[0].data(), r[1].data(), r[2].data(), v[0].data(), v[1].data(), v[2].data(), n, c[0], c[1], c[2], r2, kz);
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << to_string(level) << ", case " << k << ": " << a << " vs " << b;
+      finite += std::isfinite(a) && a > 0.0f;
+      zero += a == 0.0f;
+    }
+    EXPECT_GT(finite, 500);  // the cases reach every branch
+    EXPECT_GT(zero, 100);
+  }
+  // Whole plans: the planner at the baseline against the planner at the CPU's level.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    for (bool planar : {true, false}) {
+      Rng forest(seed);
+      VoParams params;
+      params.planar = planar;
+      VoPlanner wide(params, ReferenceParams{}), narrow(params, ReferenceParams{});
+      wide.set_simd_level(cpu_simd_level());
+      narrow.set_simd_level(SimdLevel::baseline);
+      Observation obs;
+      obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 0.5);
+      obs.n_hat = inertial_noninertial(9.81);
+      PlannerInput in;
+      in.observation = &obs;
+      in.goal_N = Eigen::Vector3d(4.0, 1.0, 0.5);
+      for (int k = 0; k < 300; ++k)
+        obs.points_N.emplace_back(static_cast<float>(forest.uniform(-5.0, 5.0)),
+                                  static_cast<float>(forest.uniform(-5.0, 5.0)),
+                                  static_cast<float>(forest.uniform(0.0, 1.5)));
+      ReferenceTrajectory a, b;
+      for (int fr = 0; fr < 10; ++fr) {
+        obs.t_s = obs.points_time_s = 0.1 * fr;
+        obs.frame_seq = fr + 1;
+        obs.x_hat.v_NB_N = Eigen::Vector3d(forest.uniform(-2.0, 2.0), forest.uniform(-2.0, 2.0), 0.0);
+        ASSERT_EQ(wide.plan(in, &a).status, narrow.plan(in, &b).status);
+        for (std::size_t i = 0; i < a.points.size(); ++i) {
+          ASSERT_EQ(a.points[i].p_NB_N, b.points[i].p_NB_N) << "seed " << seed << ", frame " << fr << ", point " << i;
+          ASSERT_EQ(a.points[i].v_NB_N, b.points[i].v_NB_N);
+        }
+      }
+    }
 }
 
 }  // namespace

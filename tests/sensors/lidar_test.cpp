@@ -99,6 +99,33 @@ TEST(Lidar, SameSeedSameFrameDifferentSeedDifferentNoise) {
   EXPECT_NE(a.last_scan().points_S[0], c.last_scan().points_S[0]);
 }
 
+// The per-ray interpolation at the CPU's widest level against the baseline (conisim/core/simd.hpp),
+// with noise and truth: every point, time and true hit bit for bit, frame after frame.
+TEST(Lidar, EveryVectorLevelGivesTheBaselinesFrames) {
+  if (cpu_simd_level() == SimdLevel::baseline) GTEST_SKIP() << "this CPU runs only the baseline";
+  Rig rig;
+  LidarParams p;
+  p.record_truth = true;
+  LidarSensor wide(p, rig.pattern, *rig.tracer, Rng(5, "lidar_noise"));
+  LidarSensor narrow(p, rig.pattern, *rig.tracer, Rng(5, "lidar_noise"));
+  wide.set_simd_level(cpu_simd_level());
+  narrow.set_simd_level(SimdLevel::baseline);
+  for (int frame = 0; frame < 3; ++frame) {
+    for (int k = 100 * frame; k < 100 * (frame + 1); ++k) {
+      wide.cast(k * 1e-3, (k + 1) * 1e-3, pose_at(k * 1e-3), pose_at((k + 1) * 1e-3));
+      narrow.cast(k * 1e-3, (k + 1) * 1e-3, pose_at(k * 1e-3), pose_at((k + 1) * 1e-3));
+    }
+    const LidarScan &a = wide.last_scan(), &b = narrow.last_scan();
+    ASSERT_EQ(a.points_S.size(), b.points_S.size()) << "frame " << frame;
+    ASSERT_GT(a.points_S.size(), 5000u);
+    for (std::size_t i = 0; i < a.points_S.size(); ++i) {
+      ASSERT_EQ(a.points_S[i], b.points_S[i]) << "frame " << frame << ", point " << i;
+      ASSERT_EQ(a.time_s[i], b.time_s[i]);
+      ASSERT_EQ(wide.last_truth().hit_W[i], narrow.last_truth().hit_W[i]);
+    }
+  }
+}
+
 TEST(Lidar, RangeNoiseAndDropoutHaveTheConfiguredStatistics) {
   // ~10k returns: the range error's std is within 5 % of 0.02 m; the dropout fraction of 0.2 is
   // within 0.02 (both > 4 standard errors).

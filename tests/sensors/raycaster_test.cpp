@@ -60,6 +60,8 @@ TEST(Raycaster, BatchCastEqualsSingleRayCast) {
   // cast_batch (vectorised set-up, one index check per batch) answers exactly what cast() does,
   // with and without the ground plane, including near-vertical rays, rays above the pillars and
   // batches whose origins are too far apart for one index (the per-ray fallback).
+  // The batch's set-up runs at simd_level() (AVX-512 or AVX2 where the CPU has them), cast()'s
+  // scalar code at none: this is also the check that the vector variants change no bit.
   World w = mixed_world();
   const ScanPattern pattern = ScanPattern::build(ScanPatternParams{});
   for (bool ground : {false, true}) {

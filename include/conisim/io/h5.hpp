@@ -57,6 +57,8 @@ class H5Reader {
   /// A 1-D dataset of variable-length strings (H5Writer::strings).
   std::vector<std::string> strings(const std::string& path) const;
   std::string string_attribute(const std::string& object, const std::string& key) const;
+  /// The string attribute, or `fallback` when the object has none of that name (older files).
+  std::string string_attribute_or(const std::string& object, const std::string& key, const std::string& fallback) const;
   double number_attribute(const std::string& object, const std::string& key) const;
   /// Names of the members of a group, sorted ("" when the group does not exist).
   std::vector<std::string> children(const std::string& group) const;

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <span>
 
+#include "conisim/core/simd.hpp"
+
 namespace conisim {
 
 /// Pivot record, as LAPACK's dsytrf keeps it (0-based here): pivots[k] = p >= 0 is a 1x1 block
@@ -56,5 +58,14 @@ BunchKaufmanInertia bunch_kaufman_factor(double* a, int n, int lda, int* pivots,
 
 /// Solves A x = b with the factors of bunch_kaufman_factor, overwriting b with x.
 void bunch_kaufman_solve(const double* a, int n, int lda, const int* pivots, double* b);
+
+/// The variants the two functions above run (those of simd_level(), chosen once): every update is
+/// element-wise and every reduction a max or an in-order sum, so each variant's factors and
+/// solutions are bit-identical to the baseline's (conisim/core/simd.hpp; tested).
+using BunchKaufmanFactorKernel = BunchKaufmanInertia (*)(double* a, int n, int lda, int* pivots,
+                                                         const BunchKaufmanOptions& options);
+using BunchKaufmanSolveKernel = void (*)(const double* a, int n, int lda, const int* pivots, double* b);
+BunchKaufmanFactorKernel bunch_kaufman_factor_kernel(SimdLevel level);
+BunchKaufmanSolveKernel bunch_kaufman_solve_kernel(SimdLevel level);
 
 }  // namespace conisim

@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "conisim/core/simd.hpp"
 #include "conisim/planning/planner.hpp"
 #include "conisim/planning/reference.hpp"
 
@@ -164,6 +165,15 @@ class VelocityObstaclePlanner : public LocalPlanner {
   std::vector<int> candidates_;  // tracks that may become neighbours (per frame)
 };
 
+/// VO's inner loop: the least time to collision of the candidate velocity (vcx, vcy, vcz) with n
+/// neighbours (structure of arrays: positions r relative to the agent, velocities v), spheres of
+/// squared combined radius r2, the vertical part weighted by kz (0: planar); inf when none. One
+/// variant per SimdLevel, every one bit-identical to the baseline (conisim/core/simd.hpp).
+using TimeToCollisionKernel = float (*)(const float* rx, const float* ry, const float* rz, const float* vx,
+                                        const float* vy, const float* vz, int n, float vcx, float vcy, float vcz,
+                                        float r2, float kz);
+TimeToCollisionKernel time_to_collision_kernel(SimdLevel level);
+
 class VoPlanner final : public VelocityObstaclePlanner {
  public:
   VoPlanner(const VoParams& params, const ReferenceParams& ref);
@@ -172,6 +182,8 @@ class VoPlanner final : public VelocityObstaclePlanner {
   /// win (their distance term alone reaches the best cost); this is the reference it is tested
   /// against, bit for bit.
   void set_exhaustive(bool exhaustive) { exhaustive_ = exhaustive; }
+  /// The vector instructions of its inner loop (default simd_level()); no level changes a bit.
+  void set_simd_level(SimdLevel level) { time_to_collision_ = time_to_collision_kernel(level); }
 
  private:
   Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
@@ -179,6 +191,7 @@ class VoPlanner final : public VelocityObstaclePlanner {
   Eigen::Vector3d advance(const Eigen::Vector3d& v_new, double dt, Eigen::Vector3d* p, Eigen::Vector3d* v) override;
   void load_neighbours(const Eigen::Vector3d& p, double t_s);
   VoParams params_;
+  TimeToCollisionKernel time_to_collision_ = time_to_collision_kernel(simd_level());
   std::vector<Eigen::Vector3d> ball_;               // unit-ball samples (deterministic)
   std::vector<float> rx_, ry_, rz_, vx_, vy_, vz_;  // neighbours relative to p at t_s (SoA)
   bool exhaustive_ = false;

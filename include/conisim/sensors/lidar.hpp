@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "conisim/core/simd.hpp"
 #include "conisim/core/fields.hpp"
 #include "conisim/math/pose.hpp"
 #include "conisim/math/rng.hpp"
@@ -91,6 +92,8 @@ class LidarSensor {
   std::int64_t frames_completed() const { return frames_; }
   const ScanPattern& pattern() const { return *pattern_; }
   const LidarParams& params() const { return params_; }
+  /// The vector instructions of the per-ray interpolation (default simd_level()); no level changes a bit.
+  void set_simd_level(SimdLevel level) { simd_ = level; }
 
  private:
   /// Fires rays [next_ray_, end) (all in the current frame) as one batch.
@@ -113,6 +116,7 @@ class LidarSensor {
   LidarTruth building_truth_, done_truth_;
   std::unique_ptr<RayBatch> batch_ = std::make_unique<RayBatch>();
   std::vector<RayHit> hits_ = std::vector<RayHit>(RayBatch::kCapacity);
+  SimdLevel simd_ = simd_level();
 };
 
 }  // namespace conisim

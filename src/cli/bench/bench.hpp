@@ -105,5 +105,6 @@ BenchResult bench_trial(const BenchOptions& o, std::ostream& log);
 BenchResult bench_campaign(const BenchOptions& o, std::ostream& log);
 BenchResult bench_scale(const BenchOptions& o, std::ostream& log);
 BenchResult bench_export(const BenchOptions& o, std::ostream& log);
+BenchResult bench_simd(const BenchOptions& o, std::ostream& log);
 
 }  // namespace conisim::cli

@@ -26,6 +26,10 @@ constexpr std::array kTargets{
                 bench_scale},
     BenchTarget{"export", "the default trial with every LiDAR frame as MCAP: export wall time (limit 1 s), file size",
                 bench_export},
+    BenchTarget{"simd",
+                "the kernels with AVX2 / AVX-512 variants, every level this CPU runs, interleaved: time per call "
+                "and outputs bit for bit against the baseline's (exit 1 if any differ)",
+                bench_simd},
 };
 
 }  // namespace
