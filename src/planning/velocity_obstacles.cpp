@@ -413,8 +413,39 @@ AvoPlanner::AvoPlanner(const AvoParams& params, const ReferenceParams& ref)
     const double e = 1.0 - std::exp(-t / params_.delta_s);
     samples_.push_back({t, e, t - params_.delta_s * e});
     t_max_s_ = std::max(t_max_s_, t), kt_max_s_ = std::max(kt_max_s_, samples_.back().kt);
+    sample_t_.push_back(t), sample_e_.push_back(e), sample_kt_.push_back(samples_.back().kt);
+  }
+  sample_dist_.resize(samples_.size());
+}
+
+namespace {
+/// Every time sample's |v_A - c(t)| - r / k(t) (+inf where k(t) < 1e-9), with the operations and
+/// their order of the Eigen expressions in AvoPlanner::half_space: element-wise, so every vector
+/// level gives the same bits. A 3-vector's norm is Eigen's sqrt((x^2 + y^2) + z^2).
+struct AvoSampleWork {
+  int n;
+  const double *t, *e, *kt;
+  double px, py, pz, vbx, vby, vbz, abx, aby, abz, vax, vay, vaz, delta, r;
+  double* dist;
+};
+CONISIM_SIMD_INLINE void avo_sample_distances(const AvoSampleWork& w) {
+  const double *ts = w.t, *es = w.e, *kts = w.kt;
+  double* dist = w.dist;
+#pragma omp simd
+  for (int k = 0; k < w.n; ++k) {
+    const double t = ts[k], kt = kts[k], s = 0.5 * t * t, de = w.delta * es[k];
+    const double cx = (w.px + t * w.vbx + s * w.abx - de * w.vax) / kt;
+    const double cy = (w.py + t * w.vby + s * w.aby - de * w.vay) / kt;
+    const double cz = (w.pz + t * w.vbz + s * w.abz - de * w.vaz) / kt;
+    const double dx = w.vax - cx, dy = w.vay - cy, dz = w.vaz - cz;
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz) - w.r / kt;
+    dist[k] = kt < 1e-9 ? std::numeric_limits<double>::infinity() : d;
   }
 }
+void avo_sample_distances_baseline(const AvoSampleWork& w) { avo_sample_distances(w); }
+CONISIM_TARGET_AVX2 void avo_sample_distances_avx2(const AvoSampleWork& w) { avo_sample_distances(w); }
+CONISIM_TARGET_AVX512 void avo_sample_distances_avx512(const AvoSampleWork& w) { avo_sample_distances(w); }
+}  // namespace
 
 bool AvoPlanner::half_space(const Eigen::Vector3d& p_BA, const Eigen::Vector3d& v_B, const Eigen::Vector3d& a_B,
                             const Eigen::Vector3d& v_A, VelocityHalfSpace* h) const {
@@ -429,18 +460,36 @@ bool AvoPlanner::half_space(const Eigen::Vector3d& p_BA, const Eigen::Vector3d& 
   // never active. The margin dwarfs the loop's rounding, so this skip changes no result.
   const double lower = p_BA.norm() - t_max_s_ * (v_A - v_B).norm() - 0.5 * t_max_s_ * t_max_s_ * a_B.norm();
   if (!exhaustive_ && lower >= (r + reach * kt_max_s_) * (1.0 + 1e-9) + 1e-9) return false;
+  // Each sample's distance (< 0: v_A inside that sphere), then the first least, as a scan.
+  const AvoSampleWork work{static_cast<int>(samples_.size()),
+                           sample_t_.data(),
+                           sample_e_.data(),
+                           sample_kt_.data(),
+                           p_BA.x(),
+                           p_BA.y(),
+                           p_BA.z(),
+                           v_B.x(),
+                           v_B.y(),
+                           v_B.z(),
+                           a_B.x(),
+                           a_B.y(),
+                           a_B.z(),
+                           v_A.x(),
+                           v_A.y(),
+                           v_A.z(),
+                           c.delta_s,
+                           r,
+                           sample_dist_.data()};
+  simd_variant<void (*)(const AvoSampleWork&)>(simd_, avo_sample_distances_baseline, avo_sample_distances_avx2,
+                                               avo_sample_distances_avx512)(work);
   double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double rho_best = 0.0;
-  for (const TimeSample& ts : samples_) {
-    const double t = ts.t, e = ts.e, kt = ts.kt;
-    if (kt < 1e-9) continue;
-    const Eigen::Vector3d ck = (p_BA + t * v_B + 0.5 * t * t * a_B - c.delta_s * e * v_A) / kt;
-    const double rho = r / kt;
-    const double dist = (v_A - ck).norm() - rho;  // < 0: v_A inside this sphere
-    if (dist < best) best = dist, centre = ck, rho_best = rho;
-  }
+  int winner = -1;
+  for (std::size_t k = 0; k < samples_.size(); ++k)
+    if (sample_dist_[k] < best) best = sample_dist_[k], winner = static_cast<int>(k);
   if (!(best < reach)) return false;  // beyond the acceleration ball: never active
+  const TimeSample& ts = samples_[static_cast<std::size_t>(winner)];
+  const Eigen::Vector3d centre = (p_BA + ts.t * v_B + 0.5 * ts.t * ts.t * a_B - c.delta_s * ts.e * v_A) / ts.kt;
+  const double rho_best = r / ts.kt;
   Eigen::Vector3d n = v_A - centre;
   n = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(-p_BA.normalized());
   h->n = n;

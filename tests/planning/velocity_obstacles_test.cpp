@@ -330,6 +330,54 @@ TEST(VelocityObstacles, RejectingObstaclesBeyondTheDistanceBoundChangesNoAvoDeci
   EXPECT_LT(active, 19000);  // ... and far ones are not
 }
 
+// AVO's time-sample loop at every vector level against the Eigen expressions it replaced (the
+// reference below, as the planner had it), bit for bit, over 20,000 obstacles near and far.
+TEST(VelocityObstacles, AvoHalfSpacesAtEveryVectorLevelEqualTheEigenReference) {
+  const AvoParams params;
+  const double r = params.robot_radius_m + params.obstacle_radius_m, reach = params.delta_s * params.max_accel_mps2;
+  auto reference = [&](const Eigen::Vector3d& p_BA, const Eigen::Vector3d& v_B, const Eigen::Vector3d& a_B,
+                       const Eigen::Vector3d& v_A, VelocityHalfSpace* h) {
+    double best = std::numeric_limits<double>::infinity(), rho_best = 0.0;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int k = 1; k <= params.time_samples; ++k) {
+      const double t = params.time_horizon_s * k / params.time_samples;
+      const double e = 1.0 - std::exp(-t / params.delta_s), kt = t - params.delta_s * e;
+      if (kt < 1e-9) continue;
+      const Eigen::Vector3d ck = (p_BA + t * v_B + 0.5 * t * t * a_B - params.delta_s * e * v_A) / kt;
+      const double rho = r / kt, dist = (v_A - ck).norm() - rho;
+      if (dist < best) best = dist, centre = ck, rho_best = rho;
+    }
+    if (!(best < reach)) return false;
+    Eigen::Vector3d n = v_A - centre;
+    n = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(-p_BA.normalized());
+    h->n = n;
+    h->q = centre + rho_best * n;
+    return true;
+  };
+  for (int l = 0; l <= static_cast<int>(cpu_simd_level()); ++l) {
+    AvoPlanner avo(params, ReferenceParams{});
+    avo.set_exhaustive(true);  // every obstacle through the sample loop
+    avo.set_simd_level(static_cast<SimdLevel>(l));
+    Rng rng(11);
+    int active = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+      const Eigen::Vector3d p_BA = rng.uniform(0.2, 5.0) * dir;
+      const Eigen::Vector3d v_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+          a_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+          v_A(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+      VelocityHalfSpace ha{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, hb = ha;
+      const bool a = avo.half_space(p_BA, v_B, a_B, v_A, &ha), b = reference(p_BA, v_B, a_B, v_A, &hb);
+      ASSERT_EQ(a, b) << to_string(static_cast<SimdLevel>(l)) << ", case " << k;
+      ASSERT_EQ(std::memcmp(ha.n.data(), hb.n.data(), sizeof(double) * 3), 0) << "case " << k;
+      ASSERT_EQ(std::memcmp(ha.q.data(), hb.q.data(), sizeof(double) * 3), 0) << "case " << k;
+      active += a;
+    }
+    EXPECT_GT(active, 1000);
+    EXPECT_LT(active, 19000);
+  }
+}
+
 // VO's inner loop at every vector level this CPU runs, against the baseline, bit for bit: random
 // neighbours and candidates, with the cases the branches separate (inside the combined radius,
 // moving away, grazing, a candidate equal to a neighbour's velocity) and every count 0 .. 67 (the

@@ -218,6 +218,8 @@ class AvoPlanner final : public VelocityObstaclePlanner {
   /// true: visit every time sample of every obstacle. The default first rejects obstacles that a
   /// distance bound proves inactive; this is the reference it is tested against, bit for bit.
   void set_exhaustive(bool exhaustive) { exhaustive_ = exhaustive; }
+  /// The vector instructions of the time-sample loop (default simd_level()); no level changes a bit.
+  void set_simd_level(SimdLevel level) { simd_ = level; }
 
  private:
   Eigen::Vector3d choose(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& v_pref,
@@ -228,6 +230,9 @@ class AvoPlanner final : public VelocityObstaclePlanner {
     double t, e, kt;  // t, 1 - exp(-t / delta), k(t) = t - delta e
   };
   std::vector<TimeSample> samples_;
+  std::vector<double> sample_t_, sample_e_, sample_kt_;  // the same, as arrays for the vector loop
+  mutable std::vector<double> sample_dist_;              // per sample: |v_A - c(t)| - r / k(t)
+  SimdLevel simd_ = simd_level();
   double t_max_s_ = 0.0, kt_max_s_ = 0.0;  // the largest sample time and k(t) (s)
   std::vector<VelocityHalfSpace> planes_;
   bool exhaustive_ = false;
