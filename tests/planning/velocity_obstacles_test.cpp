@@ -305,6 +305,20 @@ TEST(VelocityObstacles, SkippingCandidatesThatCannotWinChangesNoVoDecision) {
     for (bool planar : {true, false}) expect_pruning_changes_no_bit<VoPlanner, VoParams>(planar, seed);
 }
 
+/// One obstacle for AVO's half-space tests: relative position 0.2-5 m in a random direction, its
+/// velocity and acceleration, and the agent's velocity.
+struct AvoObstacle {
+  Eigen::Vector3d p_BA, v_B, a_B, v_A;
+};
+AvoObstacle random_avo_obstacle(Rng& rng) {
+  const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+  const Eigen::Vector3d p_BA = rng.uniform(0.2, 5.0) * dir;
+  const Eigen::Vector3d v_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+      a_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
+      v_A(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+  return {p_BA, v_B, a_B, v_A};
+}
+
 TEST(VelocityObstacles, RejectingObstaclesBeyondTheDistanceBoundChangesNoAvoDecision) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed)
     for (bool planar : {true, false}) expect_pruning_changes_no_bit<AvoPlanner, AvoParams>(planar, seed);
@@ -314,11 +328,7 @@ TEST(VelocityObstacles, RejectingObstaclesBeyondTheDistanceBoundChangesNoAvoDeci
   Rng rng(7);
   int active = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
-    const Eigen::Vector3d p_BA = rng.uniform(0.2, 5.0) * dir;
-    const Eigen::Vector3d v_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
-        a_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
-        v_A(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+    const auto [p_BA, v_B, a_B, v_A] = random_avo_obstacle(rng);
     VelocityHalfSpace ha{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, hb = ha;
     const bool a = pruned.half_space(p_BA, v_B, a_B, v_A, &ha), b = exhaustive.half_space(p_BA, v_B, a_B, v_A, &hb);
     ASSERT_EQ(a, b) << "case " << k;
@@ -361,11 +371,7 @@ TEST(VelocityObstacles, AvoHalfSpacesAtEveryVectorLevelEqualTheEigenReference) {
     Rng rng(11);
     int active = 0;
     for (int k = 0; k < 20000; ++k) {
-      const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
-      const Eigen::Vector3d p_BA = rng.uniform(0.2, 5.0) * dir;
-      const Eigen::Vector3d v_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
-          a_B(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1)),
-          v_A(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+      const auto [p_BA, v_B, a_B, v_A] = random_avo_obstacle(rng);
       VelocityHalfSpace ha{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, hb = ha;
       const bool a = avo.half_space(p_BA, v_B, a_B, v_A, &ha), b = reference(p_BA, v_B, a_B, v_A, &hb);
       ASSERT_EQ(a, b) << to_string(static_cast<SimdLevel>(l)) << ", case " << k;
