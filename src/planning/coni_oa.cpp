@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "conisim/core/simd.hpp"
 #include "conisim/math/rotation.hpp"
 
 namespace conisim {
@@ -46,67 +47,200 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
   return w_hat_sum > 1.0 ? Eigen::Vector3d(sum_dir / w_hat_sum) : sum_dir;
 }
 
+namespace {
+/// Interleaved points (x, y, z, x, ...) minus the origin, rounded once to float, into three arrays:
+/// element-wise, so the same bits at every vector width.
+CONISIM_SIMD_INLINE void soa_body(const float* __restrict p, std::size_t n, double ox, double oy, double oz,
+                                  float* __restrict x, float* __restrict y, float* __restrict z) {
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = static_cast<float>(static_cast<double>(p[3 * i]) - ox);
+    y[i] = static_cast<float>(static_cast<double>(p[3 * i + 1]) - oy);
+    z[i] = static_cast<float>(static_cast<double>(p[3 * i + 2]) - oz);
+  }
+}
+using SoaKernel = void (*)(const float*, std::size_t, double, double, double, float*, float*, float*);
+void soa_baseline(const float* p, std::size_t n, double ox, double oy, double oz, float* x, float* y, float* z) {
+  soa_body(p, n, ox, oy, oz, x, y, z);
+}
+CONISIM_TARGET_AVX2 void soa_avx2(const float* p, std::size_t n, double ox, double oy, double oz, float* x, float* y,
+                                  float* z) {
+  soa_body(p, n, ox, oy, oz, x, y, z);
+}
+CONISIM_TARGET_AVX512 void soa_avx512(const float* p, std::size_t n, double ox, double oy, double oz, float* x,
+                                      float* y, float* z) {
+  soa_body(p, n, ox, oy, oz, x, y, z);
+}
+}  // namespace
+
 void PointsSoA::assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& o) {
   origin = o;
   source = points;
-  x.resize(points.size()), y.resize(points.size()), z.resize(points.size());
-  near_blocks.reserve(points.size() / 512 + 1);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d q = points[i].cast<double>() - o;
-    x[i] = static_cast<float>(q.x()), y[i] = static_cast<float>(q.y()), z[i] = static_cast<float>(q.z());
-  }
+  count = points.size();
+  // Padded with zeros to whole kLanes chunks: the kernel masks the padding by index.
+  const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
+  x.resize(padded), y.resize(padded), z.resize(padded);
+  near_blocks.reserve(count / kBlock + 1);
+  block_dist_min.resize(count / kBlock + 1);
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  if (count > 0)
+    simd_variant<SoaKernel>(simd, soa_baseline, soa_avx2, soa_avx512)(points.data()->data(), count, o.x(), o.y(), o.z(),
+                                                                      x.data(), y.data(), z.data());
+  for (std::size_t i = count; i < padded; ++i) x[i] = y[i] = z[i] = 0.0f;
 }
 
 namespace {
 constexpr float kNearD = 0.05f;  // below this D_o (m), a point's term is summed in double (floors up to 4.8 cm)
+constexpr int kLanes = static_cast<int>(PointsSoA::kLanes);
+constexpr int kBlock = static_cast<int>(PointsSoA::kBlock);
 
 struct Sums {
   double w = 0.0, x = 0.0, y = 0.0, z = 0.0;
   double cx = 0.0, cy = 0.0, cz = 0.0;  // sums of w times the point (relative to the origin), with kCentroid
-  float d_min = std::numeric_limits<float>::infinity();
-  int near = 0;
+  float dist_min = std::numeric_limits<float>::infinity();  // the least float distance |xi - xi_o| (m)
+  int near_blocks = 0;  // blocks holding a near point (dist < near_dist; left out of the sums)
 };
 
-/// One vectorised pass over the far points: sums of w = (D_scal / (D + shift))^2 and of the
-/// weighted unit directions, the least D and the count of near points (left out). Float lanes
-/// over blocks of 512 points, block sums added in double. With `near_blocks`, the blocks holding
-/// near points are listed there, so the exact near pass visits only them. kCentroid adds the
-/// weighted sums of the points themselves (coni_oa_dynamic's weighted centroid).
-template <bool kCentroid> Sums far_sums(const PointsSoA& pts, const Eigen::Vector3f& xi, float R, float shift,
-                                        float d_scal, float kz, float near_d, std::vector<int>* near_blocks = nullptr) {
-  Sums s;
-  const int n = static_cast<int>(pts.size());
-  for (int b0 = 0; b0 < n; b0 += 512) {
-    const float* px = pts.x.data() + b0;
-    const float* py = pts.y.data() + b0;
-    const float* pz = pts.z.data() + b0;
-    const int m = std::min(512, n - b0);
-    float sw = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, dmin = std::numeric_limits<float>::infinity();
-    float cx = 0.0f, cy = 0.0f, cz = 0.0f;
-    int near = 0;
-#pragma omp simd reduction(+ : sw, sx, sy, sz, cx, cy, cz, near) reduction(min : dmin)
-    for (int i = 0; i < m; ++i) {
-      const float dx = xi.x() - px[i], dy = xi.y() - py[i], dz = kz * (xi.z() - pz[i]);
-      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const float d_raw = dist - R;
-      const bool is_near = d_raw < near_d;
-      const float q = d_scal / (d_raw + shift);
-      const float w = is_near ? 0.0f : q * q;
-      const float wd = dist > 0.0f ? w / dist : 0.0f;
-      sw += w;
-      sx += wd * dx;
-      sy += wd * dy;
-      sz += wd * dz;
-      if constexpr (kCentroid) cx += w * px[i], cy += w * py[i], cz += w * pz[i];
-      dmin = std::min(dmin, d_raw);
-      near += is_near ? 1 : 0;
+/// What one pass over the points needs, in float: the UAV's position relative to the points'
+/// origin, r_eff = R - shift (so D + shift = dist - r_eff), the near band's outer distance
+/// near_dist = R + near_d and D_scal.
+struct SumsInput {
+  const float *x, *y, *z;
+  int n;
+  float xi_x, xi_y, xi_z, r_eff, near_dist, d_scal;
+};
+
+/// |xi - xi_o| in float, horizontal only for the planar field: the one expression both the kernel
+/// and the exact near pass use, so they split the points alike.
+template <bool kPlanar> CONISIM_SIMD_INLINE float float_distance(float dx, float dy, float dz) {
+  float d2 = dx * dx + dy * dy;
+  if constexpr (!kPlanar) d2 += dz * dz;
+  return std::sqrt(d2);
+}
+
+/// The 16 lanes of one block, each widened to double, summed in one fixed tree.
+CONISIM_SIMD_INLINE double lane_sum(const float* a) {
+  double t[8];
+  for (int j = 0; j < 8; ++j) t[j] = static_cast<double>(a[j]) + static_cast<double>(a[j + 8]);
+  for (int j = 0; j < 4; ++j) t[j] += t[j + 4];
+  return (t[0] + t[2]) + (t[1] + t[3]);
+}
+
+/// Sums of the first m (a multiple of kLanes) terms of each array: lane j of an array sums its
+/// terms j, j + 16, j + 32, ... in float, then lane_sum. Element-wise, so the same bits at every
+/// vector width; the arrays in one loop give independent chains of additions.
+template <bool kZ, bool kCentroid>
+CONISIM_SIMD_INLINE void block_sums(const float* __restrict tw, const float* __restrict tx, const float* __restrict ty,
+                                    const float* __restrict tz, const float* __restrict tcx,
+                                    const float* __restrict tcy, const float* __restrict tcz, int m, Sums& s) {
+  alignas(64) float aw[kLanes] = {}, ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
+  alignas(64) float acx[kLanes] = {}, acy[kLanes] = {}, acz[kLanes] = {};
+  for (int c = 0; c < m; c += kLanes) {
+#pragma omp simd
+    for (int j = 0; j < kLanes; ++j) {
+      aw[j] += tw[c + j], ax[j] += tx[c + j], ay[j] += ty[c + j];
+      if constexpr (kZ) az[j] += tz[c + j];
+      if constexpr (kCentroid) acx[j] += tcx[c + j], acy[j] += tcy[c + j], acz[j] += tcz[c + j];
     }
-    s.w += sw, s.x += sx, s.y += sy, s.z += sz;
-    s.cx += cx, s.cy += cy, s.cz += cz;
-    s.d_min = std::min(s.d_min, dmin);
-    s.near += near;
-    if (near_blocks && near > 0) near_blocks->push_back(b0);
   }
+  s.w += lane_sum(aw), s.x += lane_sum(ax), s.y += lane_sum(ay);
+  if constexpr (kZ) s.z += lane_sum(az);
+  if constexpr (kCentroid) s.cx += lane_sum(acx), s.cy += lane_sum(acy), s.cz += lane_sum(acz);
+}
+
+/// The terms of points [i0, i1) of a block into its term arrays, and their least distance. With
+/// kTail, the chunk holding the block's end, whose points from m on are padding (terms 0).
+template <bool kCentroid, bool kPlanar, bool kTail>
+CONISIM_SIMD_INLINE float point_terms(const SumsInput& in, const float* px, const float* py, const float* pz, int i0,
+                                      int i1, int m, float* tw, float* tx, float* ty, float* tz, float* tcx, float* tcy,
+                                      float* tcz) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float dist_min = kInf;
+#pragma omp simd reduction(min : dist_min)
+  for (int i = i0; i < i1; ++i) {
+    const float dx = in.xi_x - px[i], dy = in.xi_y - py[i];
+    const float dz = kPlanar ? 0.0f : in.xi_z - pz[i];
+    const float dist = float_distance<kPlanar>(dx, dy, dz);
+    const bool in_range = !kTail || i < m;
+    // Padding and near points (summed exactly elsewhere) add 0. A far point has
+    // dist >= R + near_d > 0 and D + shift > near_d, so its t is finite.
+    const bool far = in_range & !(dist < in.near_dist);
+    const float t = in.d_scal / ((dist - in.r_eff) * dist);
+    const float q = t * dist;  // D_scal / (D + shift)
+    const float wd = q * t;    // w / dist
+    const float w = far ? q * q : 0.0f;
+    tw[i] = w;
+    tx[i] = far ? wd * dx : 0.0f;
+    ty[i] = far ? wd * dy : 0.0f;
+    if constexpr (!kPlanar) tz[i] = far ? wd * dz : 0.0f;
+    if constexpr (kCentroid) tcx[i] = w * px[i], tcy[i] = w * py[i], tcz[i] = w * pz[i];
+    dist_min = std::min(dist_min, in_range ? dist : kInf);
+  }
+  return dist_min;
+}
+
+/// One pass over the points: sums of w = (D_scal / (D + shift))^2 over the far points and of
+/// their weighted unit directions, and the least distance, per block of kBlock points in
+/// block_dist_min (a block holds near points, left out of the sums, when its least distance is
+/// below near_dist). kCentroid adds the weighted sums of the points themselves (coni_oa_dynamic's
+/// weighted centroid); kPlanar measures horizontal offsets only (ConiOaParams::planar).
+///
+/// The order of every sum is fixed by the code, not by the vector width: each point's terms are
+/// computed element-wise into a block's term arrays, lane j of a block then sums the terms j,
+/// j + 16, j + 32, ... in float (block_sums), the 16 lanes are added in double in one tree, and
+/// the blocks in double in order. So the SSE, AVX2 and AVX-512 builds of this body give the same
+/// bits (conisim/core/simd.hpp). One division per point: t = D_scal / ((D + shift) dist) gives
+/// both q = D_scal / (D + shift) = t dist and w / dist = q t. The index mask for the padding
+/// costs only the last chunk of a block (a loop of its own).
+template <bool kCentroid, bool kPlanar>
+CONISIM_SIMD_INLINE Sums far_sums_body(const SumsInput& in, float* block_dist_min) {
+  alignas(64) float tw[kBlock], tx[kBlock], ty[kBlock], tz[kBlock], tcx[kBlock], tcy[kBlock], tcz[kBlock];
+  Sums s;
+  for (int b0 = 0, b = 0; b0 < in.n; b0 += kBlock, ++b) {
+    const int m = std::min(kBlock, in.n - b0);
+    const int full = m / kLanes * kLanes;
+    const int padded = (m + kLanes - 1) / kLanes * kLanes;  // PointsSoA pads to whole chunks
+    const float* px = in.x + b0;
+    const float* py = in.y + b0;
+    const float* pz = in.z + b0;
+    float dist_min = point_terms<kCentroid, kPlanar, false>(in, px, py, pz, 0, full, m, tw, tx, ty, tz, tcx, tcy, tcz);
+    if (full < m)
+      dist_min = std::min(dist_min, point_terms<kCentroid, kPlanar, true>(in, px, py, pz, full, padded, m, tw, tx, ty,
+                                                                          tz, tcx, tcy, tcz));
+    block_sums<!kPlanar, kCentroid>(tw, tx, ty, tz, tcx, tcy, tcz, padded, s);
+    block_dist_min[b] = dist_min;
+    s.dist_min = std::min(s.dist_min, dist_min);
+    s.near_blocks += dist_min < in.near_dist ? 1 : 0;
+  }
+  return s;
+}
+
+using SumsKernel = Sums (*)(const SumsInput&, float*);
+template <bool kCentroid, bool kPlanar> Sums far_sums_baseline(const SumsInput& in, float* bd) {
+  return far_sums_body<kCentroid, kPlanar>(in, bd);
+}
+template <bool kCentroid, bool kPlanar> CONISIM_TARGET_AVX2 Sums far_sums_avx2(const SumsInput& in, float* bd) {
+  return far_sums_body<kCentroid, kPlanar>(in, bd);
+}
+template <bool kCentroid, bool kPlanar> CONISIM_TARGET_AVX512 Sums far_sums_avx512(const SumsInput& in, float* bd) {
+  return far_sums_body<kCentroid, kPlanar>(in, bd);
+}
+template <bool kCentroid, bool kPlanar> SumsKernel far_sums_kernel(SimdLevel level) {
+  return simd_variant<SumsKernel>(level, far_sums_baseline<kCentroid, kPlanar>, far_sums_avx2<kCentroid, kPlanar>,
+                                  far_sums_avx512<kCentroid, kPlanar>);
+}
+
+/// One pass of the kernel the points' SIMD level selects; with `near_blocks`, the first index of
+/// every block holding near points is listed there, so the exact near pass visits only them.
+template <bool kCentroid> Sums far_sums(PointsSoA& pts, const Eigen::Vector3f& xi, float r_eff, float near_dist,
+                                        float d_scal, bool planar, std::vector<int>* near_blocks = nullptr) {
+  const SumsInput in{pts.x.data(), pts.y.data(), pts.z.data(), static_cast<int>(pts.size()), xi.x(), xi.y(), xi.z(),
+                     r_eff,        near_dist,    d_scal};
+  float* block_dist_min = pts.block_dist_min.data();
+  const Sums s = (planar ? far_sums_kernel<kCentroid, true>(pts.simd) : far_sums_kernel<kCentroid, false>(pts.simd))(
+      in, block_dist_min);
+  if (near_blocks)
+    for (int b0 = 0, b = 0; b0 < in.n; b0 += kBlock, ++b)
+      if (block_dist_min[b] < near_dist) near_blocks->push_back(b0);
   return s;
 }
 }  // namespace
@@ -117,36 +251,37 @@ template <bool kCentroid> Eigen::Vector3d direction_simd(const ConiOaParams& p, 
                                                          Eigen::Vector3d* centroid) {
   const float R = static_cast<float>(p.robot_radius_m), d_scal = static_cast<float>(p.d_scal_m);
   const Eigen::Vector3f xl = (xi - points.origin).cast<float>();
-  const float kz = p.planar ? 0.0f : 1.0f;
   auto offset = [&](const Eigen::Vector3f& q) { return point_offset(p, xi, q); };
   // The near band holds every point whose D_o could reach the floor (plus 1 mm), so a point
   // outside it can never set the shift.
   const float near_d = std::max(kNearD, static_cast<float>(p.min_distance_m + 2e-3));
+  const float near_dist = R + near_d;
   points.near_blocks.clear();
-  Sums s = far_sums<kCentroid>(points, xl, R, 0.0f, d_scal, kz, near_d, &points.near_blocks);
+  Sums s = far_sums<kCentroid>(points, xl, R, near_dist, d_scal, p.planar, &points.near_blocks);
   double shift = 0.0;
-  if (s.near > 0) {
+  if (s.near_blocks > 0) {
     // Exact floor and exact near terms, in double, from the original points. The exact least D_o
     // is only needed when the float one comes within 1 mm (far above float rounding here) of the
     // floor: otherwise the floor cannot apply. A point outside the near blocks has D_o >= near_d
     // (to float rounding, microns here), above the floor: when the least D_o is below the floor,
     // it is in a near block, so those blocks decide the shift exactly as all points would.
     const int n = static_cast<int>(points.size());
-    if (s.d_min < static_cast<float>(p.min_distance_m + 1e-3)) {
+    if (s.dist_min - R < static_cast<float>(p.min_distance_m + 1e-3)) {
       double d_min = std::numeric_limits<double>::infinity();
       for (const int b0 : points.near_blocks)
-        for (int i = b0; i < std::min(n, b0 + 512); ++i)
+        for (int i = b0; i < std::min(n, b0 + kBlock); ++i)
           d_min = std::min(d_min, offset(points.source[static_cast<std::size_t>(i)]).norm() - p.robot_radius_m);
       if (d_min < p.min_distance_m) {
         shift = p.min_distance_m - d_min;
-        s = far_sums<kCentroid>(points, xl, R, static_cast<float>(shift), d_scal, kz, near_d);
+        s = far_sums<kCentroid>(points, xl, R - static_cast<float>(shift), near_dist, d_scal, p.planar);
       }
     }
     for (const int b0 : points.near_blocks) {
-      for (int i = b0; i < std::min(n, b0 + 512); ++i) {
-        // The same near/far split as the float pass (decided on the float geometry); summed exactly.
-        const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = kz * (xl.z() - points.z[i]);
-        if (std::sqrt(dxf * dxf + dyf * dyf + dzf * dzf) - R >= near_d) continue;
+      for (int i = b0; i < std::min(n, b0 + kBlock); ++i) {
+        // The same near/far split as the float pass (the same float distance); summed exactly.
+        const float dxf = xl.x() - points.x[i], dyf = xl.y() - points.y[i], dzf = xl.z() - points.z[i];
+        const float dist_f = p.planar ? float_distance<true>(dxf, dyf, dzf) : float_distance<false>(dxf, dyf, dzf);
+        if (!(dist_f < near_dist)) continue;
         const Eigen::Vector3f& q = points.source[static_cast<std::size_t>(i)];
         const Eigen::Vector3d diff = offset(q);
         const double dist = diff.norm();

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <iostream>
+
 #include "conisim/dynamics/noninertial_model.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/math/rotation.hpp"
@@ -276,6 +279,112 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
       const Eigen::Vector3d a = reference_direction(p, xi, pts), b = reference_direction_simd(p, xi, soa);
       ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3))
           << k << ": " << a.transpose() << " vs " << b.transpose();
+    }
+  }
+}
+
+// Point counts that are not whole 16-point chunks or 512-point blocks, queries at the points'
+// origin (where the zero padding of PointsSoA would sit inside the robot sphere if it counted),
+// near a point (the exact near terms and the floor shift) and anywhere in the cloud.
+TEST(ConiOa, SimdPathMatchesTheDoubleReferenceForEveryChunkTail) {
+  Rng rng(17, "simd_tails");
+  ConiOaParams p;
+  for (const int n : {1, 5, 15, 17, 31, 511, 513, 1029}) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < n; ++i)
+      pts.emplace_back(static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-3, 3)),
+                       static_cast<float>(rng.uniform(0, 2)));
+    const Eigen::Vector3d origin(0.2, -0.1, 1.0);
+    PointsSoA soa;
+    soa.assign(pts, origin);
+    ASSERT_EQ(soa.size(), static_cast<std::size_t>(n));
+    for (int k = 0; k < 60; ++k) {
+      const Eigen::Vector3d xi =
+          k == 0   ? origin
+          : k < 10 ? pts[static_cast<std::size_t>(k) % pts.size()].cast<double>() + Eigen::Vector3d(0.03 * k, 0.0, 0.0)
+                   : Eigen::Vector3d(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0, 2));
+      for (bool planar : {true, false}) {
+        p.planar = planar;
+        double wa = 0.0, wb = 0.0;
+        Eigen::Vector3d ca, cb;
+        const Eigen::Vector3d a = reference_direction(p, xi, pts, &wa, &ca);
+        const Eigen::Vector3d b = reference_direction_simd(p, xi, soa, &wb, &cb);
+        ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3)) << n << " points, query " << k;
+        ASSERT_LT(std::abs(wa - wb), 1e-5 * std::max(wa, 1e-3)) << n << " points, query " << k;
+        ASSERT_LT((ca - cb).norm(), 1e-5 * std::max(ca.norm(), 1.0)) << n << " points, query " << k;
+      }
+    }
+  }
+}
+
+// The Eq. 5-7 kernel at every vector level this CPU runs against the baseline, bit for bit: r, the
+// raw weight sum and the weighted centroid, planar and 3D, over counts with every kind of tail,
+// then whole plans (all 20 reference points) of CoNi-OA and coni_oa_dynamic.
+TEST(ConiOa, EveryVectorLevelGivesTheBaselinesBits) {
+  auto same = [](const auto& a, const auto& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  Rng rng(23, "simd_levels");
+  for (int l = 1; l <= static_cast<int>(SimdLevel::avx512); ++l) {
+    const auto level = static_cast<SimdLevel>(l);
+    if (l > static_cast<int>(cpu_simd_level())) {
+      std::cout << "[ SKIPPED  ] " << to_string(level) << ": this CPU cannot run it\n";
+      continue;
+    }
+    for (const int n : {0, 1, 16, 33, 512, 700, 4000}) {
+      std::vector<Eigen::Vector3f> pts;
+      for (int i = 0; i < n; ++i)
+        pts.emplace_back(static_cast<float>(rng.uniform(-4, 4)), static_cast<float>(rng.uniform(-4, 4)),
+                         static_cast<float>(rng.uniform(0, 3)));
+      PointsSoA narrow, wide;
+      narrow.assign(pts, Eigen::Vector3d(0.0, 0.0, 1.0));
+      wide.assign(pts, Eigen::Vector3d(0.0, 0.0, 1.0));
+      narrow.simd = SimdLevel::baseline;
+      wide.simd = level;
+      for (int k = 0; k < 50; ++k)
+        for (bool planar : {true, false}) {
+          ConiOaParams p;
+          p.planar = planar;
+          const Eigen::Vector3d xi =
+              n > 0 && k % 5 == 0
+                  ? pts[static_cast<std::size_t>(k) % pts.size()].cast<double>() + Eigen::Vector3d(0.02, 0.01, 0.0)
+                  : Eigen::Vector3d(rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(0, 3));
+          double wa = 0.0, wb = 0.0;
+          Eigen::Vector3d ca, cb;
+          const Eigen::Vector3d a = reference_direction_simd(p, xi, narrow, &wa, &ca);
+          const Eigen::Vector3d b = reference_direction_simd(p, xi, wide, &wb, &cb);
+          ASSERT_TRUE(same(a, b) && same(wa, wb) && same(ca, cb))
+              << to_string(level) << ", " << n << " points, query " << k << ": " << a.transpose() << " vs "
+              << b.transpose();
+          const Eigen::Vector3d a2 = reference_direction_simd(p, xi, narrow),
+                                b2 = reference_direction_simd(p, xi, wide);
+          ASSERT_TRUE(same(a2, b2)) << to_string(level) << ", " << n << " points, query " << k << ", no centroid";
+        }
+    }
+  }
+  for (const bool dynamic : {false, true}) {
+    Rng forest(5);
+    const std::optional<DynamicFieldParams> dyn = dynamic ? std::optional(DynamicFieldParams{}) : std::nullopt;
+    ConiOaPlanner narrow(ConiOaParams{}, true, dyn), wide(ConiOaParams{}, true, dyn);
+    narrow.set_simd_level(SimdLevel::baseline);
+    wide.set_simd_level(cpu_simd_level());
+    Observation obs;
+    obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+    obs.n_hat = inertial_noninertial(9.81);
+    for (int k = 0; k < 3001; ++k)
+      obs.points_N.emplace_back(static_cast<float>(forest.uniform(-5.0, 5.0)),
+                                static_cast<float>(forest.uniform(-5.0, 5.0)),
+                                static_cast<float>(forest.uniform(0.0, 2.0)));
+    PlannerInput in;
+    in.observation = &obs;
+    in.goal_N = Eigen::Vector3d(4.0, 1.0, 1.0);
+    ReferenceTrajectory a, b;
+    narrow.plan(in, &a);
+    wide.plan(in, &b);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      EXPECT_TRUE(same(a.points[i].p_NB_N, b.points[i].p_NB_N) && same(a.points[i].v_NB_N, b.points[i].v_NB_N) &&
+                  same(a.points[i].u, b.points[i].u))
+          << (dynamic ? "coni_oa_dynamic" : "coni_oa") << ", point " << i;
+      EXPECT_TRUE(same(a.points[i].q_NB.coeffs(), b.points[i].q_NB.coeffs())) << "point " << i;
     }
   }
 }

@@ -5,7 +5,9 @@
 // max, which are exact in any order. Such a kernel compiled for AVX2 or AVX-512 returns the same
 // bits as the portable build's SSE code, so one binary (the x86-64-v2 default, docs/building.md)
 // runs them at the CPU's full width and its results still do not depend on the node it ran on.
-// Sums are never among them: a wider vector changes their order and so their rounding.
+// A sum qualifies only in a fixed number of partial sums that the code itself names (CoNi-OA's
+// field: 16 float lanes, lane j taking elements j, j + 16, ..., then one fixed tree): a sum the
+// compiler vectorises as a reduction takes the vector width's order, and so its rounding.
 //
 // FMA is never enabled for these variants (a fused multiply-add rounds once where the portable
 // code rounds twice), and every target compiles with -ffp-contract=off (cmake/ConisimTarget.cmake).

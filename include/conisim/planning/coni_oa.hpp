@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 
+#include "conisim/core/simd.hpp"
 #include "conisim/planning/planner.hpp"
 
 namespace conisim {
@@ -104,12 +105,18 @@ Eigen::Vector3d reference_direction(const ConiOaParams& p, const Eigen::Vector3d
                                     Eigen::Vector3d* centroid = nullptr);
 /// Points as structure-of-arrays floats, the layout the vectorised kernel reads. Reused storage.
 struct PointsSoA {
+  static constexpr std::size_t kLanes = 16;          // the kernel's fixed number of float partial sums
+  static constexpr std::size_t kBlock = 512;         // points per block; block sums are added in double
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // floats hold point - origin (keeps them small)
-  std::vector<float> x, y, z;
-  std::span<const Eigen::Vector3f> source;  // the points themselves, for the exact near terms
-  std::vector<int> near_blocks;             // workspace: 512-point blocks holding near points
+  std::vector<float> x, y, z;                        // padded with zeros to whole kLanes chunks
+  std::size_t count = 0;                             // the points (x.size() is the padded length)
+  std::span<const Eigen::Vector3f> source;           // the points themselves, for the exact near terms
+  std::vector<int> near_blocks;                      // workspace: first indices of blocks holding near points
+  std::vector<float> block_dist_min;                 // workspace: the least float |xi - xi_o| per block (m)
+  /// The kernel's vector instructions (default simd_level()); no level changes a bit.
+  SimdLevel simd = simd_level();
   void assign(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& origin);
-  std::size_t size() const { return x.size(); }
+  std::size_t size() const { return count; }
 };
 
 /// The same r(xi) as reference_direction, in float SIMD. Points within 5 cm of the robot sphere,
@@ -163,6 +170,8 @@ class ConiOaPlanner final : public LocalPlanner {
     return dynamic_ ? "coni_oa_dynamic" : (dynamics_aware_ ? "coni_oa" : "foa_pointmass");
   }
   PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
+  /// The vector instructions of the Eq. 5-7 kernel (default simd_level()); no level changes a bit.
+  void set_simd_level(SimdLevel level) { soa_.simd = level; }
 
  private:
   ConiOaParams params_;

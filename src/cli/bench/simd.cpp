@@ -13,6 +13,7 @@
 #include "conisim/math/bunch_kaufman.hpp"
 #include "conisim/math/rng.hpp"
 #include "conisim/math/stats.hpp"
+#include "conisim/planning/coni_oa.hpp"
 #include "conisim/planning/velocity_obstacles.hpp"
 
 namespace conisim::cli {
@@ -78,6 +79,36 @@ struct KktWork {
   std::size_t out_size() const { return kN * kN + kN; }
 };
 
+/// CoNi-OA's Eq. 5-7 kernel as `bench planner` runs it: 4,000 points ahead of the UAV, r(xi) at 20
+/// positions outside the cloud (one plan's steps; no point in the near band, so this times the
+/// vectorised pass alone), with the weighted centroid (coni_oa_dynamic) at every other one.
+struct ConiOaWork {
+  static constexpr int kPoints = 4000, kQueries = 20;
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3d> queries;
+  mutable PointsSoA soa;
+  ConiOaWork() {
+    Rng rng(2026, "bench/simd/coni_oa");
+    for (int i = 0; i < kPoints; ++i)
+      points.emplace_back(static_cast<float>(rng.uniform(1.0, 8.0)), static_cast<float>(rng.uniform(-4.0, 4.0)),
+                          static_cast<float>(rng.uniform(0.0, 3.0)));
+    for (int k = 0; k < kQueries; ++k) queries.emplace_back(-2.0 + 0.1 * k, rng.uniform(-0.5, 0.5), 1.0);
+  }
+  /// The points' conversion, then every query; r, the raw weight sum (and centroid) go to out.
+  void run(SimdLevel level, double* out) const {
+    soa.simd = level;
+    soa.assign(points, Eigen::Vector3d(0.0, 0.0, 1.0));
+    const ConiOaParams p;
+    for (int k = 0; k < kQueries; ++k) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d r =
+          reference_direction_simd(p, queries[static_cast<std::size_t>(k)], soa, out + 7 * k + 3, k % 2 ? &c : nullptr);
+      for (int d = 0; d < 3; ++d) out[7 * k + d] = r[d], out[7 * k + 4 + d] = c[d];
+    }
+  }
+  std::size_t out_size() const { return 7 * kQueries; }
+};
+
 template <class Work, class T> BenchRecord measure(const char* kernel, const char* what, const Work& work, int rounds,
                                                    int calls_per_round, bool* identical) {
   std::vector<SimdLevel> levels;
@@ -125,6 +156,8 @@ BenchResult bench_simd(const BenchOptions& o, std::ostream& log) {
                                                   rounds, 40, &identical));
   result.records.push_back(measure<KktWork, double>("bunch_kaufman", "100 x 100 KKT matrix, factor + solve", KktWork{},
                                                     rounds, 40, &identical));
+  result.records.push_back(measure<ConiOaWork, double>("coni_oa_field", "4,000 points, r(xi) at 20 positions",
+                                                       ConiOaWork{}, rounds, 10, &identical));
   result.outcome = identical ? BenchOutcome::measured : BenchOutcome::results_differ;
   return result;
 }
