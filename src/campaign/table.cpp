@@ -249,9 +249,25 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
                                      const ScoringRule& rule) {
   std::map<PairKey, PairedTrial> sa, sb;
   const CampaignTable a = collect_table(a_path, &sa, rule), b = collect_table(b_path, &sb, rule);
-  if (a.row_axes != b.row_axes || a.rows != b.rows || a.speeds != b.speeds || a.planners != b.planners)
+  if (a.row_axes != b.row_axes || a.rows != b.rows || a.speeds != b.speeds)
     throw InputError(a_path.string() + " and " + b_path.string() +
                      ": the campaigns' axes or levels differ, so their cells cannot be compared");
+  // The planners both runs flew, in A's order (a run of some planners against a run of them all);
+  // a planner of one run only has no pairs and is named in planners_left_out.
+  std::vector<std::pair<std::size_t, std::size_t>> shared;  // planner index in A, in B
+  std::vector<std::string> left_out;
+  for (std::size_t p = 0; p < a.planners.size(); ++p) {
+    const auto it = std::find(b.planners.begin(), b.planners.end(), a.planners[p]);
+    if (it == b.planners.end())
+      left_out.push_back(a.planners[p]);
+    else
+      shared.emplace_back(p, static_cast<std::size_t>(it - b.planners.begin()));
+  }
+  for (const std::string& name : b.planners)
+    if (std::find(a.planners.begin(), a.planners.end(), name) == a.planners.end()) left_out.push_back(name);
+  if (shared.empty())
+    throw InputError(a_path.string() + " and " + b_path.string() +
+                     ": the runs share no planner, so their cells cannot be compared");
   // A pair is the same trial flown twice: the same seed (the campaign seed and the trial's key).
   for (const auto& [key, x] : sa) {
     const auto y = sb.find(key);
@@ -262,15 +278,16 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
   }
   CampaignComparison out;
   out.a = a_path.string(), out.b = b_path.string(), out.scoring = a.scoring;
-  out.row_axes = a.row_axes, out.speeds = a.speeds, out.planners = a.planners;
+  out.row_axes = a.row_axes, out.speeds = a.speeds, out.planners_left_out = left_out;
+  for (const auto& [pa, pb] : shared) out.planners.push_back(a.planners[pa]);
   for (std::size_t r = 0; r < a.rows.size(); ++r)
     for (std::size_t s = 0; s < a.speeds.size(); ++s)
-      for (std::size_t p = 0; p < a.planners.size(); ++p) {
-        const TableCell &ca = a.at(r, s, p), &cb = b.at(r, s, p);
+      for (const auto& [pa, pb] : shared) {
+        const TableCell &ca = a.at(r, s, pa), &cb = b.at(r, s, pb);
         ComparisonCell c;
         c.row = ca.row, c.speed = ca.speed, c.planner = ca.planner;
         c.successes_a = ca.successes, c.trials_a = ca.trials, c.successes_b = cb.successes, c.trials_b = cb.trials;
-        std::tie(c.a_only, c.b_only, c.pairs) = discordant(sa, sb, r, s, p, p);
+        std::tie(c.a_only, c.b_only, c.pairs) = discordant(sa, sb, r, s, pa, pb);
         if (c.pairs > 0) c.mcnemar_p = mcnemar_exact_p(c.a_only, c.b_only);
         out.cells.push_back(c);
       }
@@ -514,7 +531,13 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
 void print_comparison_markdown(const CampaignComparison& c, std::ostream& out) {
   out << c.scoring << "\n\nRun comparison: A = " << c.a << ", B = " << c.b
       << "\n\nSuccess rate (%) in A and B, n trials; paired by trial (the same seed): A only / B only = trials that "
-         "succeeded in one run alone; p: exact McNemar (two-sided)\n\n|";
+         "succeeded in one run alone; p: exact McNemar (two-sided)\n\n";
+  if (!c.planners_left_out.empty()) {
+    out << "Planners flown in one run only, left out:";
+    for (const std::string& name : c.planners_left_out) out << " " << name;
+    out << "\n\n";
+  }
+  out << "|";
   for (const auto& a : c.row_axes) out << " " << a << " |";
   if (!c.speeds[0].empty()) out << " speed |";
   out << " planner | A | B | B - A (points) | pairs | A only | B only | p |\n|";
@@ -549,6 +572,8 @@ void print_comparison_json(const CampaignComparison& c, std::ostream& out) {
   io::JsonWriter w(out, io::JsonNumberFormat{6});
   w.begin_object().field("scoring", c.scoring).field("a", c.a).field("b", c.b).key("row_axes").begin_array();
   for (const std::string& axis : c.row_axes) w.value(axis);
+  w.end_array().key("planners_left_out").begin_array();
+  for (const std::string& name : c.planners_left_out) w.value(name);
   w.end_array().key("cells").begin_array();
   for (const ComparisonCell& x : c.cells) {
     w.begin_object();

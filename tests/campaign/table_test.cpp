@@ -24,12 +24,13 @@ using test::CampaignRun;
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
 fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false,
                              const std::string& corrupt = "", int coni_successes = 8, const std::string& seed = "1",
-                             const std::map<std::string, std::vector<double>>& columns = {}) {
+                             const std::map<std::string, std::vector<double>>& columns = {}, bool vo_only = false) {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
   w.strings("/header/axis_order", {"planner", "task", "obstacles", "speed"});
-  w.strings("/header/axes/planner", {"coni_oa", "vo"});
+  w.strings("/header/axes/planner",
+            vo_only ? std::vector<std::string>{"vo"} : std::vector<std::string>{"coni_oa", "vo"});
   w.strings("/header/axes/task", {"leader_following"});
   w.strings("/header/axes/obstacles", {"100"});
   w.strings("/header/axes/speed", {"slow", "fast"});
@@ -37,13 +38,13 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
   for (const auto& e : enum_labels(TrialOutcome{})) labels.push_back(e.label);
   w.strings("/enums/trial_outcome", labels);
   std::vector<double> planner, task, obstacles, speed, trial, ran, outcome, index;
-  for (int p = 0; p < 2; ++p)
+  for (int p = vo_only ? 1 : 0; p < 2; ++p)
     for (int s = 0; s < 2; ++s)
       for (int k = 0; k < 10; ++k) {
         if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
         const bool ok = p == 0 ? k < coni_successes : (s == 0 && k >= 2);
-        planner.push_back(p), task.push_back(0), obstacles.push_back(0), speed.push_back(s), trial.push_back(k),
-            ran.push_back(1);
+        planner.push_back(vo_only ? 0 : p), task.push_back(0), obstacles.push_back(0), speed.push_back(s),
+            trial.push_back(k), ran.push_back(1);
         const TrialOutcome o = trial9_without_goal && k == 9 ? TrialOutcome::no_ugv_goal
                                : ok                          ? TrialOutcome::success
                                                              : TrialOutcome::collision;
@@ -177,6 +178,32 @@ TEST(CampaignComparison, PairsTheSameTrialsOfTwoRunsAndTestsEachCell) {
     EXPECT_NE(std::string(e.what()).find("the runs are not paired"), std::string::npos) << e.what();
   }
   for (const fs::path& f : {a, b, other}) fs::remove(f);
+}
+
+// A run of one planner against a run of two: the shared planner's cells are compared (vo is the
+// second planner of A and the only one of B), the other is listed as left out.
+TEST(CampaignComparison, ARunOfSomePlannersIsComparedOnThePlannersBothFlew) {
+  const std::string id = std::to_string(::getpid());
+  const fs::path all = write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_all_" + id + ".h5"));
+  const fs::path vo =
+      write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_vo_" + id + ".h5"), 2, false, "", 8, "1", {}, true);
+  for (const bool vo_first : {true, false}) {
+    const CampaignComparison c = vo_first ? compare_campaigns(vo, all) : compare_campaigns(all, vo);
+    EXPECT_EQ(c.planners, (std::vector<std::string>{"vo"}));
+    EXPECT_EQ(c.planners_left_out, (std::vector<std::string>{"coni_oa"}));
+    ASSERT_EQ(c.cells.size(), 2u);  // rows x speeds x the one shared planner
+    const ComparisonCell& fast = c.cells[1];
+    EXPECT_EQ(fast.planner, "vo");
+    EXPECT_EQ(fast.speed, "fast");
+    EXPECT_EQ(fast.pairs, 8);  // vo's last two fast trials are missing from the one-planner run
+    EXPECT_EQ(c.cells[0].successes_a, 8);
+    EXPECT_EQ(c.cells[0].successes_b, 8);
+    EXPECT_EQ(c.cells[0].a_only + c.cells[0].b_only, 0);
+    std::ostringstream md;
+    print_comparison_markdown(c, md);
+    EXPECT_NE(md.str().find("Planners flown in one run only, left out: coni_oa"), std::string::npos) << md.str();
+  }
+  for (const fs::path& f : {all, vo}) fs::remove(f);
 }
 
 // Re-scoring from the records. The fake run used the centre rule with a 0.1 m margin; the sphere

@@ -123,8 +123,9 @@ struct ComparisonCell {
 struct CampaignComparison {
   std::string a, b;  // the files
   std::string scoring;
-  std::vector<std::string> row_axes, speeds, planners;
-  std::vector<ComparisonCell> cells;  // rows x speeds x planners, in that order
+  std::vector<std::string> row_axes, speeds, planners;  // planners: those both runs flew, in A's order
+  std::vector<std::string> planners_left_out;           // flown in one run only: no pairs, no cells
+  std::vector<ComparisonCell> cells;                    // rows x speeds x planners, in that order
 };
 
 /// The paper's Table I success rate (%) for a cell; < 0 when the paper has none.
@@ -135,8 +136,10 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
 /// or has no `planner` axis.
 CampaignTable build_campaign_table(const std::filesystem::path& h5, const ScoringRule& rule = {});
 
-/// Compares two campaign.h5 files cell by cell, pairing trials by index. Throws InputError when
-/// their axes or levels differ, or when a paired trial's seed differs (not the same trials).
+/// Compares two campaign.h5 files cell by cell, pairing trials by index, over the planners both
+/// flew (a run of some planners against a run of all: the others are listed, not compared).
+/// Throws InputError when their other axes or levels differ, when they share no planner, or when a
+/// paired trial's seed differs (not the same trials).
 CampaignComparison compare_campaigns(const std::filesystem::path& a, const std::filesystem::path& b,
                                      const ScoringRule& rule = {});
 
