@@ -49,7 +49,9 @@ const LidarScan& FaultInjector::frame(const LidarScan& in) {
 void FaultInjector::imu(Eigen::Matrix<double, 9, 1>* n_hat) {
   if (!active()) return;
   if (params_.imu_spike_probability > 0.0 && rng_.uniform() < params_.imu_spike_probability) {
-    Eigen::Vector3d d(rng_.normal(), rng_.normal(), rng_.normal());
+    // z, y, x, one draw per statement (a call's argument order is unspecified; GCC's order).
+    const double dz = rng_.normal(), dy = rng_.normal(), dx = rng_.normal();
+    const Eigen::Vector3d d(dx, dy, dz);
     if (d.norm() > 1e-9) n_hat->head<3>() += params_.imu_spike_mps2 * d.normalized();
     ++counts_.imu_spikes;
   }

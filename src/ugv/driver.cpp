@@ -159,7 +159,11 @@ RandomGoalDriver::RandomGoalDriver(const RandomGoalParams& params, const UgvPara
                              radius + params.inflation_margin_m);
   int draws = 0, near = 0, blocked = 0, unreachable = 0;
   for (; draws < params.max_goal_draws; ++draws) {
-    const Eigen::Vector2d goal(rng.uniform(a[0], a[1]), rng.uniform(a[2], a[3]));
+    // y before x, one draw per statement: a call's arguments are evaluated in an unspecified
+    // order (GCC: last first; clang: first first), and every result so far drew y first.
+    const double goal_y = rng.uniform(a[2], a[3]);
+    const double goal_x = rng.uniform(a[0], a[1]);
+    const Eigen::Vector2d goal(goal_x, goal_y);
     if ((goal - s).norm() < params.min_goal_distance_m) {
       ++near;
       continue;

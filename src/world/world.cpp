@@ -156,8 +156,9 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
                        std::to_string(p.pillars) + " pillars in " + std::to_string(p.max_attempts) +
                        " attempts (map too small for this count and spacing)");
     const double x = rng.uniform(x0, x0 + p.size_xy_m.x()), y = rng.uniform(y0, y0 + p.size_xy_m.y());
-    const double d = rng.uniform(p.diameter_base_m.x(), p.diameter_base_m.y()) *
-                     rng.uniform(p.diameter_scale.x(), p.diameter_scale.y());
+    // One draw per statement: the operands of * are unsequenced too (GCC and clang draw the left first).
+    const double d_base = rng.uniform(p.diameter_base_m.x(), p.diameter_base_m.y());
+    const double d = d_base * rng.uniform(p.diameter_scale.x(), p.diameter_scale.y());
     const double top = p.full_height ? p.height_m : rng.uniform(p.top_range_m.x(), p.top_range_m.y());
     bool ok = true;
     for (const auto& k : p.keep_out) ok = ok && std::hypot(x - k[0], y - k[1]) >= k[2] + 0.5 * d;
@@ -173,8 +174,12 @@ World generate_random_forest(const RandomForestParams& p, int ring_segments, Rng
     w.add(Primitive::cylinder(x, y, 0.0, top, 0.5 * d, w.add_obstacle(ShapeType::cylinder, false)));
   }
   for (int i = 0; i < p.rings; ++i) {
-    const Eigen::Vector3d c(rng.uniform(x0, x0 + p.size_xy_m.x()), rng.uniform(y0, y0 + p.size_xy_m.y()),
-                            rng.uniform(p.ring_centre_z_m.x(), p.ring_centre_z_m.y()));
+    // One draw per statement: the order of a call's arguments is unspecified (GCC draws the last
+    // first, clang the first), so z, y, x, the order every result so far was drawn in.
+    const double cz = rng.uniform(p.ring_centre_z_m.x(), p.ring_centre_z_m.y());
+    const double cy = rng.uniform(y0, y0 + p.size_xy_m.y());
+    const double cx = rng.uniform(x0, x0 + p.size_xy_m.x());
+    const Eigen::Vector3d c(cx, cy, cz);
     const double yaw = rng.uniform(0.0, kPi);
     const double a = rng.uniform(p.ring_semi_axis_m.x(), p.ring_semi_axis_m.y());
     const double b = rng.uniform(p.ring_semi_axis_m.x(), p.ring_semi_axis_m.y());

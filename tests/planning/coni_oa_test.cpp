@@ -12,6 +12,15 @@
 namespace conisim {
 namespace {
 
+/// A point drawn uniformly in the box [lo, hi], one draw per coordinate: z, then y, then x. Draws
+/// written as a call's arguments are evaluated in an unspecified order (GCC takes the last first,
+/// clang the first), which gave each compiler other test cases; z, y, x is the order the GCC-built
+/// suite drew in.
+Eigen::Vector3d uniform_point(Rng& rng, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const double z = rng.uniform(lo.z(), hi.z()), y = rng.uniform(lo.y(), hi.y()), x = rng.uniform(lo.x(), hi.x());
+  return {x, y, z};
+}
+
 TEST(ConiOa, BasisIsSymmetricOrthonormalAndAlignedWithR) {
   Rng rng(3, "basis");
   for (int i = 0; i < 200; ++i) {
@@ -57,7 +66,8 @@ TEST(ConiOa, ModulationFollowsEqs8To12IncludingTheSignFlip) {
   Rng rng(5, "modulation");
   int flips = 0;
   for (int i = 0; i < 500; ++i) {
-    const Eigen::Vector3d r = rng.normal3(1.0) * rng.uniform(0.05, 1.6);
+    const double length = rng.uniform(0.05, 1.6);  // drawn first: GCC's order for the operands of *
+    const Eigen::Vector3d r = rng.normal3(1.0) * length;
     const Eigen::Vector3d v = rng.normal3(1.0);
     EXPECT_LT((modulation_matrix(p, r, v) - expected_modulation(r, v, 2.0)).norm(), 1e-12);
     flips += r.dot(v) > 0.0 && r.norm() > 1.0;
@@ -254,8 +264,9 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 4000; ++i) {
     const double a = rng.uniform(0.0, 2.0 * kPi);
-    pts.emplace_back(static_cast<float>(rng.uniform(1, 8) + 0.3 * std::cos(a)),
-                     static_cast<float>(rng.uniform(-4, 4) + 0.3 * std::sin(a)), static_cast<float>(rng.uniform(0, 3)));
+    const Eigen::Vector3d c = uniform_point(rng, {1, -4, 0}, {8, 4, 3});
+    pts.emplace_back(static_cast<float>(c.x() + 0.3 * std::cos(a)), static_cast<float>(c.y() + 0.3 * std::sin(a)),
+                     static_cast<float>(c.z()));
   }
   PointsSoA soa;
   soa.assign(pts, Eigen::Vector3d(4.0, 0.0, 1.0));
@@ -273,9 +284,8 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReference) {
           return q;
         }()}) {
     for (int k = 0; k < 200; ++k) {
-      const Eigen::Vector3d xi = k % 20 == 0
-                                     ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)
-                                     : Eigen::Vector3d(rng.uniform(0, 9), rng.uniform(-4, 4), rng.uniform(0.5, 2.5));
+      const Eigen::Vector3d xi = k % 20 == 0 ? pts[k].cast<double>() + Eigen::Vector3d(0.05, 0, 0)
+                                             : uniform_point(rng, {0, -4, 0.5}, {9, 4, 2.5});
       const Eigen::Vector3d a = reference_direction(p, xi, pts), b = reference_direction_simd(p, xi, soa);
       ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3))
           << k << ": " << a.transpose() << " vs " << b.transpose();
@@ -291,9 +301,7 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReferenceForEveryChunkTail) {
   ConiOaParams p;
   for (const int n : {1, 5, 15, 17, 31, 511, 513, 1029}) {
     std::vector<Eigen::Vector3f> pts;
-    for (int i = 0; i < n; ++i)
-      pts.emplace_back(static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-3, 3)),
-                       static_cast<float>(rng.uniform(0, 2)));
+    for (int i = 0; i < n; ++i) pts.emplace_back(uniform_point(rng, {-3, -3, 0}, {3, 3, 2}).cast<float>());
     const Eigen::Vector3d origin(0.2, -0.1, 1.0);
     PointsSoA soa;
     soa.assign(pts, origin);
@@ -302,14 +310,18 @@ TEST(ConiOa, SimdPathMatchesTheDoubleReferenceForEveryChunkTail) {
       const Eigen::Vector3d xi =
           k == 0   ? origin
           : k < 10 ? pts[static_cast<std::size_t>(k) % pts.size()].cast<double>() + Eigen::Vector3d(0.03 * k, 0.0, 0.0)
-                   : Eigen::Vector3d(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0, 2));
+                   : uniform_point(rng, {-3, -3, 0}, {3, 3, 2});
       for (bool planar : {true, false}) {
         p.planar = planar;
         double wa = 0.0, wb = 0.0;
         Eigen::Vector3d ca, cb;
         const Eigen::Vector3d a = reference_direction(p, xi, pts, &wa, &ca);
         const Eigen::Vector3d b = reference_direction_simd(p, xi, soa, &wb, &cb);
-        ASSERT_LT((a - b).norm(), 1e-5 * std::max(a.norm(), 1e-3)) << n << " points, query " << k;
+        // Float rounding is relative to the terms' magnitudes, not to r: in a uniform cloud the
+        // unit directions cancel (|r| down to a few % of their weighted sum), so the scale is
+        // S = sum w_o normalised as r is (Eq. 6); for a pillar ahead S is about |r|.
+        const double scale = wa / std::max(1.0, std::min(wa, p.w_max));
+        ASSERT_LT((a - b).norm(), 1e-5 * std::max(scale, 1e-3)) << n << " points, query " << k << ", |r| " << a.norm();
         ASSERT_LT(std::abs(wa - wb), 1e-5 * std::max(wa, 1e-3)) << n << " points, query " << k;
         ASSERT_LT((ca - cb).norm(), 1e-5 * std::max(ca.norm(), 1.0)) << n << " points, query " << k;
       }
@@ -331,9 +343,7 @@ TEST(ConiOa, EveryVectorLevelGivesTheBaselinesBits) {
     }
     for (const int n : {0, 1, 16, 33, 512, 700, 4000}) {
       std::vector<Eigen::Vector3f> pts;
-      for (int i = 0; i < n; ++i)
-        pts.emplace_back(static_cast<float>(rng.uniform(-4, 4)), static_cast<float>(rng.uniform(-4, 4)),
-                         static_cast<float>(rng.uniform(0, 3)));
+      for (int i = 0; i < n; ++i) pts.emplace_back(uniform_point(rng, {-4, -4, 0}, {4, 4, 3}).cast<float>());
       PointsSoA narrow, wide;
       narrow.assign(pts, Eigen::Vector3d(0.0, 0.0, 1.0));
       wide.assign(pts, Eigen::Vector3d(0.0, 0.0, 1.0));
@@ -346,7 +356,7 @@ TEST(ConiOa, EveryVectorLevelGivesTheBaselinesBits) {
           const Eigen::Vector3d xi =
               n > 0 && k % 5 == 0
                   ? pts[static_cast<std::size_t>(k) % pts.size()].cast<double>() + Eigen::Vector3d(0.02, 0.01, 0.0)
-                  : Eigen::Vector3d(rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(0, 3));
+                  : uniform_point(rng, {-4, -4, 0}, {4, 4, 3});
           double wa = 0.0, wb = 0.0;
           Eigen::Vector3d ca, cb;
           const Eigen::Vector3d a = reference_direction_simd(p, xi, narrow, &wa, &ca);
@@ -370,9 +380,7 @@ TEST(ConiOa, EveryVectorLevelGivesTheBaselinesBits) {
     obs.x_hat.p_NB_N = Eigen::Vector3d(0.0, 0.0, 1.0);
     obs.n_hat = inertial_noninertial(9.81);
     for (int k = 0; k < 3001; ++k)
-      obs.points_N.emplace_back(static_cast<float>(forest.uniform(-5.0, 5.0)),
-                                static_cast<float>(forest.uniform(-5.0, 5.0)),
-                                static_cast<float>(forest.uniform(0.0, 2.0)));
+      obs.points_N.emplace_back(uniform_point(forest, {-5, -5, 0}, {5, 5, 2}).cast<float>());
     PlannerInput in;
     in.observation = &obs;
     in.goal_N = Eigen::Vector3d(4.0, 1.0, 1.0);

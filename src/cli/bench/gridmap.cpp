@@ -23,9 +23,10 @@ BenchResult bench_gridmap(const BenchOptions& o, std::ostream& log) {
   const Eigen::Vector3d centre = f0.x_hat.p_NB_N;
   Rng rng(13, "bench_gridmap");
   std::vector<Eigen::Vector3d> queries;
-  for (int i = 0; i < 20000; ++i)
-    queries.emplace_back(centre +
-                         Eigen::Vector3d(rng.uniform(-7.5, 7.5), rng.uniform(-7.5, 7.5), rng.uniform(-0.5, 1.5)));
+  for (int i = 0; i < 20000; ++i) {  // z, y, x: one draw per statement (a call's argument order is unspecified)
+    const double z = rng.uniform(-0.5, 1.5), y = rng.uniform(-7.5, 7.5), x = rng.uniform(-7.5, 7.5);
+    queries.emplace_back(centre + Eigen::Vector3d(x, y, z));
+  }
   struct Map {
     const char* name;
     double build_us, query_ns;

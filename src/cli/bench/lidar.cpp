@@ -67,7 +67,10 @@ BenchResult bench_lidar(const BenchOptions& o, std::ostream& log) {
   ClearanceQuery query(world);
   Rng q_rng(7, "bench_clearance");
   std::vector<Eigen::Vector3d> pts(10000);
-  for (auto& p : pts) p = Eigen::Vector3d(q_rng.uniform(-13, 13), q_rng.uniform(-10, 10), q_rng.uniform(0.5, 2.5));
+  for (auto& p : pts) {  // z, y, x: one draw per statement (a call's argument order is unspecified)
+    const double z = q_rng.uniform(0.5, 2.5), y = q_rng.uniform(-10, 10), x = q_rng.uniform(-13, 13);
+    p = Eigen::Vector3d(x, y, z);
+  }
   std::vector<double> ns;
   double sink = 0.0;
   for (int r = 0; r < std::max(repeats, 5); ++r) {

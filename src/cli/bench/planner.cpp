@@ -92,7 +92,8 @@ BenchResult bench_planner(const BenchOptions& o, std::ostream& log) {
     obs.n_hat = inertial_noninertial(9.81);
     for (int i = 0; i < n; ++i) {
       const double a = rng.uniform(0.0, 2.0 * kPi);
-      const Eigen::Vector2d c(rng.uniform(1.0, 8.0), rng.uniform(-4.0, 4.0));
+      const double cy = rng.uniform(-4.0, 4.0), cx = rng.uniform(1.0, 8.0);  // y, x: as every figure so far
+      const Eigen::Vector2d c(cx, cy);
       obs.points_N.emplace_back(static_cast<float>(c.x() + 0.3 * std::cos(a)),
                                 static_cast<float>(c.y() + 0.3 * std::sin(a)),
                                 static_cast<float>(rng.uniform(0.0, 3.0)));

@@ -42,9 +42,10 @@ BenchResult bench_scale(const BenchOptions&, std::ostream& log) {
   constexpr std::size_t kPoints = 1000000;
   Rng rng(11, "bench_scale_points");
   std::vector<Eigen::Vector3f> cloud(kPoints);
-  for (auto& p : cloud)
-    p = Eigen::Vector3f(static_cast<float>(rng.uniform(-20, 20)), static_cast<float>(rng.uniform(-20, 20)),
-                        static_cast<float>(rng.uniform(-1, 3)));
+  for (auto& p : cloud) {  // z, y, x: one draw per statement (a call's argument order is unspecified)
+    const double z = rng.uniform(-1, 3), y = rng.uniform(-20, 20), x = rng.uniform(-20, 20);
+    p = Eigen::Vector3d(x, y, z).cast<float>();
+  }
   io::write_pcd(root / "cloud_binary.pcd", cloud, true);
   io::write_pcd(root / "cloud_ascii.pcd", cloud, false);
   {
@@ -145,11 +146,10 @@ BenchResult bench_scale(const BenchOptions&, std::ostream& log) {
   double sink = 0.0;
   for (int r = 0; r < 5; ++r) {
     t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 10000; ++k)
-      sink +=
-          query
-              .sphere(Eigen::Vector3d(q_rng.uniform(-150, 150), q_rng.uniform(-150, 150), q_rng.uniform(0.5, 2.5)), 0.2)
-              .distance_m;
+    for (int k = 0; k < 10000; ++k) {  // z, y, x: one draw per statement (a call's argument order is unspecified)
+      const double z = q_rng.uniform(0.5, 2.5), y = q_rng.uniform(-150, 150), x = q_rng.uniform(-150, 150);
+      sink += query.sphere(Eigen::Vector3d(x, y, z), 0.2).distance_m;
+    }
     query_us.push_back(ms_since(t0) * 1e3 / 10000.0);
   }
   figure("map_10k_clearance_median_us", percentile(query_us, 0.5), 10.0, "us");

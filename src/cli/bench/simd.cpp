@@ -89,9 +89,10 @@ struct ConiOaWork {
   mutable PointsSoA soa;
   ConiOaWork() {
     Rng rng(2026, "bench/simd/coni_oa");
-    for (int i = 0; i < kPoints; ++i)
-      points.emplace_back(static_cast<float>(rng.uniform(1.0, 8.0)), static_cast<float>(rng.uniform(-4.0, 4.0)),
-                          static_cast<float>(rng.uniform(0.0, 3.0)));
+    for (int i = 0; i < kPoints; ++i) {  // one draw per statement: a call's argument order is unspecified
+      const double x = rng.uniform(1.0, 8.0), y = rng.uniform(-4.0, 4.0), z = rng.uniform(0.0, 3.0);
+      points.emplace_back(Eigen::Vector3d(x, y, z).cast<float>());
+    }
     for (int k = 0; k < kQueries; ++k) queries.emplace_back(-2.0 + 0.1 * k, rng.uniform(-0.5, 0.5), 1.0);
   }
   /// The points' conversion, then every query; r, the raw weight sum (and centroid) go to out.
