@@ -97,7 +97,6 @@ struct Sums {
   double w = 0.0, x = 0.0, y = 0.0, z = 0.0;
   double cx = 0.0, cy = 0.0, cz = 0.0;  // sums of w times the point (relative to the origin), with kCentroid
   float dist_min = std::numeric_limits<float>::infinity();  // the least float distance |xi - xi_o| (m)
-  int near_blocks = 0;  // blocks holding a near point (dist < near_dist; left out of the sums)
 };
 
 /// What one pass over the points needs, in float: the UAV's position relative to the points'
@@ -209,7 +208,6 @@ CONISIM_SIMD_INLINE Sums far_sums_body(const SumsInput& in, float* block_dist_mi
     block_sums<!kPlanar, kCentroid>(tw, tx, ty, tz, tcx, tcy, tcz, padded, s);
     block_dist_min[b] = dist_min;
     s.dist_min = std::min(s.dist_min, dist_min);
-    s.near_blocks += dist_min < in.near_dist ? 1 : 0;
   }
   return s;
 }
@@ -259,7 +257,7 @@ template <bool kCentroid> Eigen::Vector3d direction_simd(const ConiOaParams& p, 
   points.near_blocks.clear();
   Sums s = far_sums<kCentroid>(points, xl, R, near_dist, d_scal, p.planar, &points.near_blocks);
   double shift = 0.0;
-  if (s.near_blocks > 0) {
+  if (!points.near_blocks.empty()) {
     // Exact floor and exact near terms, in double, from the original points. The exact least D_o
     // is only needed when the float one comes within 1 mm (far above float rounding here) of the
     // floor: otherwise the floor cannot apply. A point outside the near blocks has D_o >= near_d
