@@ -29,14 +29,15 @@ if(CONISIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "CONISIM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
 endif()
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# C++20 is a requirement of every conisim target (target_compile_features in cmake/ConisimTarget.cmake),
+# which links pass on to whatever uses them, installed or not; no global standard.
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(ConisimTarget)
@@ -52,3 +53,46 @@ endif()
 if(CONISIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install (docs/extending.md): `cmake --install build --prefix P` puts the executable, the
+# component libraries, the public headers and the CMake package (find_package(conisim)) under P;
+# `cpack -G DEB` in the build directory makes a Debian package of the same files.
+include(CMakePackageConfigHelpers)
+get_property(CONISIM_EXPORTED GLOBAL PROPERTY CONISIM_COMPONENTS)
+# The Python bridge is the executable's and the module's (an embedded interpreter), not a library
+# to build on; deps only backs `conisim version`.
+list(REMOVE_ITEM CONISIM_EXPORTED conisim_pybridge conisim_deps)
+install(TARGETS conisim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${CONISIM_EXPORTED} EXPORT conisimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/conisim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/include/conisim/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/conisim)
+install(DIRECTORY configs scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/conisim)
+set(CONISIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/conisim)
+install(EXPORT conisimTargets NAMESPACE conisim:: DESTINATION ${CONISIM_CMAKE_DIR})
+file(STRINGS include/conisim/core/plugin_library.hpp abi_line REGEX "kPluginAbiVersion = [0-9]+")
+string(REGEX REPLACE ".*= ([0-9]+).*" "\\1" CONISIM_PLUGIN_ABI "${abi_line}")
+configure_package_config_file(cmake/conisimConfig.cmake.in ${PROJECT_BINARY_DIR}/conisimConfig.cmake
+                              INSTALL_DESTINATION ${CONISIM_CMAKE_DIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR)
+# Exact: a plugin runs only in the conisim it was compiled against (C++ has no stable ABI).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/conisimConfigVersion.cmake COMPATIBILITY ExactVersion)
+install(FILES ${PROJECT_BINARY_DIR}/conisimConfig.cmake ${PROJECT_BINARY_DIR}/conisimConfigVersion.cmake
+        DESTINATION ${CONISIM_CMAKE_DIR})
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME conisim)
+set(CPACK_PACKAGE_VENDOR "conisim")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "conisim developers")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# The executable's shared libraries, as dpkg-shlibdeps finds them (libc, libstdc++, Ipopt, HDF5,
+# OctoMap, FCL, yaml-cpp, zstd, jemalloc, Python), plus the -dev packages that the installed
+# static libraries and conisimConfig.cmake need to link a plugin or a program against conisim.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libeigen3-dev, libfcl-dev, libccd-dev, liboctomap-dev, coinor-libipopt-dev, libyaml-cpp-dev, libhdf5-dev, liblbfgs-dev, libzstd-dev, zlib1g-dev, pkg-config")
+include(CPack)

@@ -45,3 +45,8 @@ uav_controller:
       min_refinement_steps: 0
       mumps_mem_percent: 1000         # MUMPS workspace headroom (%), Ipopt's default
       print_level: 0                  # 0 silent .. 12
+  plugin:                             # uav_controller.type plugin (docs/extending.md): a controller from a shared library
+    library: ""                       # as planner.plugin: path, name, recorded SHA-256, its own params
+    name: ""
+    sha256: ""
+    params:

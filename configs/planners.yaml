@@ -6,7 +6,10 @@
 # `unmodulated`); every point of the frame enters the sum (no far-point cutoff); the hover input
 # uses sim.gravity_mps2; a thrust axis below theta_low is lifted to it, keeping its azimuth.
 planner:
-  type: coni_oa                       # coni_oa | foa_pointmass | none | ego_planner | vo | avo | coni_oa_dynamic | python
+  type: coni_oa                       # coni_oa | foa_pointmass | coni_oa_dynamic | none | ego_planner | vo | avo | python | plugin
+  on_failure: end_trial               # after a failed plan (a plugin or Python planner that threw or returned an
+                                      # unusable plan; built-ins never fail so): end_trial (outcome planner_failed) |
+                                      # task_reference (fly the task's own reference) | last_plan (docs/extending.md)
   coni_oa:
     d_scal_m: 0.1122                  # D_scal of Eq. 7 (m): raw weight sum 1 at 1.5 m from a pillar (conisim calibrate)
     power_s: 2.0                      # s of Eq. 7
@@ -108,3 +111,9 @@ planner:
     module: ""                        # the module to import, e.g. foa_numpy (examples/foa_numpy.py)
     callable: plan                    # the function in it, called at the planner's rate
     path: ""                          # directories put first on sys.path, ':'-separated (e.g. examples)
+  plugin:                             # planner.type plugin (docs/extending.md): a planner from a shared library
+    library: ""                       # its path (relative: to the working directory), built against this conisim
+    name: ""                          # which of the library's planners
+    sha256: ""                        # the library's SHA-256: empty = filled in from the loaded file (recorded);
+                                      # set (a replay) = the library must have exactly this content
+    params:                           # the planner's own parameters (its visit()); unset keys keep its defaults

@@ -21,7 +21,8 @@ import numpy as np
 
 def wall_clock(name):
     leaf = name.rsplit("/", 1)[-1]
-    return leaf in ("wall_time_s", "compute_time_s", "real_time_factor") or leaf.endswith("_ms")
+    # planner_late: plans slower than a wall-clock budget (0 without one).
+    return leaf in ("wall_time_s", "compute_time_s", "real_time_factor", "planner_late") or leaf.endswith("_ms")
 
 
 def bits(v):

@@ -19,7 +19,10 @@ add_custom_command(OUTPUT ${GEN}/embedded_files.cpp
 # stack) never links the truth side (world, sensors, ugv, sim) or the YAML loader (config):
 # conisim_check_truth_wall below and the Wall.* ctest enforce it.
 # The shared vocabulary: field visitors, enum label tables, error types.
-conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp core/simd.cpp)
+# The version plugins are checked against (core/plugin_library.hpp), a header installed with the rest.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/conisim/version.hpp @ONLY)
+conisim_component(core SOURCES core/fields.cpp core/error.cpp core/input_file.cpp core/simd.cpp core/sha256.cpp
+                  core/plugin_library.cpp core/foreign_code.cpp DEPENDS ${CMAKE_DL_LIBS})
 conisim_component(math SOURCES math/rng.cpp math/stats.cpp math/bunch_kaufman.cpp DEPENDS conisim::core Eigen3::Eigen)
 conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynamics/relative.cpp
                   DEPENDS conisim::math)
@@ -27,9 +30,16 @@ conisim_component(dynamics SOURCES dynamics/quadrotor.cpp dynamics/ugv.cpp dynam
 conisim_component(control SOURCES control/command_schedule.cpp control/controller.cpp
                   DEPENDS conisim::dynamics)
 conisim_component(perception SOURCES perception/frame_assembly.cpp DEPENDS conisim::dynamics)
-conisim_component(planning SOURCES planning/coni_oa.cpp planning/coni_oa_calibration.cpp planning/task.cpp
-                  planning/reference.cpp planning/grid_map.cpp planning/velocity_obstacles.cpp planning/ego_planner.cpp
-                  planning/factory.cpp
+# Planners: one line each (planning/registry.hpp); their order is the registry's.
+conisim_planner_sources(TAG coni_oa SOURCES planning/coni_oa.cpp)
+conisim_planner_sources(TAG none SOURCES planning/goal_planner.cpp)
+conisim_planner_sources(TAG ego_planner SOURCES planning/ego_planner.cpp)
+conisim_planner_sources(TAG velocity_obstacles SOURCES planning/velocity_obstacles.cpp)
+conisim_planner_sources(TAG python SOURCES planning/python_entry.cpp)
+conisim_planner_sources(TAG plugin SOURCES planning/plugin_planner.cpp)
+conisim_planner_registration(${GEN}/registered_planners.cpp CONISIM_PLANNER_FILES)
+conisim_component(planning SOURCES ${CONISIM_PLANNER_FILES} planning/registry.cpp ${GEN}/registered_planners.cpp
+                  planning/coni_oa_calibration.cpp planning/task.cpp planning/reference.cpp planning/grid_map.cpp
                   DEPENDS conisim::dynamics PRIVATE_DEPENDS lbfgs::lbfgs)
 conisim_component(mpc SOURCES mpc/condensed.cpp mpc/nmpc_solver.cpp mpc/ipopt_process.cpp mpc/dense_ma27.cpp mpc/mpc_controller.cpp
                   DEPENDS conisim::control conisim::dynamics PRIVATE_DEPENDS PkgConfig::IPOPT)

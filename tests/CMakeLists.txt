@@ -60,6 +60,7 @@ conisim_test(sensors/raycaster_test.cpp LIBS conisim::sensors)
 conisim_test(sensors/lidar_test.cpp LIBS conisim::sensors)
 conisim_test(perception/frame_assembly_test.cpp LIBS conisim::perception)
 conisim_test(planning/coni_oa_test.cpp LIBS conisim::planning)
+conisim_test(planning/registry_test.cpp LIBS conisim::planning)
 conisim_test(planning/coni_oa_calibration_test.cpp LIBS conisim::planning)
 conisim_test(planning/coni_oa_dynamic_test.cpp LIBS conisim::planning)
 conisim_test(sim/simulation_test.cpp CLOSED_LOOP LIBS conisim::sim)
@@ -178,3 +179,28 @@ if(CONISIM_CLANG_FORMAT)
                    -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
   set_tests_properties(Style.CodeFollowsClangFormat PROPERTIES LABELS style)
 endif()
+
+# Plugins (tests/plugin): the out-of-tree example built in the tree too, a plugin that misbehaves
+# on request, and one that claims another conisim version. MODULE libraries, loaded by path.
+function(conisim_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_link_libraries(${name} PRIVATE conisim::planning conisim::control)
+  conisim_settings(${name})
+  set_target_properties(${name} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endfunction()
+conisim_test_plugin(conisim_apf_intree ${PROJECT_SOURCE_DIR}/examples/out_of_tree_planner/plugin.cpp)
+conisim_test_plugin(conisim_misbehaving_plugin plugin/misbehaving_plugin.cpp)
+conisim_test_plugin(conisim_other_version_plugin plugin/other_version_plugin.cpp)
+conisim_test(plugin/plugin_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::sim conisim::config conisim::mpc)
+add_dependencies(plugin_plugin_test conisim_apf_intree conisim_misbehaving_plugin conisim_other_version_plugin)
+target_compile_definitions(plugin_plugin_test PRIVATE APF_PLUGIN="$<TARGET_FILE:conisim_apf_intree>"
+                           MISBEHAVING_PLUGIN="$<TARGET_FILE:conisim_misbehaving_plugin>"
+                           OTHER_VERSION_PLUGIN="$<TARGET_FILE:conisim_other_version_plugin>")
+conisim_test(core/sha256_test.cpp LIBS conisim::core)
+
+# The install and an out-of-tree plugin built against it, flown in a small campaign
+# (tests/install/test_install.sh; docs/extending.md). Needs the whole build (the installed files).
+add_test(NAME Install.AnOutOfTreePluginBuildsAgainstTheInstallAndFliesBesideConiOa
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.AnOutOfTreePluginBuildsAgainstTheInstallAndFliesBesideConiOa PROPERTIES
+                     LABELS install TIMEOUT 900 COST 100 PASS_REGULAR_EXPRESSION "12 trials ran")

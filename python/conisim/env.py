@@ -18,9 +18,12 @@ Reward per step of dt seconds (documented defaults, every weight an argument):
         - collision_penalty                              once, when the trial ends in a collision,
                                                          a UGV collision, ground contact or divergence
         + success_bonus                                  once, when it ends in success
-terminated: the trial ended with success, collision, ugv_collision, ground_contact or diverged;
-truncated: it ran out of time (timeout, completed). info has the outcome, its message, the
-metrics at the end, and the true clearance.
+terminated: the trial ended in success or a failure; truncated: it ran out of time or had no
+task (timeout, completed, no_ugv_goal). Which outcome is which is conisim's own declaration
+(OUTCOME_CLASSES, from sim/trial_metrics.hpp), so every outcome, present and future, is one of the
+two. The end's penalty or bonus is paid once: a step after the end returns the final observation,
+reward 0 and the same flags. info has the outcome, its message, the metrics at the end, and the
+true clearance.
 """
 import itertools
 import threading
@@ -36,9 +39,11 @@ except ImportError:  # pragma: no cover - depends on the machine
     gymnasium = None
     _gym_spaces = None
 
-TERMINAL = {"success", "collision", "ugv_collision", "ground_contact", "diverged"}
-FAILURE = {"collision", "ugv_collision", "ground_contact", "diverged"}
-TRUNCATED = {"timeout", "completed", "no_ugv_goal"}
+# Every TrialOutcome label with its class ("success", "failure" or "truncated"), as C++ declares it.
+OUTCOME_CLASSES = dict(_conisim.OUTCOME_CLASSES)
+FAILURE = {o for o, c in OUTCOME_CLASSES.items() if c == "failure"}
+TRUNCATED = {o for o, c in OUTCOME_CLASSES.items() if c == "truncated"}
+TERMINAL = {o for o, c in OUTCOME_CLASSES.items() if c != "truncated"}
 
 
 class Box:
@@ -131,6 +136,7 @@ class AvoidanceEnv:
             "points_mask": _box(0, 1, (self.max_points,), np.int8),
         })
         self._sim = None
+        self._end = None  # (obs, terminated, truncated, info) once the trial has ended
         self._seed_rng = None
         self._action = np.zeros(3)
         self._last_obs = None
@@ -183,6 +189,7 @@ class AvoidanceEnv:
                           "planner.python.callable": f"_planner_{self._id}", "planner.python.path": ""})
         scenario = _conisim.load_scenario(self.scenario_path, overrides)
         self._sim = _conisim.Simulation(scenario)
+        self._end = None
         self._action = np.zeros(3) if self.action_kind == "velocity" else np.zeros(3)
         self._last_obs = None
         if self.action_kind == "position":
@@ -196,6 +203,9 @@ class AvoidanceEnv:
         a = np.asarray(action, dtype=float).reshape(3)
         if not np.all(np.isfinite(a)):
             raise ValueError("step: a non-finite action")
+        if self._end is not None:  # after the end: nothing moves and nothing is paid again
+            obs, terminated, truncated, info = self._end
+            return obs, 0.0, terminated, truncated, dict(info)
         self._action = np.clip(a, self.action_space.low, self.action_space.high)
         t0 = self._sim.time
         self._sim.step(self.control_ticks * self._sim.ticks_per_control)
@@ -215,7 +225,20 @@ class AvoidanceEnv:
             if outcome == "success":
                 reward += self.success_bonus
             info.update(outcome=outcome, message=self._sim.outcome_message, metrics=self._sim.metrics)
+            self._end = (self._observation(), terminated, truncated, info)
+            return self._end[0], float(reward), terminated, truncated, info
         return self._observation(), float(reward), terminated, truncated, info
+
+    def _step_autoreset(self, action):
+        """step(), and when the trial ended, reset() at once (the next seed of this environment's
+        sequence): the vector environment's autoreset. The ended trial's last observation and info
+        are in info['final_observation'] and info['final_info']."""
+        obs, reward, terminated, truncated, info = self.step(action)
+        if terminated or truncated:
+            final_obs, final_info = obs, info
+            obs, reset_info = self.reset()
+            info = dict(reset_info, final_observation=final_obs, final_info=final_info)
+        return obs, reward, terminated, truncated, info
 
     @property
     def simulation(self):
@@ -227,7 +250,10 @@ class VectorAvoidanceEnv:
     """K environments stepped together. mode 'threads' (the NMPC's dense solver is thread-safe,
     and the C++ loop releases the GIL), 'processes' (one worker process each: for
     uav_controller.mpc.linear_solver mumps, which is not), or 'auto' (threads unless the
-    overrides ask for mumps). reset(seed) seeds environment k with seed + k."""
+    overrides ask for mumps). reset(seed) seeds environment k with seed + k. An environment whose
+    trial ends in step() is reset in that same step, as Gymnasium's vector environments do
+    (same-step autoreset): its row of the returned observation is the new trial's first, and
+    info[k] holds 'final_observation' and 'final_info' of the one that ended."""
 
     def __init__(self, num_envs, mode="auto", **env_kwargs):
         if num_envs < 1:
@@ -271,7 +297,7 @@ class VectorAvoidanceEnv:
         return _stack([o for o, _ in out]), [i for _, i in out]
 
     def step(self, actions):
-        out = self._map("step", [(np.asarray(actions)[k],) for k in range(self.num_envs)])
+        out = self._map("_step_autoreset", [(np.asarray(actions)[k],) for k in range(self.num_envs)])
         obs, rew, term, trunc, info = zip(*out)
         return _stack(obs), np.array(rew), np.array(term), np.array(trunc), list(info)
 

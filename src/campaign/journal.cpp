@@ -107,8 +107,15 @@ std::string campaign_fingerprint(const CampaignSpec& spec, int shard, int shards
   }
   char buf[40];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(derive_seed(0, all)));
-  return std::string(kJournalMagic) + "\t" + clean(spec.name) + "\t" + buf + "\tshard " + std::to_string(shard) + "/" +
-         std::to_string(shards);
+  std::string line = std::string(kJournalMagic) + "\t" + clean(spec.name) + "\t" + buf + "\tshard " +
+                     std::to_string(shard) + "/" + std::to_string(shards);
+  // The plugin libraries the trials load, by content: a resume after their code changed is
+  // refused with both lists named (a campaign without plugins keeps its old fingerprint).
+  if (!spec.code_hashes.empty()) {
+    line += "\tcode sha256";
+    for (std::size_t i = 0; i < spec.code_hashes.size(); ++i) line += (i ? "," : " ") + spec.code_hashes[i];
+  }
+  return line;
 }
 
 bool same_campaign(const std::string& a, const std::string& b) {
@@ -209,6 +216,16 @@ JournalRead read_journal(const std::filesystem::path& journal, const std::string
       header = false;
       if (!complete && !too_long && (fingerprint + "\n").rfind(line, 0) == 0) return;  // torn while being started
       out.format1 = line == format1_fingerprint(fingerprint);
+      if (!too_long && line != fingerprint && !out.format1) {
+        const auto a = split_tabs(line), b = split_tabs(fingerprint);
+        const auto code = [](const std::vector<std::string>& f) {
+          return f.size() > 4 ? f[4] : std::string("no plugins");
+        };
+        if (a.size() >= 4 && b.size() >= 4 && std::equal(a.begin(), a.begin() + 4, b.begin()) && code(a) != code(b))
+          throw InputError(journal.string() + ": the plugin libraries this campaign loads changed since it started (" +
+                           "journal: " + code(a) + "; now: " + code(b) +
+                           "): its records were made with other code. Use a new --out directory, or the old library.");
+      }
       if (too_long || (line != fingerprint && !out.format1))
         throw InputError(journal.string() + ": journal of another campaign or shard (\"" +
                          (too_long ? line.substr(0, 200) + "..." : line) + "\"); expected \"" + fingerprint +

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,9 +13,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include "conisim/campaign/campaign_file.hpp"
 #include "conisim/campaign/worker_pool.hpp"
+#include "conisim/mpc/mpc_controller.hpp"
+#include "conisim/planning/plugin_api.hpp"
+#include "conisim/planning/python_params.hpp"
 #include "conisim/core/fields.hpp"
 #include "conisim/core/input_file.hpp"
 #include "conisim/config/loader.hpp"
@@ -200,9 +205,67 @@ std::string base_snapshot(const CampaignSpec& spec, const std::filesystem::path&
 
 }  // namespace
 
+int check_campaign_methods(const CampaignSpec& spec) {
+  const auto trials = expand_campaign(spec);
+  std::set<std::string> seen;
+  std::int64_t last_cell = -1;
+  for (const CampaignTrial& t : trials) {
+    if (t.cell == last_cell) continue;
+    last_cell = t.cell;
+    LoadOptions o;
+    o.overrides = trial_overrides(spec, t);
+    const Scenario s = load_scenario(spec.base, o).scenario;
+    // Only the methods whose construction runs foreign code (an import, a plugin's constructor);
+    // the built-ins are checked by the loader already.
+    const bool foreign =
+        s.planner.type == "python" || s.planner.type == "plugin" || s.uav_controller.type == ControllerType::plugin;
+    if (!foreign) continue;
+    const auto& py = s.planner.params<PythonPlannerParams>("python");
+    const auto& pp = s.planner.params<PlannerPluginParams>("plugin");
+    const auto& cp = s.uav_controller.plugin;
+    const std::string key = s.planner.type + "\n" + py.module + "\n" + py.callable + "\n" + py.path + "\n" +
+                            pp.library + "\n" + pp.name + "\n" + to_string(s.uav_controller.type) + "\n" + cp.library +
+                            "\n" + cp.name;
+    if (!seen.insert(key).second) continue;
+    int fds[2];
+    if (::pipe(fds) != 0) throw InputError(std::string("pipe: ") + std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid < 0) throw InputError(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::close(fds[0]);
+      std::string why;
+      try {
+        if (s.planner.type == "python" || s.planner.type == "plugin") (void)make_planner(s.planner);
+        if (s.uav_controller.type == ControllerType::plugin)
+          (void)make_controller(s.uav_controller, s.sim.gravity_mps2);
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+      if (!why.empty()) (void)!::write(fds[1], why.data(), why.size());
+      ::close(fds[1]);
+      _exit(why.empty() ? 0 : 2);
+    }
+    ::close(fds[1]);
+    std::string why;
+    char buf[4096];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) why.append(buf, static_cast<std::size_t>(n));
+    ::close(fds[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status))
+      throw InputError("campaign " + spec.name + ", cell " + t.key.substr(0, t.key.rfind("trial=")) +
+                       ": building its planner and controller died of signal " + std::to_string(WTERMSIG(status)));
+    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
+      throw InputError("campaign " + spec.name + ", cell " + t.key.substr(0, t.key.rfind("trial=")) + ": " +
+                       (why.empty() ? "building its planner and controller failed" : why));
+  }
+  return static_cast<int>(seen.size());
+}
+
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& opt, std::ostream& log) {
   if (opt.jobs < 1) throw InputError("-j must be at least 1");
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw InputError("--shard K/N needs 1 <= K <= N");
+  check_campaign_methods(spec);
   CampaignRunFacts facts;
   facts.start_utc = utc_now_iso8601();
   facts.jobs = opt.jobs;
@@ -272,6 +335,21 @@ CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptio
     const bool stop = opt.stop_requested && opt.stop_requested();
     if (stop) log << "campaign: stopping; the trials finished so far are kept\n";
     return stop;
+  };
+  // A trial whose worker dies of a signal (a plugin's segfault, an abort) is recorded as crashed,
+  // by the parent, and a new worker carries on: the campaign never ends for one trial's crash,
+  // and a resume keeps the record like any other (it does not retry the trial).
+  pool.on_crash = [&](std::int64_t i, int signal) {
+    const CampaignTrial& t = trials[static_cast<std::size_t>(pending[static_cast<std::size_t>(i)])];
+    TrialRecord r;
+    r.index = t.index, r.key = t.key, r.seed = t.seed;
+    r.outcome = TrialOutcome::crashed;
+    const char* name = ::sigabbrev_np(signal);
+    r.message = "the trial's worker process died of signal " + std::to_string(signal) +
+                (name ? std::string(" (SIG") + name + ")" : std::string()) +
+                "; its stderr names the code that was running (replay it with conisim run --replay)";
+    log << "campaign " << spec.name << ": trial " << t.index << " (" << t.key << ") crashed: " << r.message << "\n";
+    return append_journal_line(journal, journal_line(r));
   };
   pool.progress_period_s = opt.progress_bar ? 0.5 : opt.progress_period_s;
   pool.progress = [&](std::int64_t finished, double elapsed_s) {

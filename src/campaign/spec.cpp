@@ -2,6 +2,7 @@
 
 #include "conisim/core/input_file.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 #include "conisim/core/error.hpp"
 #include "conisim/config/loader.hpp"
 #include "conisim/math/rng.hpp"
+#include "conisim/planning/plugin_api.hpp"
 
 namespace conisim {
 
@@ -95,12 +97,16 @@ CampaignAxis read_axis(const ConfigNode& a, const std::string& path) {
 namespace {
 /// Loads the base with `overrides` (marks[k] is where overrides[k] is written); an error in an
 /// override is re-raised at its line in the campaign file, naming the cell.
-void check_overrides(const CampaignSpec& spec, const std::vector<std::string>& overrides,
+void check_overrides(CampaignSpec& spec, const std::vector<std::string>& overrides,
                      const std::vector<SourceMark>& marks, const std::string& cell) {
   LoadOptions o;
   o.overrides = overrides;
   try {
-    load_scenario(spec.base, o);
+    const Scenario s = load_scenario(spec.base, o).scenario;
+    for (const std::string& h :
+         {s.planner.params<PlannerPluginParams>("plugin").sha256, s.uav_controller.plugin.sha256})
+      if (!h.empty() && std::find(spec.code_hashes.begin(), spec.code_hashes.end(), h) == spec.code_hashes.end())
+        spec.code_hashes.insert(std::upper_bound(spec.code_hashes.begin(), spec.code_hashes.end(), h), h);
   } catch (const ConfigError& e) {
     // The loader names an override "--set #k '...'" (1-based k).
     const std::string& f = e.mark().file;
@@ -122,7 +128,7 @@ std::vector<int> cell_levels(const CampaignSpec& spec, std::int64_t cell) {
   return levels;
 }
 
-void check_cells(const CampaignSpec& spec, std::int64_t cells) {
+void check_cells(CampaignSpec& spec, std::int64_t cells) {
   const auto add_level = [&](std::vector<std::string>* o, std::vector<SourceMark>* m, std::string* cell,
                              const CampaignAxis& a, const CampaignLevel& l) {
     o->insert(o->end(), l.overrides.begin(), l.overrides.end());

@@ -106,6 +106,13 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
   const auto& outcome = d.column("outcome");
   const auto& ran = d.column("ran");
   const auto& trial = d.column("trial");
+  // Files older than these columns have none: no method failure was counted then.
+  const auto optional_column = [&](const char* name) -> const std::vector<double>* {
+    const auto it = d.numeric.find(name);
+    return it == d.numeric.end() ? nullptr : &it->second;
+  };
+  const std::vector<double>* planner_failed = optional_column("planner_failed");
+  const std::vector<double>* controller_failed = optional_column("controller_failed");
   const auto& seeds = d.strings.at("seed");
   const auto& labels = d.outcome_labels;
   const std::size_t n = d.rows;
@@ -160,7 +167,13 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
       ++c.excluded;  // no pair either: McNemar pairs trials both planners flew
       continue;
     }
+    if (!did_run) {
+      ++c.not_run;  // nothing flew: neither in n nor in a pair
+      continue;
+    }
     ++c.trials;
+    if ((planner_failed && (*planner_failed)[k] > 0.0) || (controller_failed && (*controller_failed)[k] > 0.0))
+      ++c.method_failure_trials;
     const bool ok = label == success_label;
     c.successes += ok;
     (*success_of)[{r, s, p, static_cast<std::int64_t>(trial[k])}] = {ok, seeds[k]};
@@ -459,6 +472,8 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
             << " [" << pct(100.0 * c.ci.low) << ", " << pct(100.0 * c.ci.high) << "] n=" << c.trials;
         if (c.missing) out << " (" << c.missing << " missing)";
         if (c.excluded) out << " (" << c.excluded << " without a UGV goal)";
+        if (c.not_run) out << " (" << c.not_run << " not run)";
+        if (c.flagged()) out << " (! method failed in " << c.method_failure_trials << ")";
         std::string extra;
         if (c.paper_percent >= 0.0) extra += "paper " + pct(c.paper_percent);
         if (c.mcnemar_p >= 0.0) extra += std::string(extra.empty() ? "" : "; ") + "p=" + pval(c.mcnemar_p);
@@ -479,6 +494,12 @@ void print_table_markdown(const CampaignTable& t, std::ostream& out) {
     out << " " << c.missing << " |\n";
   }
   print_failure_causes_markdown(t, out);
+  std::int64_t flagged = 0;
+  for (const auto& c : t.cells) flagged += c.flagged();
+  if (flagged)
+    out << "\n! " << flagged << " cell(s): in some trials the method itself failed (a plan with status failed, or a "
+        << "control tick without a command: planner_failed, controller_failed). Their rates score a method that did "
+        << "not always run; see planner.on_failure (docs/extending.md).\n";
 }
 
 void print_table_csv(const CampaignTable& t, std::ostream& out) {
@@ -508,7 +529,11 @@ void print_table_json(const CampaignTable& t, std::ostream& out) {
     w.begin_object();
     for (std::size_t a = 0; a < t.row_axes.size(); ++a) w.field(t.row_axes[a], c.row[a]);
     w.field("speed", c.speed).field("planner", c.planner).field("successes", c.successes).field("trials", c.trials);
-    w.field("missing", c.missing).field("excluded", c.excluded).field("ci_low", c.ci.low).field("ci_high", c.ci.high);
+    w.field("missing", c.missing).field("excluded", c.excluded).field("not_run", c.not_run);
+    w.field("method_failure_trials", c.method_failure_trials)
+        .field("method_failure_fraction", c.method_failure_fraction())
+        .field("flagged", c.flagged());
+    w.field("ci_low", c.ci.low).field("ci_high", c.ci.high);
     if (c.paper_percent >= 0.0) w.field("paper_percent", c.paper_percent);
     if (c.mcnemar_p >= 0.0)
       w.field("mcnemar_p", c.mcnemar_p)

@@ -45,7 +45,7 @@ int cmd_calibrate(const CalibrateArgs& a, CliContext& ctx) {
     assembler.assemble(lidar.last_scan(), &pts);
     return pts;
   };
-  const ConiOaParams& p = sc.planner.coni_oa;
+  const ConiOaParams& p = sc.planner.params<ConiOaParams>("coni_oa");
   const ConiOaCalibration cal = calibrate_coni_oa(p, co, frame_at);
   const double d_scal = cal.suggested_d_scal_m, w_max = cal.suggested_w_max;
   if (!a.out.empty()) {

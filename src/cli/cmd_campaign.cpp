@@ -30,12 +30,14 @@ int cmd_campaign(const CampaignArgs& a, CliContext& ctx) {
     // Every cell's scenario resolved (load_campaign), the shard's trials counted, the output
     // checked: what a cluster submission verifies before it queues any work.
     io::check_output_directory(o.out_dir);
+    const int methods = check_campaign_methods(spec);  // Python modules imported, plugins built
     const auto trials = expand_campaign(spec);
     std::int64_t selected = 0;
     for (const auto& t : trials) selected += t.index % o.shards == o.shard - 1;
     io::JsonWriter w(ctx.out, kStreamNumbers);
     w.begin_object().field("campaign", spec.name).field("trials", static_cast<std::int64_t>(trials.size()));
-    w.field("shard", a.shard).field("selected", selected).field("dry_run", true).end_object();
+    w.field("shard", a.shard).field("selected", selected).field("dry_run", true);
+    w.field("foreign_methods_checked", methods).end_object();
     ctx.out << "\n";
     return kExitOk;
   }

@@ -70,12 +70,12 @@ int cmd_plan(const PlanArgs& a, CliContext& ctx) {
   LoadedScenario loaded = load_any(a.scenario, o);
   PlannerConfig cfg = loaded.scenario.planner;
   if (!a.method.empty()) {
-    bool found = false;
-    for (const auto& e : enum_labels(PlannerType{}))
-      if (a.method == e.label) cfg.type = e.value, found = true;
-    if (!found)
-      throw InputError("--method: unknown planner '" + a.method +
-                       "' (expected coni_oa, foa_pointmass, none, ego_planner, vo or avo)");
+    if (!planner_registry().find(a.method)) {
+      std::string names;
+      for (const auto& n : planner_registry().names()) names += (names.empty() ? "" : ", ") + n;
+      throw InputError("--method: unknown planner '" + a.method + "' (expected one of: " + names + ")");
+    }
+    cfg.type = a.method;
   }
   const fs::path pts(a.points);
   const bool from_run = pts.extension() == ".h5";

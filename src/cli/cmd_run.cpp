@@ -37,6 +37,14 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   ctx.log << "conisim run: scenario '" << loaded.scenario.name << "' (" << loaded.sources.front() << "), "
           << loaded.scenario.sim.duration_s << " s simulated, seed " << loaded.scenario.sim.seed << "\n";
   const RunSummary s = run_scenario(loaded.scenario, loaded.resolved_yaml, out_path);
+  // A method that failed is said so, whatever the outcome (docs/extending.md, "A method that fails").
+  const TrialMetrics& m = s.metrics;
+  if (m.planner_failed || m.planner_invalid_input || m.controller_failed || m.planner_late)
+    ctx.log << "conisim run: warning: the method failed in this trial: " << m.planner_failed << " of "
+            << m.planner_calls << " plans failed, " << m.planner_invalid_input << " refused their input, "
+            << m.planner_late << " were late; " << m.controller_failed
+            << " control ticks had no command (planner.on_failure: " << to_string(loaded.scenario.planner.on_failure)
+            << ")\n";
   if (!mcap.empty()) {
     const RunMcapSummary m = export_run_file(out_path, mcap, McapCompression::zstd, nullptr);
     ctx.log << "conisim run: wrote " << mcap << " (" << m.bytes << " bytes, " << m.statistics.message_count

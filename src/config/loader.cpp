@@ -4,6 +4,7 @@
 #include "conisim/config/loader.hpp"
 
 #include "conisim/config/document.hpp"
+#include "conisim/core/field_visitor.hpp"
 #include "conisim/core/input_file.hpp"
 
 #include <yaml-cpp/eventhandler.h>
@@ -297,6 +298,14 @@ void read_value(const Node& n, const std::string& path, T& field, const char* un
     std::vector<std::string> labels;
     for (const auto& item : enum_labels(T{})) labels.emplace_back(item.label);
     field = enum_labels(T{})[label_index(n, path, labels)].value;
+  } else if constexpr (std::is_same_v<T, LabelField>) {
+    field.index = label_index(n, path, field.labels);
+  } else if constexpr (std::is_same_v<T, FixedVectorRef>) {
+    const std::string expected = with_unit("a list of " + std::to_string(field.size) + " numbers", unit);
+    if (n.type != Node::Type::sequence || static_cast<int>(n.items.size()) != field.size) type_error(n, path, expected);
+    for (int i = 0; i < field.size; ++i)
+      field.data[i] =
+          read_number(n.items[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]", unit, check);
   } else if constexpr (is_eigen_fixed_vector<T>::value) {
     const int size = static_cast<int>(T::RowsAtCompileTime);
     const std::string expected = with_unit("a list of " + std::to_string(size) + " numbers", unit);
@@ -345,7 +354,16 @@ class Reader {
         type_error(*n, path(key), "a mapping of keys (a section)");
     }
     Reader sub(n, path(key), ctx_);
-    section.visit(sub);
+    try {
+      section.visit(sub);
+    } catch (const ValidationError& e) {
+      // A section that checks a value while it is read (a plugin library that does not load):
+      // located at that key, as validate()'s errors are.
+      const std::string full = path(key) + "." + e.key;
+      const auto it = ctx_.marks.find(full);
+      throw ConfigError(Kind::invalid, it != ctx_.marks.end() ? it->second : (n ? n->mark : SourceMark{}), full,
+                        e.what());
+    }
     sub.finish();
   }
   /// Any key in the mapping that no field claimed is an error.
@@ -425,7 +443,13 @@ class Writer {
       return std::to_string(field);
     else if constexpr (std::is_enum_v<T>)
       return to_string(field);
-    else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>)
+    else if constexpr (std::is_same_v<T, LabelField>)
+      return field.index < field.labels.size() ? field.labels[field.index] : "?";
+    else if constexpr (std::is_same_v<T, FixedVectorRef>) {
+      std::string s = "[";
+      for (int i = 0; i < field.size; ++i) s += (i ? ", " : "") + format_double(field.data[i]);
+      return s + "]";
+    } else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>)
       return field.empty() ? "[]" : "";
     else {
       std::string s = "[";

@@ -49,13 +49,24 @@ void Scenario::validate() const {
   if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
+  if (uav_controller.type == ControllerType::plugin) {
+    if (uav_controller.plugin.library.empty())
+      throw ValidationError(
+          "uav_controller.plugin.library",
+          "uav_controller.type plugin needs the shared library to load (uav_controller.plugin.library)");
+    if (uav_controller.plugin.name.empty())
+      throw ValidationError(
+          "uav_controller.plugin.name",
+          "uav_controller.type plugin needs the controller's name in it (uav_controller.plugin.name)");
+  }
+  within("uav_controller.plugin", [&] { uav_controller.plugin.validate(); });
   if (uav_controller.type == ControllerType::mpc) {
     within("uav_controller.mpc", [&] { uav_controller.mpc.validate(); });
     // The planner's trajectory is the NMPC's reference, point for point.
-    if (planner.type != PlannerType::none && std::abs(planner.output().dt_s - uav_controller.mpc.dt_s) > 1e-12)
-      throw ValidationError(planner.reference_grid() ? "planner.reference.dt_s" : "planner.coni_oa.dt_s",
-                            "must equal uav_controller.mpc.dt_s (" + format_number(uav_controller.mpc.dt_s) +
-                                " s): the planner's points are the NMPC's reference");
+    if (!planner.entry().traits.task_passthrough && std::abs(planner.output().dt_s - uav_controller.mpc.dt_s) > 1e-12)
+      throw ValidationError(planner.output_dt_key(), "must equal uav_controller.mpc.dt_s (" +
+                                                         format_number(uav_controller.mpc.dt_s) +
+                                                         " s): the planner's points are the NMPC's reference");
   }
   if (ugv_driver.type == UgvDriverType::open_loop)
     within("ugv_driver.open_loop", [&] { ugv_driver.open_loop.validate(2); });

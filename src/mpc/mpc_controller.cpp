@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "conisim/core/foreign_code.hpp"
+
 namespace conisim {
 
 MpcController::MpcController(const NmpcParams& params, double gravity_mps2)
@@ -54,12 +56,88 @@ ControlStatus MpcController::compute(const Observation& obs, const ReferenceTraj
   return status;
 }
 
+namespace {
+
+/// uav_controller.type plugin: the library's controller behind a guard. What a foreign
+/// controller may do wrong (throw, return non-finite numbers) becomes the tick's `failed` status
+/// with hover sent, counted like any controller failure; the report is the guard's own.
+class GuardedController final : public UavController {
+ public:
+  GuardedController(std::unique_ptr<UavController> inner, std::string name, const std::string& library,
+                    double gravity_mps2)
+      : inner_(std::move(inner)),
+        name_(std::move(name)),
+        what_("plugin controller '" + name_ + "' (" + library + ")"),
+        gravity_(gravity_mps2),
+        tracks_(inner_->tracks_reference()) {}
+  const char* name() const override { return name_.c_str(); }
+  bool tracks_reference() const override { return tracks_; }
+  const ControlReport& report() const override { return report_; }
+  ControlStatus compute(const Observation& obs, const ReferenceTrajectory& ref, double budget_s,
+                        ControlInput* u) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    ControlStatus status = ControlStatus::failed;
+    std::string why;
+    try {
+      const ForeignCodeScope running(what_.c_str());
+      status = inner_->compute(obs, ref, budget_s, u);
+      report_ = inner_->report();
+      if (!std::isfinite(u->thrust_mps2) || !u->omega_B.allFinite())
+        status = ControlStatus::failed, why = "plugin controller " + name_ + " returned a non-finite command";
+    } catch (const std::exception& e) {
+      why = "plugin controller " + name_ + " threw: " + e.what();
+    } catch (...) {
+      why = "plugin controller " + name_ + " threw a non-standard exception";
+    }
+    if (!why.empty()) {
+      u->thrust_mps2 = gravity_;
+      u->omega_B.setZero();
+      report_ = {};
+      report_.message = why;
+    }
+    report_.status = status;
+    report_.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return status;
+  }
+
+ private:
+  std::unique_ptr<UavController> inner_;
+  std::string name_;
+  std::string what_;  // for the fatal-signal report
+  double gravity_;
+  bool tracks_;
+  ControlReport report_;
+};
+
+std::unique_ptr<UavController> make_plugin_controller(const ControllerConfig& config, double gravity_mps2) {
+  ControllerPluginParams p = config.plugin;
+  try {
+    p.resolve();
+  } catch (const ValidationError& e) {
+    throw InputError("uav_controller.plugin." + e.key + ": " + e.what());
+  }
+  if (!p.entry)
+    throw InputError("uav_controller.type plugin needs uav_controller.plugin.library and uav_controller.plugin.name");
+  std::unique_ptr<UavController> inner;
+  try {
+    inner = p.entry->make(p.params, gravity_mps2);
+  } catch (const std::exception& e) {
+    throw InputError("plugin controller " + p.name + " (" + p.library + "): its constructor threw: " + e.what());
+  }
+  if (!inner) throw InputError("plugin controller " + p.name + " (" + p.library + ") made no controller");
+  return std::make_unique<GuardedController>(std::move(inner), p.name, p.library, gravity_mps2);
+}
+
+}  // namespace
+
 std::unique_ptr<UavController> make_controller(const ControllerConfig& config, double gravity_mps2) {
   switch (config.type) {
     case ControllerType::open_loop:
       return std::make_unique<OpenLoopController>(config.open_loop);
     case ControllerType::mpc:
       return std::make_unique<MpcController>(config.mpc, gravity_mps2);
+    case ControllerType::plugin:
+      return make_plugin_controller(config, gravity_mps2);
   }
   return nullptr;
 }

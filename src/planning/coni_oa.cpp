@@ -5,6 +5,7 @@
 
 #include "conisim/core/simd.hpp"
 #include "conisim/math/rotation.hpp"
+#include "conisim/planning/factory.hpp"
 
 namespace conisim {
 
@@ -518,24 +519,40 @@ PlanSummary ConiOaPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out
   return {PlanStatus::ok, ""};
 }
 
-PlanSummary GoalPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
-  if (!in.task_N.empty()) {  // the task's own trajectory, as the stack computed it
-    out->dt_s = in.task_dt_s;
-    out->points.assign(in.task_N.begin(), in.task_N.end());
-    return {};
-  }
-  out->dt_s = dt_;
-  out->points.resize(static_cast<std::size_t>(horizon_));
-  if (!in.goal_N.allFinite()) return {PlanStatus::invalid_input, "non-finite goal"};
-  for (int i = 0; i < horizon_; ++i) {
-    ReferencePoint& rp = out->points[static_cast<std::size_t>(i)];
-    rp.t_s = (i + 1) * dt_;
-    rp.p_NB_N = in.goal_N;
-    rp.v_NB_N.setZero();
-    rp.q_NB = Eigen::Quaterniond::Identity();
-    rp.u = Eigen::Vector4d(in.gravity_mps2, 0.0, 0.0, 0.0);
-  }
-  return {PlanStatus::unmodulated, "none: the goal itself, no avoidance"};
+namespace {
+ReferenceParams coni_oa_grid(const PlannerConfig& c) {
+  const auto& p = c.params<ConiOaParams>("coni_oa");
+  return {p.horizon, p.dt_s, p.theta_low_deg};
+}
+}  // namespace
+
+CONISIM_REGISTER_PLANNERS(coni_oa) {
+  r.section<ConiOaParams>("coni_oa");
+  r.section<DynamicFieldParams>("coni_oa_dynamic");
+  PlannerEntry e;
+  e.grid = &coni_oa_grid;
+  e.grid_section = "coni_oa";
+  e.sections = {"coni_oa"};
+  e.name = "coni_oa";
+  e.summary = "the paper's planner: Eqs. 5-15, Algorithms 1-2 (docs/coni_oa.md)";
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<ConiOaPlanner>(c.params<ConiOaParams>("coni_oa"), true);
+  };
+  r.add(e);
+  e.name = "foa_pointmass";
+  e.summary = "coni_oa's field integrated as a point mass with a level attitude (Eq. 4; an ablation of Eq. 15)";
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<ConiOaPlanner>(c.params<ConiOaParams>("coni_oa"), false);
+  };
+  r.add(e);
+  e.name = "coni_oa_dynamic";
+  e.summary = "beyond the paper: CoNi-OA on the velocity relative to the obstacles (docs/coni_oa_dynamic.md)";
+  e.sections = {"coni_oa", "coni_oa_dynamic"};
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<ConiOaPlanner>(c.params<ConiOaParams>("coni_oa"), true,
+                                           c.params<DynamicFieldParams>("coni_oa_dynamic"));
+  };
+  r.add(e);
 }
 
 }  // namespace conisim

@@ -1,4 +1,5 @@
 #include "conisim/planning/ego_planner.hpp"
+#include "conisim/planning/factory.hpp"
 // Eigen's AVX-512 GEMM kernels (inside the QR fit) trip a GCC 12 false -Wmaybe-uninitialized.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
@@ -540,6 +541,22 @@ PlanSummary EgoPlanner::plan(const PlannerInput& in, ReferenceTrajectory* out) {
   if (map_.occupied_voxels().empty())
     return {PlanStatus::unmodulated, "no obstacle points: the goal-directed trajectory"};
   return {PlanStatus::ok, need && report_.outcome != EgoOutcome::ok ? "replan failed: " + report_.message : ""};
+}
+
+CONISIM_REGISTER_PLANNERS(ego_planner) {
+  r.section<ReferenceParams>("reference");
+  r.section<GridMapParams>("grid_map");
+  r.section<EgoPlannerParams>("ego_planner");
+  PlannerEntry e;
+  e.name = "ego_planner";
+  e.summary = "baseline: Ego-Planner (Zhou et al. 2021) on the local grid map (docs/baselines.md)";
+  e.traits.baseline = e.traits.reference_grid = true;
+  e.sections = {"ego_planner", "grid_map", "reference"};
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<EgoPlanner>(c.params<EgoPlannerParams>("ego_planner"), c.params<GridMapParams>("grid_map"),
+                                        c.params<ReferenceParams>("reference"));
+  };
+  r.add(std::move(e));
 }
 
 }  // namespace conisim

@@ -1,4 +1,5 @@
 #include "conisim/planning/velocity_obstacles.hpp"
+#include "conisim/planning/factory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -537,6 +538,28 @@ Eigen::Vector3d AvoPlanner::advance(const Eigen::Vector3d& v_new, double dt, Eig
   *p += dt * v_new + d * (1.0 - e) * (v0 - v_new);
   *v = v_new + (v0 - v_new) * e;
   return (v_new - v0) * (e / d);
+}
+
+CONISIM_REGISTER_PLANNERS(velocity_obstacles) {
+  r.section<ReferenceParams>("reference");
+  r.section<VoParams>("vo");
+  r.section<AvoParams>("avo");
+  PlannerEntry e;
+  e.traits.baseline = e.traits.reference_grid = true;
+  e.name = "vo";
+  e.summary = "baseline: velocity obstacles (van den Berg et al. 2008), every point an obstacle (docs/baselines.md)";
+  e.sections = {"vo", "reference"};
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<VoPlanner>(c.params<VoParams>("vo"), c.params<ReferenceParams>("reference"));
+  };
+  r.add(e);
+  e.name = "avo";
+  e.summary = "baseline: acceleration-velocity obstacles (van den Berg et al. 2011) in 3D (docs/baselines.md)";
+  e.sections = {"avo", "reference"};
+  e.make = [](const PlannerConfig& c) -> std::unique_ptr<LocalPlanner> {
+    return std::make_unique<AvoPlanner>(c.params<AvoParams>("avo"), c.params<ReferenceParams>("reference"));
+  };
+  r.add(e);
 }
 
 }  // namespace conisim

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "conisim/core/foreign_code.hpp"
+#include "conisim/planning/python_params.hpp"
 #include "conisim/planning/reference.hpp"
 #include "conisim/pybridge/observation_dict.hpp"
 
@@ -69,7 +71,8 @@ py::object field(const py::handle& ref, const char* name) {
 
 class PythonPlanner final : public LocalPlanner {
  public:
-  explicit PythonPlanner(const PlannerConfig& c) : params_(c.python), grid_(c.reference) {
+  explicit PythonPlanner(const PlannerConfig& c)
+      : params_(c.params<PythonPlannerParams>("python")), grid_(c.params<ReferenceParams>("reference")) {
     ensure_interpreter();
     py::gil_scoped_acquire gil;
     try {
@@ -104,6 +107,7 @@ class PythonPlanner final : public LocalPlanner {
     const Observation& o = *in.observation;
     const auto H = static_cast<py::ssize_t>(grid_.horizon);
     py::gil_scoped_acquire gil;
+    const ForeignCodeScope running(what_.c_str());
     try {
       py::dict obs = observation_dict(o, py::none());  // the points: the stack's buffer, for the call's duration
       obs["goal_N"] = numpy_vector(in.goal_N);
@@ -167,6 +171,7 @@ class PythonPlanner final : public LocalPlanner {
   }
   PythonPlannerParams params_;
   ReferenceParams grid_;
+  std::string what_ = "python planner " + params_.module + "." + params_.callable;  // for the fatal-signal report
   py::object module_, callable_;
 };
 
@@ -176,7 +181,7 @@ std::unique_ptr<LocalPlanner> make_python_planner(const PlannerConfig& c) { retu
 
 void install_python_planner(bool embedded) {
   g_embedded = embedded;
-  set_external_planner_factory(PlannerType::python, &make_python_planner);
+  set_python_planner_factory(&make_python_planner);
 }
 
 }  // namespace conisim

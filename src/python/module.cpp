@@ -189,6 +189,10 @@ PYBIND11_MODULE(_conisim, m) {
       .def("__repr__", [](const PyScenario& s) {
         return "<conisim.Scenario '" + s.loaded.scenario.name + "' from " + s.source + ">";
       });
+  // The outcome classes, from their one declaration (sim/trial_metrics.hpp): env.py reads them.
+  py::dict classes;
+  for (const auto& item : kTrialOutcomeLabels) classes[item.label] = to_string(outcome_class(item.value));
+  m.attr("OUTCOME_CLASSES") = classes;
   m.def("load_scenario", &load, py::arg("path") = std::string(), py::arg("overrides") = py::dict(),
         "Load a scenario YAML (or a run's .h5, or '' for the embedded default) with overrides {'key.path': value}");
 

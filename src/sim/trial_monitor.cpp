@@ -26,6 +26,7 @@ TrialMonitor::TrialMonitor(const Scenario& scenario, const TickPlan& plan, const
       ugv_start_xy_W_(scenario.initial.ugv_xy_W_m),
       total_ticks_(plan.total),
       tracking_transient_s_(scenario.sim.tracking_transient_s),
+      budget_s_(scenario.uav_controller.budget_s),
       reference_query_(std::make_unique<ClearanceQuery>(plant.world())),
       world_(&plant.world()) {
   // Room for any planner's horizon: the copies below then never allocate.
@@ -88,8 +89,18 @@ void TrialMonitor::on_control_tick(double t, const Plant& plant, const UavStack&
     ++frames_seen_;
     points_sum_ += static_cast<double>(stack.observation().points_N.size());
   }
-  if (k.planned) plan_ms_.push_back(k.plan_time_s * 1e3);
+  if (k.planned) {
+    plan_ms_.push_back(k.plan_time_s * 1e3);
+    ++planner_calls_;
+    planner_failed_ += k.plan_status == PlanStatus::failed;
+    planner_invalid_input_ += k.plan_status == PlanStatus::invalid_input;
+    planner_late_ += budget_s_ > 0.0 && k.plan_time_s > budget_s_;
+  }
   if (k.control != ControlStatus::ok) ++controller_failures_;
+  controller_failed_ += k.control == ControlStatus::failed;
+  if (k.planned && k.plan_status == PlanStatus::failed && stack.on_failure() == PlanFailurePolicy::end_trial && !ended_)
+    end(TrialOutcome::planner_failed,
+        "the planner failed (planner.on_failure end_trial): " + stack.plan_summary().message, t);
   const ControlReport& report = stack.controller().report();
   control_ms_.push_back(report.compute_time_s * 1e3);
   const double se = (plant.true_relative().p_NB_N - task_sample(task_, t).p_N).squaredNorm();
@@ -259,6 +270,11 @@ TrialMetrics TrialMonitor::metrics(const Plant& plant, const UavStack& stack) co
   median_p99(plan_ms_, &m.planner_median_ms, &m.planner_p99_ms);
   median_p99(control_ms_, &m.control_median_ms, &m.control_p99_ms);
   m.controller_failures = controller_failures_;
+  m.planner_calls = planner_calls_;
+  m.planner_failed = planner_failed_;
+  m.planner_invalid_input = planner_invalid_input_;
+  m.planner_late = planner_late_;
+  m.controller_failed = controller_failed_;
   m.lidar_frames = frames_seen_;
   m.lidar_points_per_frame = frames_seen_ ? points_sum_ / static_cast<double>(frames_seen_) : 0.0;
   m.faults = plant.fault_counts();

@@ -13,8 +13,9 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 /// The grid the task's trajectory is sampled on: the planner's output grid; for `none`, whose
 /// reference is that trajectory itself, the controller's horizon.
 ReferenceParams task_grid(const UavStackConfig& c) {
-  if (c.planner.type != PlannerType::none) return c.planner.output();
-  return {c.controller.mpc.horizon, c.controller.mpc.dt_s, c.planner.coni_oa.theta_low_deg};
+  const ReferenceParams out = c.planner.output();
+  if (!c.planner.entry().traits.task_passthrough) return out;
+  return {c.controller.mpc.horizon, c.controller.mpc.dt_s, out.theta_low_deg};
 }
 }  // namespace
 
@@ -67,6 +68,22 @@ ControlInput UavStack::step(const SensorData& in) {
     plan_summary_ = planner_->plan(pin, &ref_);
     tick_.plan_time_s = seconds_since(w0);
     tick_.planned = true;
+    tick_.plan_status = plan_summary_.status;
+    // A failed plan is never flown as if it were one (planner.on_failure; the monitor counts it
+    // and, for end_trial, ends the trial after this tick's command).
+    if (plan_summary_.status == PlanStatus::failed) {
+      if (config_.planner.on_failure == PlanFailurePolicy::last_plan && have_last_good_) {
+        ref_.dt_s = last_good_.dt_s;
+        ref_.points.assign(last_good_.points.begin(), last_good_.points.end());
+      } else {
+        ref_.dt_s = task_grid_.dt_s;
+        ref_.points.assign(task_ref_.points.begin(), task_ref_.points.end());
+      }
+    } else if (config_.planner.on_failure == PlanFailurePolicy::last_plan) {
+      last_good_.dt_s = ref_.dt_s;
+      last_good_.points.assign(ref_.points.begin(), ref_.points.end());  // storage reused after the first
+      have_last_good_ = true;
+    }
     times_.planner_s += tick_.plan_time_s;
   }
   ControlInput u;

@@ -66,7 +66,7 @@ TEST(Journal, LinesKeepTheFirstLayoutAndEndInTheChecksumOfTheirText) {
   const auto exp = fake_expansion(5);
   const std::string line = journal_line(fake_record(exp[4]));
   std::vector<std::string> f = split_tabs(line.substr(0, line.size() - 1));
-  ASSERT_EQ(f.size(), 37u);
+  ASSERT_EQ(f.size(), 42u);  // the five failure counts (planner_calls .. controller_failed) appended
   EXPECT_EQ(f[7], "0.5");
   EXPECT_EQ(f[15], "3");  // counts as integers, as the int64 fields were written
   EXPECT_EQ(f[16], "0.5");
@@ -76,14 +76,15 @@ TEST(Journal, LinesKeepTheFirstLayoutAndEndInTheChecksumOfTheirText) {
   EXPECT_EQ(f[20], "0.25");   // min_centre_clearance_m
   EXPECT_EQ(f[21], "0.375");  // collision_threshold_centre_m
   EXPECT_EQ(f[22], "0");      // diagnosed (a record built by hand, not by a trial), the first diagnostic
-  EXPECT_EQ(f[35], "END");
-  ASSERT_EQ(f[36].size(), 8u);
+  EXPECT_EQ(f[35], "0");      // planner_calls: the first of the failure counts
+  EXPECT_EQ(f[40], "END");
+  ASSERT_EQ(f[41].size(), 8u);
   const std::string body = line.substr(0, line.size() - 10);  // without "\t<crc>\n"
   char crc[16];
   std::snprintf(
       crc, sizeof crc, "%08lx",
       ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
-  EXPECT_EQ(f[36], crc);
+  EXPECT_EQ(f[41], crc);
   const fs::path j = journal_path("layout");
   std::ofstream(j) << kFingerprint << "\n" << line;
   const JournalRead back = read_journal(j, kFingerprint, exp);

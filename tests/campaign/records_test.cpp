@@ -47,14 +47,34 @@ TEST(CampaignRecords, ColumnsAreTheDeclaredRecordMetricsInTheirFirstOrder) {
                                              "nmpc_saturated_frac",
                                              "reference_in_collision_frac",
                                              "tracking_rmse_after_transient_m",
+                                             "planner_calls",
+                                             "planner_failed",
+                                             "planner_invalid_input",
+                                             "planner_late",
+                                             "controller_failed",
                                              "wall_time_s"}));
-  EXPECT_EQ(optional,
-            (std::vector<std::string>{
-                "faults_injected", "inputs_rejected", "min_centre_clearance_m", "collision_threshold_centre_m",
-                "diagnosed", "ugv_at_v_max_frac", "ugv_at_omega_max_frac", "min_clearance_closing_speed_mps",
-                "min_clearance_away_speed_mps", "min_clearance_planner_status", "min_clearance_reference_clearance_m",
-                "min_clearance_reference_offset_m", "min_clearance_plan_clearance_m", "min_clearance_saturated_inputs",
-                "nmpc_saturated_frac", "reference_in_collision_frac", "tracking_rmse_after_transient_m"}));
+  EXPECT_EQ(optional, (std::vector<std::string>{"faults_injected",
+                                                "inputs_rejected",
+                                                "min_centre_clearance_m",
+                                                "collision_threshold_centre_m",
+                                                "diagnosed",
+                                                "ugv_at_v_max_frac",
+                                                "ugv_at_omega_max_frac",
+                                                "min_clearance_closing_speed_mps",
+                                                "min_clearance_away_speed_mps",
+                                                "min_clearance_planner_status",
+                                                "min_clearance_reference_clearance_m",
+                                                "min_clearance_reference_offset_m",
+                                                "min_clearance_plan_clearance_m",
+                                                "min_clearance_saturated_inputs",
+                                                "nmpc_saturated_frac",
+                                                "reference_in_collision_frac",
+                                                "tracking_rmse_after_transient_m",
+                                                "planner_calls",
+                                                "planner_failed",
+                                                "planner_invalid_input",
+                                                "planner_late",
+                                                "controller_failed"}));
 }
 
 TEST(CampaignRecords, ColumnsReadBackIntoTheRecordAndOnlyWallClockFieldsAreDropped) {

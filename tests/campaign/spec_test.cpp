@@ -86,7 +86,7 @@ TEST(Campaign, TrialOverridesBuildTheCellsScenario) {
   LoadOptions o;
   o.overrides = trial_overrides(spec, t);
   const LoadedScenario s = load_scenario(spec.base, o);
-  EXPECT_EQ(s.scenario.planner.type, PlannerType::avo);
+  EXPECT_EQ(s.scenario.planner.type, "avo");
   EXPECT_EQ(s.scenario.task.type, TaskType::orbit);
   EXPECT_EQ(s.scenario.world.random_forest.pillars, 200);
   EXPECT_EQ(s.scenario.ugv.v_max_mps, 1.5);
@@ -249,7 +249,7 @@ TEST(Campaign, CoNiOaDynamicCampaignsFlyTableIsSeeds) {
     EXPECT_GE(trials.size(), 500u) << file;
     LoadOptions o;
     o.overrides = trial_overrides(spec, trials.front());
-    EXPECT_EQ(load_scenario(spec.base, o).scenario.planner.type, PlannerType::coni_oa_dynamic) << file;
+    EXPECT_EQ(load_scenario(spec.base, o).scenario.planner.type, "coni_oa_dynamic") << file;
   }
 }
 

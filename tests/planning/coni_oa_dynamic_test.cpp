@@ -257,7 +257,7 @@ TEST(ConiOaDynamic, AtAGoalAtRestItMovesWithAnApproachingPillarWhereCoNiOaStays)
 
 TEST(ConiOaDynamic, IsCreatedByNameAndFallsBackToARestingUgvBeforeTheFirstOdometry) {
   PlannerConfig config;
-  config.type = PlannerType::coni_oa_dynamic;
+  config.type = "coni_oa_dynamic";
   auto planner = make_planner(config);
   EXPECT_STREQ(planner->name(), "coni_oa_dynamic");
   Rng rng(25, "fallback");
@@ -269,7 +269,7 @@ TEST(ConiOaDynamic, IsCreatedByNameAndFallsBackToARestingUgvBeforeTheFirstOdomet
   in.goal_N = Eigen::Vector3d(3.0, 0.0, 0.5);
   ReferenceTrajectory a, b;
   planner->plan(in, &a);
-  ConiOaPlanner(config.coni_oa).plan(in, &b);
+  ConiOaPlanner(config.params<ConiOaParams>("coni_oa")).plan(in, &b);
   EXPECT_TRUE(bitwise_equal(a, b));
   obs.odom.valid = true;
   obs.odom.v_x_mps = std::nan("");

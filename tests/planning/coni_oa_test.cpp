@@ -201,16 +201,6 @@ TEST(ConiOa, QuaternionSignStaysContinuous) {
 namespace conisim {
 namespace {
 
-TEST(Planners, CreatedByNameFromConfig) {
-  PlannerConfig c;
-  for (auto [type, name] :
-       {std::pair{PlannerType::coni_oa, "coni_oa"}, std::pair{PlannerType::foa_pointmass, "foa_pointmass"},
-        std::pair{PlannerType::none, "none"}}) {
-    c.type = type;
-    EXPECT_STREQ(make_planner(c)->name(), name);
-  }
-}
-
 TEST(Planners, PointMassAblationSharesTheFieldButNotTheAttitude) {
   // Same positions and velocities as CoNi-OA; attitude level instead of from Eq. 15.
   std::vector<Eigen::Vector3f> pts;
@@ -236,19 +226,6 @@ TEST(Planners, PointMassAblationSharesTheFieldButNotTheAttitude) {
     tilt = std::max(tilt, a.points[i].q_NB.angularDistance(Eigen::Quaterniond::Identity()));
   }
   EXPECT_GT(tilt, 0.05);  // CoNi-OA tilts to realise the avoidance acceleration
-}
-
-TEST(Planners, NonePlannerHoldsTheGoal) {
-  PlannerConfig c;
-  c.type = PlannerType::none;
-  Observation obs;
-  PlannerInput in;
-  in.observation = &obs;
-  in.goal_N = Eigen::Vector3d(1.0, 0.0, 0.5);
-  ReferenceTrajectory t;
-  EXPECT_EQ(make_planner(c)->plan(in, &t).status, PlanStatus::unmodulated);
-  ASSERT_EQ(t.points.size(), 20u);
-  for (const auto& rp : t.points) EXPECT_EQ(rp.p_NB_N, in.goal_N);
 }
 
 }  // namespace

@@ -30,3 +30,15 @@ def not_a_dict(obs):
 def only_q(obs):
     H = obs["horizon"]
     return {"p": obs["task_p_N"], "v": obs["task_v_N"], "q": np.tile([1.0, 0, 0, 0], (H, 1))}
+
+
+flaky_calls = {"n": 0}
+
+
+def flaky(obs):
+    """The task's own trajectory, but every tenth call an array of the wrong shape: a method that
+    fails now and then (scenarios/on_failure.yaml measures what planner.on_failure does with it)."""
+    flaky_calls["n"] += 1
+    if flaky_calls["n"] % 10 == 0:
+        return {"p": np.zeros((obs["horizon"] - 1, 3)), "v": obs["task_v_N"]}
+    return {"p": obs["task_p_N"], "v": obs["task_v_N"]}

@@ -78,3 +78,53 @@ def test_a_vector_of_environments_equals_its_members_alone(mode):
         for _ in range(5):
             o, r, *_ = alone.step(actions[k])
         assert np.array_equal(o["p_NB_N"], obs["p_NB_N"][k]) and r == rew[k]
+
+
+class _EndedSimulation:
+    """Stands in for a finished conisim.Simulation: every outcome label through step()."""
+
+    def __init__(self, sim, outcome):
+        self._sim, self.outcome = sim, outcome
+        self.ended, self.outcome_message, self.metrics = True, "stand-in", {}
+
+    def __getattr__(self, name):
+        return getattr(self._sim, name)
+
+    def step(self, n):
+        pass
+
+
+def test_every_outcome_conisim_declares_ends_the_episode_once():
+    from conisim import _conisim
+    from conisim.env import FAILURE, OUTCOME_CLASSES, TERMINAL, TRUNCATED
+    assert {"landing_failed", "tracking_failed", "crashed", "success", "timeout"} <= set(OUTCOME_CLASSES)
+    assert TERMINAL | TRUNCATED == set(OUTCOME_CLASSES) and not TERMINAL & TRUNCATED
+    assert set(_conisim.OUTCOME_CLASSES.values()) == {"success", "failure", "truncated"}
+    env = AvoidanceEnv(overrides=SHORT, max_points=16)
+    for outcome in OUTCOME_CLASSES:
+        env.reset(seed=3)
+        env._sim = _EndedSimulation(env._sim, outcome)
+        obs, r, term, trunc, info = env.step([0.0, 0.0, 0.0])
+        assert term != trunc, outcome  # exactly one
+        assert term == (outcome in TERMINAL) and info["outcome"] == outcome
+        assert (r < -50) == (outcome in FAILURE), (outcome, r)
+        # The end is paid once: another step returns the same flags and no reward.
+        obs2, r2, term2, trunc2, _ = env.step([0.0, 0.0, 0.0])
+        assert (term2, trunc2, r2) == (term, trunc, 0.0) and np.array_equal(obs2["p_NB_N"], obs["p_NB_N"])
+
+
+def test_a_vector_environment_resets_a_finished_member_in_the_same_step():
+    vec = VectorAvoidanceEnv(2, mode="threads", overrides={"sim.duration_s": 0.5}, max_points=16)
+    vec.reset(seed=5)
+    ended = None
+    for _ in range(10):
+        obs, rew, term, trunc, infos = vec.step(np.zeros((2, 3)))
+        if trunc.any() or term.any():
+            ended = infos
+            break
+    vec.close()
+    assert ended is not None, "a 0.5 s trial ends within ten 0.1 s steps"
+    k = int(np.argmax(trunc | term))
+    assert "final_observation" in ended[k] and ended[k]["final_info"]["outcome"] in ("completed", "timeout")
+    # The row returned is the new trial's first observation, not the ended one's last.
+    assert not np.array_equal(obs["p_NB_N"][k], ended[k]["final_observation"]["p_NB_N"]) or ended[k]["seed"] != 5 + k

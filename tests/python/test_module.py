@@ -123,12 +123,19 @@ def test_a_python_planner_steers_the_loop():
     ("only_q", "give both q and u, or neither"),
 ])
 def test_a_failing_python_planner_is_a_status_never_a_crash(name, reason):
+    # The default (planner.on_failure end_trial): the first failed plan ends the trial as a
+    # failure, planner_failed, with the reason; never a crash, never scored as a success.
     sim = python_planner(name)
     sim.run()
     status, message = sim.planner_status
     assert status == "failed" and reason in message, message
+    assert sim.ended and sim.outcome == "planner_failed" and reason in sim.outcome_message
+    assert sim.metrics["planner_failed"] == 1 and sim.metrics["planner_calls"] == 1
+    # task_reference: the trial goes on with the task's own reference, every failure counted.
+    sim = python_planner(name, **{"planner.on_failure": "task_reference"})
+    sim.run()
     assert sim.ended and sim.outcome in ("completed", "timeout", "success", "collision")
-    # The reference falls back to the task's own.
+    assert sim.metrics["planner_failed"] == sim.metrics["planner_calls"] > 1
     assert np.all(np.isfinite(sim.reference_p_N))
 
 

@@ -240,7 +240,7 @@ TEST(Simulation, PlannerSitsBetweenTheTaskAndTheNmpcOnLidarPoints) {
       if (sim.stack().plan_summary().status == PlanStatus::ok) ++modulated;
       ReferenceTrajectory task;
       task_reference(l.scenario.task, sim.stack().observation().t_s, sim.stack().observation().n_hat,
-                     l.scenario.planner.coni_oa.theta_low_deg, 20, 0.1, &task);
+                     l.scenario.planner.output().theta_low_deg, 20, 0.1, &task);
       const double diff = (sim.stack().reference().points.back().p_NB_N - task.points.back().p_NB_N).norm();
       if (std::string(planner) == "none") {
         ASSERT_EQ(diff, 0.0);

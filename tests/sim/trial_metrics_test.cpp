@@ -54,7 +54,12 @@ TEST(TrialMetrics, RunMetricsKeepTheirNamesAndOrder) {
                                              "min_clearance_saturated_inputs",
                                              "nmpc_saturated_frac",
                                              "reference_in_collision_frac",
-                                             "tracking_rmse_after_transient_m"}));
+                                             "tracking_rmse_after_transient_m",
+                                             "planner_calls",
+                                             "planner_failed",
+                                             "planner_invalid_input",
+                                             "planner_late",
+                                             "controller_failed"}));
 }
 
 TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
@@ -65,8 +70,10 @@ TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
   for (const MetricInfo& info : metric_infos()) {
     EXPECT_TRUE(names.insert(info.name).second) << info.name << " declared twice";
     EXPECT_NE(std::string(info.description), "") << info.name;
+    // scripts/compare_outputs.py skips the wall-clock metrics by name: the *_ms times and the
+    // late-plan count (a count of plans slower than a wall-clock budget).
     if (info.clock == MetricClock::wall) {
-      EXPECT_EQ(std::string(info.unit), "ms") << info.name;
+      EXPECT_TRUE(std::string(info.unit) == "ms" || std::string(info.name) == "planner_late") << info.name;
     }
   }
   const auto run = metric_values(m);
@@ -77,7 +84,7 @@ TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
   m.min_clearance_m = 0.05, m.min_centre_clearance_m = 0.25, m.collision_threshold_centre_m = 0.3;
   const auto with_clearance = record_metric_values(m);
   const auto& infos = record_metric_infos();
-  ASSERT_EQ(infos.size(), 26u);
+  ASSERT_EQ(infos.size(), 31u);
   EXPECT_EQ(std::string(infos[10].name), "inputs_rejected");
   EXPECT_EQ(record[10], 5.0);  // points + IMU samples
   EXPECT_EQ(std::string(infos[11].name), "min_centre_clearance_m");
@@ -86,7 +93,8 @@ TEST(TrialMetrics, TheDeclarationGivesValuesAndDescriptionsOnce) {
   EXPECT_EQ(with_clearance[12], 0.3);
   EXPECT_EQ(std::string(infos[13].name), "diagnosed");  // a record only: 1 since it was declared
   EXPECT_EQ(with_clearance[13], 1.0);
-  EXPECT_EQ(std::string(infos.back().name), "tracking_rmse_after_transient_m");
+  EXPECT_EQ(std::string(infos[25].name), "tracking_rmse_after_transient_m");
+  EXPECT_EQ(std::string(infos.back().name), "controller_failed");
 }
 
 }  // namespace

@@ -57,6 +57,13 @@ inline std::string campaign_fingerprint(const CampaignSpec& spec, const Campaign
 /// journal of a different campaign. io::WriteError when campaign.h5 cannot be written.
 CampaignRunSummary run_campaign(const CampaignSpec& spec, const CampaignRunOptions& options, std::ostream& log);
 
+/// Builds every cell's planner and controller once, each distinct one in a child process (an
+/// interpreter or a library's static state never reaches the workers through the parent), before
+/// any trial runs: a Python module that cannot be imported, or a planner or controller whose
+/// constructor throws, is an InputError naming the cell, not thousands of not_run trials.
+/// run_campaign and `campaign --dry-run` call it. Returns the number of distinct methods built.
+int check_campaign_methods(const CampaignSpec& spec);
+
 /// One trial in this process (what each worker does). With a non-empty `series_h5` and a
 /// `mode` other than none, the trial's full time series go there (`conisim run`'s layout) when
 /// the mode keeps the trial (failures: every outcome but success). Anything going wrong inside the

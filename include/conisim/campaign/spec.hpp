@@ -43,6 +43,9 @@ struct CampaignSpec {
   std::vector<SourceMark> override_marks;  // where each is written in the campaign file
   std::vector<CampaignAxis> axes;
   TimeSeriesMode time_series = TimeSeriesMode::none;  // not part of the records: a resume may change it
+  /// SHA-256 of every plugin library a trial loads (planner.plugin, uav_controller.plugin), sorted:
+  /// code conisim did not build decides the records too, so it is part of the campaign's identity.
+  std::vector<std::string> code_hashes;
 };
 
 /// One trial: its cell (row-major over the axes, the first axis slowest), the level index per

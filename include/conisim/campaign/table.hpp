@@ -32,6 +32,9 @@ struct ScoringRule {
   std::string describe() const;
 };
 
+/// A cell is flagged when more of its counted trials than this had a failed plan or control tick.
+inline constexpr std::int64_t kFlagMethodFailureTrials = 0;
+
 struct TableCell {
   std::vector<std::string> row;  // level names of the row axes
   std::string speed;             // "" without a speed axis
@@ -40,6 +43,17 @@ struct TableCell {
   // Trials whose map leaves the UGV no reachable goal (outcome no_ugv_goal): the UGV cannot
   // drive, whatever the planner, so they are left out of n and shown beside it.
   std::int64_t excluded = 0;
+  // Trials that never ran (their configuration could not be built: a record with ran = 0): not a
+  // result of the planner, so never counted into n either; shown beside it.
+  std::int64_t not_run = 0;
+  // Counted trials in which the method itself failed at least once: a plan with status failed
+  // or a control tick without a command (planner_failed, controller_failed). A cell with any is
+  // flagged: its rate scores a method that did not always run (docs/extending.md).
+  std::int64_t method_failure_trials = 0;
+  double method_failure_fraction() const {
+    return trials ? static_cast<double>(method_failure_trials) / static_cast<double>(trials) : 0.0;
+  }
+  bool flagged() const { return method_failure_trials > kFlagMethodFailureTrials; }
   Interval ci;
   double paper_percent = -1.0;  // Table I's value; < 0: none
   double mcnemar_p = -1.0;      // coni_oa against this planner; < 0: not applicable

@@ -23,6 +23,10 @@ struct WorkerPoolOptions {
   std::function<pid_t()> fork_process;
   /// Called first in each worker (the child): e.g. to close what only the parent may hold.
   std::function<void()> in_worker;
+  /// Called in the parent when a worker dies of a signal while running task `index` (a plugin's
+  /// segfault, an abort): true when the task's end was recorded, so that it counts as finished
+  /// and a new worker takes the dead one's place; false (or none): the pool ends worker_failed.
+  std::function<bool(std::int64_t index, int signal)> on_crash;
 };
 
 /// How the pool ended.
@@ -41,8 +45,9 @@ inline std::span<const EnumLabel<PoolStatus>> enum_labels(PoolStatus) { return k
 struct WorkerPoolSummary {
   std::int64_t finished = 0;  // tasks whose `task` returned true in this invocation
   PoolStatus status = PoolStatus::completed;
-  int failed_workers = 0;  // workers that ended other than by finishing (or by the stop's SIGTERM)
-  std::string message;     // what went wrong, for every status but completed
+  int failed_workers = 0;          // workers that ended other than by finishing (or by the stop's SIGTERM)
+  std::int64_t crashed_tasks = 0;  // tasks whose worker died of a signal, recorded by on_crash
+  std::string message;             // what went wrong, for every status but completed
 };
 
 /// Runs task(i) for every i in [0, tasks) in forked workers and waits for every worker it

@@ -180,17 +180,4 @@ class ConiOaPlanner final : public LocalPlanner {
   PointsSoA soa_;  // workspace
 };
 
-/// The `none` planner, no avoidance: the task's own trajectory (PlannerInput::task_N) as it is;
-/// without one (`conisim plan`), every reference point is the goal at rest, level, hover input.
-class GoalPlanner final : public LocalPlanner {
- public:
-  explicit GoalPlanner(const ConiOaParams& params) : horizon_(params.horizon), dt_(params.dt_s) {}
-  const char* name() const override { return "none"; }
-  PlanSummary plan(const PlannerInput& in, ReferenceTrajectory* out) override;
-
- private:
-  int horizon_;
-  double dt_;
-};
-
 }  // namespace conisim

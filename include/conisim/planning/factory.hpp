@@ -1,94 +1,78 @@
 #pragma once
-// Planners by name from configuration (the `planner` section, configs/planners.yaml).
+// The `planner` section (configs/planners.yaml): planner.type names a registered planner
+// (registry.hpp); every registered section is a sub-section, planner.<section>.<key>.
 #include <memory>
-#include <string>
 #include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
-#include "conisim/core/fields.hpp"
-#include "conisim/planning/coni_oa.hpp"
-#include "conisim/planning/ego_planner.hpp"
-#include "conisim/planning/grid_map.hpp"
+#include "conisim/core/field_visitor.hpp"
 #include "conisim/planning/planner.hpp"
 #include "conisim/planning/reference.hpp"
-#include "conisim/planning/velocity_obstacles.hpp"
+#include "conisim/planning/registry.hpp"
 
 namespace conisim {
 
-/// coni_oa: the paper's planner. foa_pointmass: the same modulated field integrated as a point
-/// mass (Eq. 4) with a level attitude, i.e. without the dynamics-aware orientation of Eq. 15 (an
-/// ablation). none: the reference is the task goal itself, no avoidance. ego_planner, vo, avo:
-/// the paper's baselines (docs/baselines.md), planning in N as if it were inertial.
-/// coni_oa_dynamic: beyond the paper, CoNi-OA modulating the velocity relative to the obstacles,
-/// whose motion in N follows from the UGV's odometry (docs/coni_oa_dynamic.md).
-/// python: a function written in Python (planner.python; docs/python.md), made by the Python bridge
-/// the program installs (set_external_planner_factory).
-enum class PlannerType { coni_oa, foa_pointmass, none, ego_planner, vo, avo, coni_oa_dynamic, python };
-inline constexpr EnumLabel<PlannerType> kPlannerTypeLabels[] = {{PlannerType::coni_oa, "coni_oa"},
-                                                                {PlannerType::foa_pointmass, "foa_pointmass"},
-                                                                {PlannerType::none, "none"},
-                                                                {PlannerType::ego_planner, "ego_planner"},
-                                                                {PlannerType::vo, "vo"},
-                                                                {PlannerType::avo, "avo"},
-                                                                {PlannerType::coni_oa_dynamic, "coni_oa_dynamic"},
-                                                                {PlannerType::python, "python"}};
-inline std::span<const EnumLabel<PlannerType>> enum_labels(PlannerType) { return kPlannerTypeLabels; }
-
-/// planner.type python: `module.callable(observation) -> reference`, called at the planner's rate
-/// with numpy arrays (docs/python.md). Its reference grid is planner.reference's.
-struct PythonPlannerParams {
-  std::string module;             // imported once per process (e.g. "foa_numpy" for examples/foa_numpy.py)
-  std::string callable = "plan";  // the function (or callable object) in it
-  std::string path;  // directories put first on sys.path, ':'-separated (relative: to the working directory)
-
-  template <class A> void visit(A& a) {
-    a("module", module, "", Check::any());
-    a("callable", callable, "", Check::any());
-    a("path", path, "", Check::any());
-  }
-};
+/// What the stack flies after a plan that failed (PlanStatus::failed: a planner that threw or
+/// returned an unusable plan; the built-in planners never fail so, a plugin or Python planner
+/// may). The paper's planners never fail, so it is silent; a testbed must not score a method that
+/// fails as one that works (docs/extending.md, "A method that fails"). end_trial: the trial ends
+/// as planner_failed, a failure; task_reference: the UAV follows the task's own reference (what
+/// `none` flies) and the trial goes on; last_plan: the latest good plan, aged as it is (the task's
+/// reference before any). The failures are counted in planner_failed whatever the choice.
+enum class PlanFailurePolicy { end_trial, task_reference, last_plan };
+inline constexpr EnumLabel<PlanFailurePolicy> kPlanFailurePolicyLabels[] = {
+    {PlanFailurePolicy::end_trial, "end_trial"},
+    {PlanFailurePolicy::task_reference, "task_reference"},
+    {PlanFailurePolicy::last_plan, "last_plan"}};
+inline std::span<const EnumLabel<PlanFailurePolicy>> enum_labels(PlanFailurePolicy) { return kPlanFailurePolicyLabels; }
 
 struct PlannerConfig {
-  PlannerType type = PlannerType::coni_oa;
-  ConiOaParams coni_oa;                // also used by foa_pointmass and coni_oa_dynamic; horizon and dt also by none
-  DynamicFieldParams coni_oa_dynamic;  // coni_oa_dynamic's own options
-  ReferenceParams reference;           // the baselines' output grid and flatness step
-  GridMapParams grid_map;              // the baselines' local grid map
-  EgoPlannerParams ego_planner;
-  VoParams vo;
-  AvoParams avo;
-  PythonPlannerParams python;
+  std::string type = "coni_oa";  // a registered planner (planner_registry().names())
+  PlanFailurePolicy on_failure = PlanFailurePolicy::end_trial;
+  /// One entry per registered section, in registration order, with its defaults.
+  std::vector<std::pair<std::string, ParamSection>> sections;
+
+  PlannerConfig();
 
   template <class A> void visit(A& a) {
-    a("type", type, "", Check::any());
-    a("coni_oa", coni_oa);
-    a("coni_oa_dynamic", coni_oa_dynamic);
-    a("reference", reference);
-    a("grid_map", grid_map);
-    a("ego_planner", ego_planner);
-    a("vo", vo);
-    a("avo", avo);
-    a("python", python);
+    LabelField t = type_field();
+    a("type", t, "", Check::any());
+    type = t.labels[t.index];
+    a("on_failure", on_failure, "", Check::any());
+    for (auto& [name, s] : sections) a(name.c_str(), s);
   }
+  /// Each section's own validate() and the chosen planner's checks; keys relative to `planner`.
   void validate() const;
-  /// Whether the planner type is one of the baselines (which use `reference`).
-  bool baseline() const {
-    return type == PlannerType::ego_planner || type == PlannerType::vo || type == PlannerType::avo;
-  }
-  /// Whether the planner returns points on planner.reference's grid (the baselines and python).
-  bool reference_grid() const { return baseline() || type == PlannerType::python; }
-  /// The points the planner returns: (horizon, dt, theta_low) of coni_oa or of reference.
-  ReferenceParams output() const {
-    return reference_grid() ? reference : ReferenceParams{coni_oa.horizon, coni_oa.dt_s, coni_oa.theta_low_deg};
-  }
+
+  /// The values of a registered section (std::logic_error for an unknown name or another type).
+  template <class P> const P& params(const std::string& section) const { return find(section).get<P>(); }
+  template <class P> P& params(const std::string& section) { return find(section).get<P>(); }
+
+  /// The registry entry of planner.type (std::logic_error if it is not registered).
+  const PlannerEntry& entry() const;
+  bool baseline() const { return entry().traits.baseline; }
+  bool reference_grid() const { return entry().traits.reference_grid; }
+  /// The points the planner returns: (horizon, dt, theta_low) of its grid.
+  ReferenceParams output() const;
+  /// The key of the output grid's dt, for messages ("planner.reference.dt_s").
+  std::string output_dt_key() const;
+
+ private:
+  LabelField type_field() const;
+  const ParamSection& find(const std::string& section) const;
+  ParamSection& find(const std::string& section);
 };
 
-/// Throws ConfigError-like InputError for planner.type python when no factory is installed.
+/// The planner planner.type names (PlannerEntry::make). Throws InputError when it cannot be made.
 std::unique_ptr<LocalPlanner> make_planner(const PlannerConfig& config);
 
-/// Planners that live above the UAV side (python: they need an interpreter) are made by a factory
-/// the program installs once at start-up: the conisim executable and the Python module install
-/// the Python bridge's (src/pybridge). Without one, make_planner refuses the type with a message.
+/// planner.type python: the factory is the Python bridge's (src/pybridge), installed once at
+/// start-up by the program that has an interpreter (the conisim executable, the Python module).
+/// Without one, the python planner refuses to be made, with a message.
 using ExternalPlannerFactory = std::unique_ptr<LocalPlanner> (*)(const PlannerConfig& config);
-void set_external_planner_factory(PlannerType type, ExternalPlannerFactory factory);
+void set_python_planner_factory(ExternalPlannerFactory factory);
+ExternalPlannerFactory python_planner_factory();
 
 }  // namespace conisim

@@ -21,7 +21,7 @@
 
 namespace conisim {
 
-/// Installs the Python planner's factory (set_external_planner_factory). `embedded`: start an
+/// Installs the Python planner's factory (set_python_planner_factory). `embedded`: start an
 /// interpreter when none runs (the executable); false: require a running one (the module).
 void install_python_planner(bool embedded);
 

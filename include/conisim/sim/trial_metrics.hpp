@@ -26,8 +26,10 @@ namespace conisim {
 /// touched z = 0; diverged: non-finite state or the UAV too far from the UGV; no_ugv_goal: the
 /// map had no free, reachable goal for the UGV; landing_failed: touched the deck off the pad, too
 /// fast or tilted; tracking_failed: a success but for the tracking RMSE, when
-/// sim.success_tracking_rmse_below_m asks for one. The landing and navigation tasks succeed by
-/// completing (touchdown on the pad, the goal reached) rather than by the UGV's arrival.
+/// sim.success_tracking_rmse_below_m asks for one; crashed: the trial's process died of a signal
+/// (a plugin's segfault, say), recorded by the campaign that watched it (docs/extending.md);
+/// planner_failed: a plan failed (PlanStatus::failed) and planner.on_failure is end_trial. The landing and navigation
+/// tasks succeed by completing (touchdown on the pad, the goal reached) rather than by the UGV's arrival.
 enum class TrialOutcome {
   completed,
   diverged,
@@ -38,7 +40,9 @@ enum class TrialOutcome {
   ground_contact,
   no_ugv_goal,
   landing_failed,
-  tracking_failed
+  tracking_failed,
+  crashed,
+  planner_failed
 };
 inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome::completed, "completed"},
                                                                   {TrialOutcome::diverged, "diverged"},
@@ -49,8 +53,39 @@ inline constexpr EnumLabel<TrialOutcome> kTrialOutcomeLabels[] = {{TrialOutcome:
                                                                   {TrialOutcome::ground_contact, "ground_contact"},
                                                                   {TrialOutcome::no_ugv_goal, "no_ugv_goal"},
                                                                   {TrialOutcome::landing_failed, "landing_failed"},
-                                                                  {TrialOutcome::tracking_failed, "tracking_failed"}};
+                                                                  {TrialOutcome::tracking_failed, "tracking_failed"},
+                                                                  {TrialOutcome::crashed, "crashed"},
+                                                                  {TrialOutcome::planner_failed, "planner_failed"}};
 inline std::span<const EnumLabel<TrialOutcome>> enum_labels(TrialOutcome) { return kTrialOutcomeLabels; }
+
+/// How a trial's end reads for an agent (python/conisim/env.py, Gymnasium's terminated and
+/// truncated): success and failure end the task by its own rules (terminated); truncated stops
+/// it for time, or for want of a task (no UGV goal). Declared once, here: the Python module
+/// exports it (conisim._conisim.OUTCOME_CLASSES).
+enum class OutcomeClass { success, failure, truncated };
+inline constexpr EnumLabel<OutcomeClass> kOutcomeClassLabels[] = {
+    {OutcomeClass::success, "success"}, {OutcomeClass::failure, "failure"}, {OutcomeClass::truncated, "truncated"}};
+inline std::span<const EnumLabel<OutcomeClass>> enum_labels(OutcomeClass) { return kOutcomeClassLabels; }
+constexpr OutcomeClass outcome_class(TrialOutcome o) {
+  switch (o) {
+    case TrialOutcome::success:
+      return OutcomeClass::success;
+    case TrialOutcome::completed:
+    case TrialOutcome::timeout:
+    case TrialOutcome::no_ugv_goal:
+      return OutcomeClass::truncated;
+    case TrialOutcome::diverged:
+    case TrialOutcome::collision:
+    case TrialOutcome::ugv_collision:
+    case TrialOutcome::ground_contact:
+    case TrialOutcome::landing_failed:
+    case TrialOutcome::tracking_failed:
+    case TrialOutcome::crashed:
+    case TrialOutcome::planner_failed:
+      return OutcomeClass::failure;
+  }
+  return OutcomeClass::failure;
+}
 
 /// Where a declared metric goes. run: metric_values() only (`conisim run --json`, run files);
 /// record: campaign records only (campaign.h5 /trials/NAME and the journal); both: both.
@@ -118,6 +153,12 @@ struct TrialMetrics {
   double nmpc_saturated_frac = 0.0;                 // control ticks with an applied input at a bound (-)
   double reference_in_collision_frac = 0.0;      // control ticks whose next reference point breaks the collision rule
   double tracking_rmse_after_transient_m = 0.0;  // tracking RMSE after sim.tracking_transient_s (m)
+  // Every plan and control failure, by kind (docs/extending.md, "A method that fails").
+  std::int64_t planner_calls = 0;          // control ticks the planner ran
+  std::int64_t planner_failed = 0;         // plans with PlanStatus::failed (threw, unusable output)
+  std::int64_t planner_invalid_input = 0;  // plans with PlanStatus::invalid_input (non-finite state or goal)
+  std::int64_t planner_late = 0;           // plans slower than uav_controller.budget_s (0: no budget)
+  std::int64_t controller_failed = 0;      // control ticks with ControlStatus::failed (no command: hover)
 
   /// The declaration: a(info, value) for every metric, in a fixed order. metric_values() keeps the
   /// order of the run metrics, campaign records the order of the record metrics. A new metric is
@@ -201,6 +242,16 @@ struct TrialMetrics {
       reference_in_collision_frac);
     a({"tracking_rmse_after_transient_m", "m", "RMSE to the task goal after sim.tracking_transient_s"},
       tracking_rmse_after_transient_m);
+    a({"planner_calls", "-", "control ticks the planner ran", U::both, count}, n(planner_calls));
+    a({"planner_failed", "-", "plans that failed (PlanStatus failed: threw, or an unusable plan)", U::both, count},
+      n(planner_failed));
+    a({"planner_invalid_input", "-", "plans refused for a non-finite state or goal (PlanStatus invalid_input)", U::both,
+       count},
+      n(planner_invalid_input));
+    a({"planner_late", "-", "plans slower than uav_controller.budget_s (0 without a budget)", U::both, count, wall},
+      n(planner_late));
+    a({"controller_failed", "-", "control ticks without a command (ControlStatus failed: hover sent)", U::both, count},
+      n(controller_failed));
   }
 };
 

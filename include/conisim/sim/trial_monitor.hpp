@@ -78,8 +78,11 @@ class TrialMonitor {
   double ugv_clearance_min_ = std::numeric_limits<double>::infinity();
   double track_se_ = 0.0, uav_path_ = 0.0, ugv_path_ = 0.0, points_sum_ = 0.0;
   std::int64_t frames_seen_ = 0, controller_failures_ = 0;
+  std::int64_t planner_calls_ = 0, planner_failed_ = 0, planner_invalid_input_ = 0, planner_late_ = 0;
+  std::int64_t controller_failed_ = 0;
   std::vector<double> plan_ms_, control_ms_;
   double tracking_transient_s_;
+  double budget_s_ = 0.0;  // uav_controller.budget_s: a plan slower than this is late (0: none)
   double track_se_after_transient_ = 0.0;
   std::int64_t ticks_after_transient_ = 0;
   std::int64_t physics_steps_ = 0, ugv_at_v_max_ = 0, ugv_at_omega_max_ = 0;

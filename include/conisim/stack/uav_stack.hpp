@@ -34,9 +34,10 @@ struct UavStackConfig {
 
 /// What the latest step() did, for the trial monitor and recording.
 struct StackTick {
-  bool new_frame = false;    // a LiDAR frame was assembled into points in N
-  bool planned = false;      // the planner ran (it runs when the controller tracks references)
-  double plan_time_s = 0.0;  // its wall time (s)
+  bool new_frame = false;                   // a LiDAR frame was assembled into points in N
+  bool planned = false;                     // the planner ran (it runs when the controller tracks references)
+  double plan_time_s = 0.0;                 // its wall time (s)
+  PlanStatus plan_status = PlanStatus::ok;  // its status (when planned)
   ControlStatus control = ControlStatus::ok;
 };
 
@@ -67,6 +68,8 @@ class UavStack {
   std::int64_t rejected_imu() const { return rejected_imu_; }
   std::int64_t rejected_points() const { return assembler_.nonfinite_points(); }
   const StackTimes& times() const { return times_; }
+  /// What a failed plan leads to (planner.on_failure).
+  PlanFailurePolicy on_failure() const { return config_.planner.on_failure; }
 
  private:
   UavStackConfig config_;
@@ -78,7 +81,9 @@ class UavStack {
   Eigen::Matrix<double, 9, 1> last_good_imu_ = Eigen::Matrix<double, 9, 1>::Zero();
   std::int64_t rejected_imu_ = 0;
   ReferenceTrajectory ref_;
-  ReferenceTrajectory task_ref_;  // the task's own trajectory over the planner's horizon
+  ReferenceTrajectory task_ref_;   // the task's own trajectory over the planner's horizon
+  ReferenceTrajectory last_good_;  // planner.on_failure last_plan: the latest plan that did not fail
+  bool have_last_good_ = false;
   PlanSummary plan_summary_;
   StackTick tick_;
   StackTimes times_;

@@ -10,6 +10,8 @@
 #include "conisim/math/rng.hpp"
 #include "conisim/math/rotation.hpp"
 #include "conisim/math/stats.hpp"
+#include "conisim/planning/coni_oa.hpp"
+#include "conisim/planning/ego_planner.hpp"
 #include "conisim/planning/factory.hpp"
 #include "support.hpp"
 
@@ -29,17 +31,19 @@ void add_percentiles(BenchRecord& rec, const std::vector<double>& us, double* me
 BenchResult bench_planner(const BenchOptions& o, std::ostream& log) {
   const int repeats = o.repeats;
   PlannerConfig cfg;
-  bool found = false;
-  for (const auto& e : enum_labels(PlannerType{}))
-    if (o.method == e.label) cfg.type = e.value, found = true;
-  if (!found) throw InputError("bench planner --method: unknown planner '" + o.method + "'");
+  if (!planner_registry().find(o.method)) {
+    std::string names;
+    for (const auto& n : planner_registry().names()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError("bench planner --method: unknown planner '" + o.method + "' (expected one of: " + names + ")");
+  }
+  cfg.type = o.method;
   BenchResult result;
   // 1) Every method on a real dense-forest frame. Each call gets a new frame (the two alternate,
   // with rising sequence numbers), so the baselines rebuild their map, re-associate points and,
   // for ego_planner (replan_period_s = 0, no_replan_distance_m = 0), replan from scratch: the per-frame worst case, not
   // the cheap calls between frames.
-  cfg.ego_planner.replan_period_s = 0.0;
-  cfg.ego_planner.no_replan_distance_m = 0.0;
+  cfg.params<EgoPlannerParams>("ego_planner").replan_period_s = 0.0;
+  cfg.params<EgoPlannerParams>("ego_planner").no_replan_distance_m = 0.0;
   const auto [f0, f1] = dense_forest_frames();
   {
     const auto planner = make_planner(cfg);
@@ -84,7 +88,7 @@ BenchResult bench_planner(const BenchOptions& o, std::ostream& log) {
   // (points, steps): n scaling at the NMPC's 20 steps, then h scaling at 4000 points.
   for (auto [n, h] :
        {std::pair{1000, 20}, std::pair{4000, 20}, std::pair{16000, 20}, std::pair{4000, 10}, std::pair{4000, 40}}) {
-    cfg.coni_oa.horizon = h;
+    cfg.params<ConiOaParams>("coni_oa").horizon = h;
     const auto planner = make_planner(cfg);
     Rng rng(11, "bench_planner");
     Observation obs;
@@ -108,7 +112,7 @@ BenchResult bench_planner(const BenchOptions& o, std::ostream& log) {
       planner->plan(in, &traj);
       us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     }
-    const char* path = cfg.coni_oa.power_s == 2.0 ? "simd_float" : "reference_double";
+    const char* path = cfg.params<ConiOaParams>("coni_oa").power_s == 2.0 ? "simd_float" : "reference_double";
     BenchRecord rec;
     rec.add("benchmark", std::string("planner")).add("method", std::string(planner->name()));
     rec.add("path", std::string(path)).add("points", std::int64_t{n});

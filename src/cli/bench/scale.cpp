@@ -90,7 +90,7 @@ BenchResult bench_scale(const BenchOptions&, std::ostream& log) {
     plan_ms.push_back(ms_since(t0));
   }
   figure("coni_oa_1m_points_plan_median_ms", percentile(plan_ms, 0.5), 100.0, "ms");
-  LocalGridMap grid(loaded.scenario.planner.grid_map);
+  LocalGridMap grid(loaded.scenario.planner.params<GridMapParams>("grid_map"));
   t0 = std::chrono::steady_clock::now();
   grid.build(obs.points_N, Eigen::Vector3d::Zero());
   figure("grid_map_1m_points_build_ms", ms_since(t0), 500.0, "ms");
