@@ -32,13 +32,10 @@ def only_q(obs):
     return {"p": obs["task_p_N"], "v": obs["task_v_N"], "q": np.tile([1.0, 0, 0, 0], (H, 1))}
 
 
-flaky_calls = {"n": 0}
-
-
 def flaky(obs):
-    """The task's own trajectory, but every tenth call an array of the wrong shape: a method that
-    fails now and then (scenarios/on_failure.yaml measures what planner.on_failure does with it)."""
-    flaky_calls["n"] += 1
-    if flaky_calls["n"] % 10 == 0:
+    """The task's own trajectory, but on every tenth planner tick (0.09 s, 0.19 s, ... at 100 Hz)
+    an array of the wrong shape: a method that fails now and then, the same ticks in every run
+    (scenarios/on_failure.yaml measures what planner.on_failure does with it)."""
+    if int(round(obs["t_s"] * 100.0)) % 10 == 9:
         return {"p": np.zeros((obs["horizon"] - 1, 3)), "v": obs["task_v_N"]}
     return {"p": obs["task_p_N"], "v": obs["task_v_N"]}
