@@ -258,15 +258,24 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
             "TrialOutcome labels; /trials/outcome holds the index");
   for (const char* k : {"format", "conisim_version", "git_commit", "campaign_seed", "time_series"})
     w.attribute("/", k, readers.front()->string_attribute("/", k));
-  // Each input's own facts, one entry per input in the order given.
+  // Each input's own facts, one entry per input in the order given; an input that is itself a
+  // join contributes its own inputs' entries (its /header/joined lists), in their order.
+  const auto facts_of = [](const io::H5Reader& r, const std::string& key, const std::string& fallback) {
+    const std::string list = "/header/joined/" + key;
+    if (r.exists(list)) return r.strings(list);
+    return std::vector<std::string>{fallback.empty() ? r.string_attribute("/", key)
+                                                     : r.string_attribute_or("/", key, fallback)};
+  };
   for (const char* k : {"git_commit", "host", "cpu", "start_time_utc", "end_time_utc"}) {
     std::vector<std::string> per_input;
-    for (const auto& r : readers) per_input.push_back(r->string_attribute("/", k));
+    for (const auto& r : readers)
+      for (auto& v : facts_of(*r, k, "")) per_input.push_back(std::move(v));
     w.strings(std::string("/header/joined/") + k, per_input, "per joined input, in the order given");
   }
   {
     std::vector<std::string> per_input;
-    for (const auto& r : readers) per_input.push_back(r->string_attribute_or("/", "build", "unknown"));
+    for (const auto& r : readers)
+      for (auto& v : facts_of(*r, "build", "unknown")) per_input.push_back(std::move(v));
     w.strings("/header/joined/build", per_input, "per joined input: compiler, -march level, kernels' SIMD level");
     const bool one =
         std::all_of(per_input.begin(), per_input.end(), [&](const std::string& x) { return x == per_input.front(); });
@@ -275,13 +284,26 @@ MergeSummary join_files(const std::vector<std::filesystem::path>& inputs, const 
   for (const char* t :
        {"/header/fingerprint", "/header/campaign_file", "/header/campaign_yaml", "/header/base_resolved_yaml"}) {
     std::vector<std::string> per_input;
-    for (const auto& r : readers) per_input.push_back(r->text(t));
+    const std::string list = "/header/joined/" + std::string(t).substr(std::string("/header/").size());
+    for (const auto& r : readers) {
+      if (r->exists(list))
+        for (auto& v : r->strings(list)) per_input.push_back(std::move(v));
+      else
+        per_input.push_back(r->text(t));
+    }
     w.strings("/header/joined/" + std::string(t).substr(std::string("/header/").size()), per_input,
               "per joined input, in the order given");
   }
   {
     std::vector<double> walls;
-    for (const auto& r : readers) walls.push_back(r->number_attribute("/", "wall_time_s"));
+    for (const auto& r : readers) {
+      if (r->exists("/header/joined/wall_time_s")) {
+        std::size_t rows = 0, cols = 0;
+        for (double v : r->matrix("/header/joined/wall_time_s", &rows, &cols)) walls.push_back(v);
+      } else {
+        walls.push_back(r->number_attribute("/", "wall_time_s"));
+      }
+    }
     w.matrix("/header/joined/wall_time_s", walls.data(), walls.size(), 1,
              {"s", "", "per joined input: wall time of its run", ""});
   }

@@ -198,13 +198,15 @@ CampaignTable collect_table(const std::filesystem::path& path, std::map<PairKey,
 
 /// Discordant pairs between cell (r, s, pa) of `a` and cell (r, s, pb) of `b`, paired by trial
 /// index: {a only, b only, pairs}. Only complete pairs count.
+/// A's trials of cell (r, s, pa), each with B's trial of the same index in cell (rb, sb, pb).
 std::tuple<std::int64_t, std::int64_t, std::int64_t> discordant(const std::map<PairKey, PairedTrial>& a,
                                                                 const std::map<PairKey, PairedTrial>& b, std::size_t r,
-                                                                std::size_t s, std::size_t pa, std::size_t pb) {
+                                                                std::size_t s, std::size_t pa, std::size_t rb,
+                                                                std::size_t sb, std::size_t pb) {
   std::int64_t a_only = 0, b_only = 0, pairs = 0;
   for (auto x = a.lower_bound({r, s, pa, std::numeric_limits<std::int64_t>::min()});
        x != a.end() && std::get<0>(x->first) == r && std::get<1>(x->first) == s && std::get<2>(x->first) == pa; ++x) {
-    const auto y = b.find({r, s, pb, std::get<3>(x->first)});
+    const auto y = b.find({rb, sb, pb, std::get<3>(x->first)});
     if (y == b.end()) continue;
     ++pairs;
     a_only += x->second.success && !y->second.success;
@@ -250,7 +252,7 @@ CampaignTable build_campaign_table(const std::filesystem::path& path, const Scor
           if (p == pc) continue;
           TableCell& c = t.cells[(r * t.speeds.size() + s) * t.planners.size() + p];
           // CoNi-OA's trials of this row and speed, each with the baseline's trial of the same index.
-          const auto [b, d, pairs] = discordant(success_of, success_of, r, s, pc, p);
+          const auto [b, d, pairs] = discordant(success_of, success_of, r, s, pc, r, s, p);
           c.discordant_coni_only = b, c.discordant_other_only = d;
           if (pairs > 0) c.mcnemar_p = mcnemar_exact_p(b, d);
         }
@@ -262,9 +264,35 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
                                      const ScoringRule& rule) {
   std::map<PairKey, PairedTrial> sa, sb;
   const CampaignTable a = collect_table(a_path, &sa, rule), b = collect_table(b_path, &sb, rule);
-  if (a.row_axes != b.row_axes || a.rows != b.rows || a.speeds != b.speeds)
+  if (a.row_axes != b.row_axes || a.speeds.front().empty() != b.speeds.front().empty())
     throw InputError(a_path.string() + " and " + b_path.string() +
-                     ": the campaigns' axes or levels differ, so their cells cannot be compared");
+                     ": the campaigns' axes differ, so their cells cannot be compared");
+  // Cells are matched by their levels' names: a user's campaign over a subset of Table I's cells,
+  // with Table I's axis and level names and seed, has Table I's seeds (docs/extending.md). A's
+  // cells that B lacks are named and left out.
+  const auto index_in = [](const auto& list, const auto& item) -> std::ptrdiff_t {
+    const auto it = std::find(list.begin(), list.end(), item);
+    return it == list.end() ? -1 : it - list.begin();
+  };
+  std::vector<std::ptrdiff_t> row_b(a.rows.size()), speed_b(a.speeds.size());
+  for (std::size_t r = 0; r < a.rows.size(); ++r) row_b[r] = index_in(b.rows, a.rows[r]);
+  for (std::size_t s = 0; s < a.speeds.size(); ++s) speed_b[s] = index_in(b.speeds, a.speeds[s]);
+  std::vector<std::string> cells_left_out;
+  std::int64_t cells_shared = 0;
+  for (std::size_t r = 0; r < a.rows.size(); ++r)
+    for (std::size_t s = 0; s < a.speeds.size(); ++s) {
+      if (row_b[r] >= 0 && speed_b[s] >= 0) {
+        ++cells_shared;
+        continue;
+      }
+      std::string name;
+      for (std::size_t i = 0; i < a.row_axes.size(); ++i) name += (i ? "/" : "") + a.row_axes[i] + "=" + a.rows[r][i];
+      if (!a.speeds[s].empty()) name += "/speed=" + a.speeds[s];
+      cells_left_out.push_back(name);
+    }
+  if (cells_shared == 0)
+    throw InputError(a_path.string() + " and " + b_path.string() +
+                     ": the runs share no cell (no levels of the same names), so they cannot be compared");
   // The planners both runs flew, in A's order (a run of some planners against a run of them all);
   // a planner of one run only has no pairs and is named in planners_left_out.
   std::vector<std::pair<std::size_t, std::size_t>> shared;  // planner index in A, in B
@@ -283,7 +311,11 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
                      ": the runs share no planner, so their cells cannot be compared");
   // A pair is the same trial flown twice: the same seed (the campaign seed and the trial's key).
   for (const auto& [key, x] : sa) {
-    const auto y = sb.find(key);
+    const auto [r, s, p, k] = key;
+    const auto pb = index_in(b.planners, a.planners[p]);
+    if (row_b[r] < 0 || speed_b[s] < 0 || pb < 0) continue;
+    const auto y = sb.find(
+        {static_cast<std::size_t>(row_b[r]), static_cast<std::size_t>(speed_b[s]), static_cast<std::size_t>(pb), k});
     if (y != sb.end() && y->second.seed != x.seed)
       throw InputError(a_path.string() + " and " + b_path.string() + ": trial " + std::to_string(std::get<3>(key)) +
                        " of cell " + std::to_string(std::get<0>(key)) + " has seed " + x.seed + " in one and " +
@@ -292,15 +324,20 @@ CampaignComparison compare_campaigns(const std::filesystem::path& a_path, const 
   CampaignComparison out;
   out.a = a_path.string(), out.b = b_path.string(), out.scoring = a.scoring;
   out.row_axes = a.row_axes, out.speeds = a.speeds, out.planners_left_out = left_out;
+  out.cells_left_out = cells_left_out;
+  out.cells_compared = cells_shared;
+  out.cells_in_b = static_cast<std::int64_t>(b.rows.size() * b.speeds.size());
   for (const auto& [pa, pb] : shared) out.planners.push_back(a.planners[pa]);
   for (std::size_t r = 0; r < a.rows.size(); ++r)
     for (std::size_t s = 0; s < a.speeds.size(); ++s)
       for (const auto& [pa, pb] : shared) {
-        const TableCell &ca = a.at(r, s, pa), &cb = b.at(r, s, pb);
+        if (row_b[r] < 0 || speed_b[s] < 0) continue;
+        const auto rb = static_cast<std::size_t>(row_b[r]), sb_ = static_cast<std::size_t>(speed_b[s]);
+        const TableCell &ca = a.at(r, s, pa), &cb = b.at(rb, sb_, pb);
         ComparisonCell c;
         c.row = ca.row, c.speed = ca.speed, c.planner = ca.planner;
         c.successes_a = ca.successes, c.trials_a = ca.trials, c.successes_b = cb.successes, c.trials_b = cb.trials;
-        std::tie(c.a_only, c.b_only, c.pairs) = discordant(sa, sb, r, s, pa, pb);
+        std::tie(c.a_only, c.b_only, c.pairs) = discordant(sa, sb, r, s, pa, rb, sb_, pb);
         if (c.pairs > 0) c.mcnemar_p = mcnemar_exact_p(c.a_only, c.b_only);
         out.cells.push_back(c);
       }
@@ -562,6 +599,12 @@ void print_comparison_markdown(const CampaignComparison& c, std::ostream& out) {
     for (const std::string& name : c.planners_left_out) out << " " << name;
     out << "\n\n";
   }
+  out << "Cells compared: " << c.cells_compared << " of A's (B has " << c.cells_in_b << ")";
+  if (!c.cells_left_out.empty()) {
+    out << "; A's cells B lacks, left out:";
+    for (const std::string& name : c.cells_left_out) out << " " << name;
+  }
+  out << "\n\n";
   out << "|";
   for (const auto& a : c.row_axes) out << " " << a << " |";
   if (!c.speeds[0].empty()) out << " speed |";
@@ -599,6 +642,9 @@ void print_comparison_json(const CampaignComparison& c, std::ostream& out) {
   for (const std::string& axis : c.row_axes) w.value(axis);
   w.end_array().key("planners_left_out").begin_array();
   for (const std::string& name : c.planners_left_out) w.value(name);
+  w.end_array().field("cells_compared", c.cells_compared).field("cells_in_b", c.cells_in_b);
+  w.key("cells_left_out").begin_array();
+  for (const std::string& name : c.cells_left_out) w.value(name);
   w.end_array().key("cells").begin_array();
   for (const ComparisonCell& x : c.cells) {
     w.begin_object();

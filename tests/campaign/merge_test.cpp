@@ -87,6 +87,15 @@ TEST_F(CampaignRun, CampaignsJoinedAlongThePlannerAxisEqualOneCampaignOfAllItsPl
   EXPECT_EQ(pc.tests[0].pairs, 2);
   io::H5Reader h5(dir_ / "joined.h5");
   EXPECT_EQ(h5.strings("/header/joined/campaign_file").size(), 2u);
+  // A joined file joins again: a third planner flown later still, its inputs' facts flattened.
+  const auto third = run(write_planners(dir_, "third", "avo"), dir_ / "third", 2);
+  const MergeSummary m3 = join_campaign_files({dir_ / "joined.h5", dir_ / "third"}, "planner", dir_ / "joined3.h5");
+  EXPECT_EQ(m3.trials, 12);
+  const CampaignFileData joined3 = read_campaign_file(dir_ / "joined3.h5");
+  EXPECT_EQ(joined3.levels.at("planner"), (std::vector<std::string>{"coni_oa", "vo", "avo"}));
+  io::H5Reader h3(dir_ / "joined3.h5");
+  for (const char* list : {"/header/joined/campaign_file", "/header/joined/host", "/header/joined/fingerprint"})
+    EXPECT_EQ(h3.strings(list).size(), 3u) << list;
   // Refused: other seeds (not the same trials), a level in both, an axis that is not there, and
   // other trials per cell. Nothing is written then.
   run(write_planners(dir_ / "s", "seeded", "vo", 8), dir_ / "seeded", 1);

@@ -24,7 +24,8 @@ using test::CampaignRun;
 /// of the fast ones, so per slow cell b = 2 (coni only), c = 2 (vo only); per fast cell b = 8.
 fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial9_without_goal = false,
                              const std::string& corrupt = "", int coni_successes = 8, const std::string& seed = "1",
-                             const std::map<std::string, std::vector<double>>& columns = {}, bool vo_only = false) {
+                             const std::map<std::string, std::vector<double>>& columns = {}, bool vo_only = false,
+                             bool slow_only = false) {
   io::H5Writer w(path);
   w.text("/header/fingerprint", "test");
   w.attribute("/", "trials_per_cell", static_cast<std::int64_t>(10));
@@ -33,13 +34,14 @@ fs::path write_fake_campaign(const fs::path& path, int drop_last = 0, bool trial
             vo_only ? std::vector<std::string>{"vo"} : std::vector<std::string>{"coni_oa", "vo"});
   w.strings("/header/axes/task", {"leader_following"});
   w.strings("/header/axes/obstacles", {"100"});
-  w.strings("/header/axes/speed", {"slow", "fast"});
+  w.strings("/header/axes/speed",
+            slow_only ? std::vector<std::string>{"slow"} : std::vector<std::string>{"slow", "fast"});
   std::vector<std::string> labels;
   for (const auto& e : enum_labels(TrialOutcome{})) labels.push_back(e.label);
   w.strings("/enums/trial_outcome", labels);
   std::vector<double> planner, task, obstacles, speed, trial, ran, outcome, index;
   for (int p = vo_only ? 1 : 0; p < 2; ++p)
-    for (int s = 0; s < 2; ++s)
+    for (int s = 0; s < (slow_only ? 1 : 2); ++s)
       for (int k = 0; k < 10; ++k) {
         if (p == 1 && s == 1 && k >= 10 - drop_last) continue;  // trials missing from the file
         const bool ok = p == 0 ? k < coni_successes : (s == 0 && k >= 2);
@@ -204,6 +206,34 @@ TEST(CampaignComparison, ARunOfSomePlannersIsComparedOnThePlannersBothFlew) {
     EXPECT_NE(md.str().find("Planners flown in one run only, left out: coni_oa"), std::string::npos) << md.str();
   }
   for (const fs::path& f : {all, vo}) fs::remove(f);
+}
+
+// A run of some cells (the slow one) against a run of all, as a user's campaign over a few of
+// Table I's cells against results/table1: matched by level names, the rest named and left out.
+TEST(CampaignComparison, ARunOfSomeCellsIsComparedOnTheCellsBothHave) {
+  const std::string id = std::to_string(::getpid());
+  const fs::path all = write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_cells_all_" + id + ".h5"));
+  const fs::path slow = write_fake_campaign(fs::temp_directory_path() / ("conisim_cmp_cells_slow_" + id + ".h5"), 0,
+                                            false, "", 5, "1", {}, false, true);
+  const CampaignComparison some = compare_campaigns(slow, all);
+  EXPECT_EQ(some.cells_compared, 1);
+  EXPECT_EQ(some.cells_in_b, 2);
+  EXPECT_TRUE(some.cells_left_out.empty());
+  ASSERT_EQ(some.cells.size(), 2u);  // the slow cell, both planners
+  EXPECT_EQ(some.cells[0].speed, "slow");
+  EXPECT_EQ(some.cells[0].pairs, 10);
+  EXPECT_EQ(some.cells[0].a_only, 0);
+  EXPECT_EQ(some.cells[0].b_only, 3);  // coni_oa: trials 5-7 succeeded in the full run only
+  const CampaignComparison every = compare_campaigns(all, slow);
+  EXPECT_EQ(every.cells_compared, 1);
+  EXPECT_EQ(every.cells_left_out, (std::vector<std::string>{"task=leader_following/obstacles=100/speed=fast"}));
+  std::ostringstream md;
+  print_comparison_markdown(every, md);
+  EXPECT_NE(md.str().find("Cells compared: 1 of A's (B has 1); A's cells B lacks, left out: "
+                          "task=leader_following/obstacles=100/speed=fast"),
+            std::string::npos)
+      << md.str();
+  for (const fs::path& f : {all, slow}) fs::remove(f);
 }
 
 // Re-scoring from the records. The fake run used the centre rule with a 0.1 m margin; the sphere

@@ -139,7 +139,10 @@ struct CampaignComparison {
   std::string scoring;
   std::vector<std::string> row_axes, speeds, planners;  // planners: those both runs flew, in A's order
   std::vector<std::string> planners_left_out;           // flown in one run only: no pairs, no cells
-  std::vector<ComparisonCell> cells;                    // rows x speeds x planners, in that order
+  std::vector<std::string> cells_left_out;              // A's cells (row levels and speed, by name) that B lacks
+  std::int64_t cells_compared = 0;                      // A's cells B has too
+  std::int64_t cells_in_b = 0;
+  std::vector<ComparisonCell> cells;  // rows x speeds x planners, in that order
 };
 
 /// The paper's Table I success rate (%) for a cell; < 0 when the paper has none.
@@ -151,9 +154,10 @@ double paper_success_percent(const std::string& task, const std::string& obstacl
 CampaignTable build_campaign_table(const std::filesystem::path& h5, const ScoringRule& rule = {});
 
 /// Compares two campaign.h5 files cell by cell, pairing trials by index, over the planners both
-/// flew (a run of some planners against a run of all: the others are listed, not compared).
-/// Throws InputError when their other axes or levels differ, when they share no planner, or when a
-/// paired trial's seed differs (not the same trials).
+/// flew (a run of some planners against a run of all: the others are listed, not compared) and
+/// the cells both have, matched by their levels' names (a run of some cells against a run of all:
+/// A's others are listed). Throws InputError when their axes differ, when they share no planner or
+/// no cell, or when a paired trial's seed differs (not the same trials).
 CampaignComparison compare_campaigns(const std::filesystem::path& a, const std::filesystem::path& b,
                                      const ScoringRule& rule = {});
 
