@@ -57,7 +57,10 @@ if ((run_tests)); then
   # built here (CONISIM_PYTHON=OFF): an instrumented extension cannot load into Debian's
   # uninstrumented interpreter, and the bridge's tests (Python.*) run in the Release suite.
   # The style check (clang-format over the sources) runs no instrumented code: the Release suite has it.
-  (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" --timeout 1800 -LE "regression|style")
+  # The install test (label `install`) builds examples/out_of_tree_planner with the system compiler
+  # against the installed libraries, which instrumented libraries cannot link (they need the
+  # sanitizer's runtime); the Release suite runs it, and the plugin tests run here.
+  (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" --timeout 1800 -LE "regression|style|install")
 fi
 
 if ((run_fuzz)); then

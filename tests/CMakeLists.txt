@@ -193,7 +193,8 @@ conisim_test_plugin(conisim_misbehaving_plugin plugin/misbehaving_plugin.cpp)
 conisim_test_plugin(conisim_other_version_plugin plugin/other_version_plugin.cpp)
 conisim_test(plugin/plugin_test.cpp CLOSED_LOOP LIBS conisim::campaign conisim::sim conisim::config conisim::mpc)
 add_dependencies(plugin_plugin_test conisim_apf_intree conisim_misbehaving_plugin conisim_other_version_plugin)
-target_compile_definitions(plugin_plugin_test PRIVATE APF_PLUGIN="$<TARGET_FILE:conisim_apf_intree>"
+target_compile_definitions(plugin_plugin_test PRIVATE CONISIM_WITH_PYTHON_BRIDGE=$<BOOL:${CONISIM_PYTHON}>
+                           APF_PLUGIN="$<TARGET_FILE:conisim_apf_intree>"
                            MISBEHAVING_PLUGIN="$<TARGET_FILE:conisim_misbehaving_plugin>"
                            OTHER_VERSION_PLUGIN="$<TARGET_FILE:conisim_other_version_plugin>")
 conisim_test(core/sha256_test.cpp LIBS conisim::core)

@@ -25,6 +25,18 @@ namespace {
 
 const std::string kScenario = std::string(CONISIM_SOURCE_DIR) + "/scenarios/leader_following_sparse.yaml";
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 LoadedScenario load_with(std::vector<std::string> overrides) {
   LoadOptions o;
   o.overrides = std::move(overrides);
@@ -207,7 +219,9 @@ TEST(Plugin, ACrashingPluginKillsOnlyItsTrialsWorkerAndTheTrialIsRecordedCrashed
   for (const TrialRecord& r : records) {
     if (r.key.find("planner=crash") != std::string::npos) {
       EXPECT_EQ(r.outcome, TrialOutcome::crashed) << r.key;
-      EXPECT_NE(r.message.find("signal 11 (SIGSEGV)"), std::string::npos) << r.message;
+      // Under AddressSanitizer (scripts/sanitize.sh: abort_on_error) its SEGV report ends in abort().
+      EXPECT_NE(r.message.find(kSanitized ? "signal 6 (SIGABRT)" : "signal 11 (SIGSEGV)"), std::string::npos)
+          << r.message;
       ++crashed;
     } else {
       EXPECT_NE(r.outcome, TrialOutcome::crashed) << r.key;
@@ -276,7 +290,11 @@ TEST(Plugin, ACampaignWhosePythonModuleCannotBeImportedIsRefusedByItsDryRun) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
   std::stringstream err;
   err << std::ifstream(dir / "err.txt").rdbuf();
-  EXPECT_NE(err.str().find("cannot load no_such_module_here.plan"), std::string::npos) << err.str();
+  // Without the Python bridge (the sanitizer build), the campaign is refused for that reason.
+  EXPECT_NE(
+      err.str().find(CONISIM_WITH_PYTHON_BRIDGE ? "cannot load no_such_module_here.plan" : "needs the Python bridge"),
+      std::string::npos)
+      << err.str();
   EXPECT_NE(err.str().find("cell planner=python/"), std::string::npos) << err.str();
   EXPECT_FALSE(fs::exists(dir / "out" / "journal.tsv"));
   fs::remove_all(dir);
