@@ -111,6 +111,8 @@ planner:
     module: ""                        # the module to import, e.g. foa_numpy (examples/foa_numpy.py)
     callable: plan                    # the function in it, called at the planner's rate
     path: ""                          # directories put first on sys.path, ':'-separated (e.g. examples)
+    params: {}                        # the planner's own parameters, as obs["params"] (numbers, booleans,
+                                      # strings); any key: a campaign axis sweeps planner.python.params.NAME
   plugin:                             # planner.type plugin (docs/extending.md): a planner from a shared library
     library: ""                       # its path (relative: to the working directory), built against this conisim
     name: ""                          # which of the library's planners

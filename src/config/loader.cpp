@@ -300,6 +300,14 @@ void read_value(const Node& n, const std::string& path, T& field, const char* un
     field = enum_labels(T{})[label_index(n, path, labels)].value;
   } else if constexpr (std::is_same_v<T, LabelField>) {
     field.index = label_index(n, path, field.labels);
+  } else if constexpr (std::is_same_v<T, ScalarMap>) {
+    field.entries.clear();
+    if (n.type == Node::Type::null) return;  // "params:" with nothing below: none
+    if (n.type != Node::Type::map) type_error(n, path, "a mapping of names to numbers, booleans or strings");
+    for (const auto& [k, v] : n.entries) {
+      if (v.type != Node::Type::scalar) type_error(v, path + "." + k, "a number, a boolean or a string");
+      field.entries.emplace_back(k, v.scalar);
+    }
   } else if constexpr (std::is_same_v<T, FixedVectorRef>) {
     const std::string expected = with_unit("a list of " + std::to_string(field.size) + " numbers", unit);
     if (n.type != Node::Type::sequence || static_cast<int>(n.items.size()) != field.size) type_error(n, path, expected);
@@ -421,6 +429,9 @@ class Writer {
     if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) {
       for (const auto& row : field) out += pad() + "  - " + value(row) + "\n";
     }
+    if constexpr (std::is_same_v<T, ScalarMap>) {
+      for (const auto& [k, v] : field.entries) out += pad() + "  " + k + ": " + quote(v) + "\n";
+    }
   }
   template <class T> void operator()(const char* key, T& section) {
     out += pad() + key + ":\n";
@@ -451,6 +462,8 @@ class Writer {
       return s + "]";
     } else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>)
       return field.empty() ? "[]" : "";
+    else if constexpr (std::is_same_v<T, ScalarMap>)
+      return field.entries.empty() ? "{}" : "";
     else {
       std::string s = "[";
       for (int i = 0; i < static_cast<int>(field.size()); ++i) s += (i ? ", " : "") + format_double(field[i]);

@@ -89,6 +89,26 @@ class PythonPlanner final : public LocalPlanner {
         if (!d->empty()) path.insert(0, py::str(*d));
       if (!path.contains(py::str(""))) path.append(py::str(""));  // the working directory, as `python -c`
       module_ = py::module_::import(params_.module.c_str());
+      // planner.python.params as Python values: an integer, a float, a bool or the string as written.
+      py::dict d;
+      for (const auto& [k, text] : params_.params.entries) {
+        py::object v = py::str(text);
+        if (text == "true" || text == "True")
+          v = py::bool_(true);
+        else if (text == "false" || text == "False")
+          v = py::bool_(false);
+        else
+          try {
+            v = py::module_::import("builtins").attr("int")(text);
+          } catch (const py::error_already_set&) {
+            try {
+              v = py::module_::import("builtins").attr("float")(text);
+            } catch (const py::error_already_set&) {
+            }
+          }
+        d[py::str(k)] = v;
+      }
+      params_dict_ = d;
       callable_ = module_.attr(params_.callable.c_str());
       if (!PyCallable_Check(callable_.ptr()))
         throw InputError("planner.python.callable: " + params_.module + "." + params_.callable + " is not callable");
@@ -100,6 +120,7 @@ class PythonPlanner final : public LocalPlanner {
     py::gil_scoped_acquire gil;
     callable_ = py::object();
     module_ = py::object();
+    params_dict_ = py::object();
   }
   const char* name() const override { return "python"; }
 
@@ -125,6 +146,7 @@ class PythonPlanner final : public LocalPlanner {
       obs["horizon"] = grid_.horizon;
       obs["gravity_mps2"] = in.gravity_mps2;
       obs["budget_s"] = in.budget_s;
+      obs["params"] = params_dict_.attr("copy")();  // the planner may change its copy
       const py::object ref = callable_(obs);
       std::string why;
       py::array_t<double, py::array::c_style | py::array::forcecast> p, v, q, u;
@@ -173,6 +195,7 @@ class PythonPlanner final : public LocalPlanner {
   ReferenceParams grid_;
   std::string what_ = "python planner " + params_.module + "." + params_.callable;  // for the fatal-signal report
   py::object module_, callable_;
+  py::object params_dict_;  // planner.python.params as a dict, converted once
 };
 
 std::unique_ptr<LocalPlanner> make_python_planner(const PlannerConfig& c) { return std::make_unique<PythonPlanner>(c); }

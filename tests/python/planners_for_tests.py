@@ -39,3 +39,10 @@ def flaky(obs):
     if int(round(obs["t_s"] * 100.0)) % 10 == 9:
         return {"p": np.zeros((obs["horizon"] - 1, 3)), "v": obs["task_v_N"]}
     return {"p": obs["task_p_N"], "v": obs["task_v_N"]}
+
+
+def hold_task_raised(obs):
+    """The task's own trajectory, raised by planner.python.params.dz (m; 0 without it)."""
+    p = np.array(obs["task_p_N"], dtype=float)
+    p[:, 2] += float(obs["params"].get("dz", 0.0))
+    return {"p": p, "v": obs["task_v_N"]}

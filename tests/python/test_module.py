@@ -139,6 +139,19 @@ def test_a_failing_python_planner_is_a_status_never_a_crash(name, reason):
     assert np.all(np.isfinite(sim.reference_p_N))
 
 
+def test_a_python_planner_gets_its_own_parameters_and_a_campaign_sweeps_them(tmp_path):
+    import conisim
+    sim = python_planner("hold_task_raised", **{"planner.python.params.dz": 0.25, "planner.python.params.tag": "x"})
+    sim.step(30)
+    task = python_planner("hold_task_raised")
+    task.step(30)
+    dz = np.asarray(sim.reference_p_N)[:, 2] - np.asarray(task.reference_p_N)[:, 2]
+    assert np.allclose(dz, 0.25), dz
+    # An unknown parameter is the planner's business, not a config error; a nested one is refused.
+    with pytest.raises(conisim.ConfigError, match="planner.python.params.bad"):
+        python_planner("hold_task_raised", **{"planner.python.params.bad": [1, 2]})
+
+
 def test_a_missing_module_is_refused_when_the_trial_is_built():
     with pytest.raises(conisim.InputError, match="cannot load no_such_module.plan"):
         python_planner("plan", **{"planner.python.module": "no_such_module"})

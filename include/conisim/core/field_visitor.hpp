@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "conisim/core/fields.hpp"
@@ -21,6 +22,12 @@ namespace conisim {
 struct LabelField {
   std::size_t index = 0;
   std::vector<std::string> labels;
+};
+
+/// A mapping of names to scalars whose keys no struct declares (a Python planner's own
+/// parameters, planner.python.params): each value kept as the text it was written with.
+struct ScalarMap {
+  std::vector<std::pair<std::string, std::string>> entries;  // in the order written
 };
 
 /// A fixed-size vector of doubles (an Eigen::Vector3d, say) without naming Eigen.
@@ -50,6 +57,7 @@ class FieldVisitor {
   virtual void field(const char* key, std::vector<double>& v, const char* unit, const Check& check) = 0;
   virtual void field(const char* key, FixedVectorRef v, const char* unit, const Check& check) = 0;
   virtual void field(const char* key, LabelField& v, const char* unit, const Check& check) = 0;
+  virtual void field(const char* key, ScalarMap& v, const char* unit, const Check& check) = 0;
   virtual void section(const char* key, ErasedSection s) = 0;
 };
 
@@ -113,6 +121,7 @@ template <class A> class ForwardingVisitor final : public FieldVisitor {
   }
   void field(const char* key, FixedVectorRef v, const char* unit, const Check& c) override { a_(key, v, unit, c); }
   void field(const char* key, LabelField& v, const char* unit, const Check& c) override { a_(key, v, unit, c); }
+  void field(const char* key, ScalarMap& v, const char* unit, const Check& c) override { a_(key, v, unit, c); }
   void section(const char* key, ErasedSection s) override { a_(key, s); }
 
  private:

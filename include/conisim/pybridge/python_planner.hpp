@@ -5,7 +5,8 @@
 // in N: points_N (n, 3) float32 (a read-only view, valid during the call), p_NB_N, v_NB_N (3,),
 // q_NB (4,) w-x-y-z, n_hat (9,) = [a_IMU_N; Omega_N; beta_N], odometry_valid, goal_N, goal_v_N (3,), task_p_N
 // (H, 3) and task_v_N (H, 3) (the task's trajectory at the plan's times), and the scalars t_s,
-// points_time_s, frame_seq, dt_s, horizon, gravity_mps2, budget_s. `ref` is a dict (or an object
+// points_time_s, frame_seq, dt_s, horizon, gravity_mps2, budget_s, and params (a dict of
+// planner.python.params: int, float, bool or str values, a fresh copy each call). `ref` is a dict (or an object
 // with these attributes) with p (H, 3) and v (H, 3), and optionally q (H, 4) w-x-y-z and u (H, 4)
 // = [T (m/s^2), Omega_B (rad/s)]; without q and u they follow from p, v and the finite-difference
 // acceleration by the baselines' flatness step (flat_reference_point). H and dt are
