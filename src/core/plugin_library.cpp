@@ -43,10 +43,11 @@ const PluginHeader* plugin_manifest(const PluginLibrary& lib, const char* symbol
     throw InputError("plugin library " + lib.path + " provides no " + what + "s (no symbol " + symbol +
                      "; export them with CONISIM_EXPORT_" +
                      (std::strcmp(what, "planner") == 0 ? "PLANNER" : "CONTROLLER") + "_PLUGINS, docs/extending.md)");
-  using Getter = const PluginHeader* (*)();
+  using Getter = const void* (*)();  // the type CONISIM_DEFINE_PLUGIN_MANIFEST defines it with
   Getter get = nullptr;
   std::memcpy(&get, &fn, sizeof get);  // dlsym gives an object pointer; POSIX guarantees the round trip
-  const PluginHeader* h = get();
+  // A manifest is standard-layout and starts with its header: the two addresses are one.
+  const auto* h = static_cast<const PluginHeader*>(get());
   if (!h) throw InputError("plugin library " + lib.path + ": " + symbol + "() returned no manifest");
   const std::string theirs = h->conisim_version ? h->conisim_version : "?";
   if (h->abi_version != kPluginAbiVersion || theirs != CONISIM_VERSION)

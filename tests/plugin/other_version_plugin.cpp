@@ -11,7 +11,7 @@ class Never final : public conisim::LocalPlanner {
 };
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) const conisim::PlannerPluginManifest* conisim_planner_plugins() {
+extern "C" __attribute__((visibility("default"))) const void* conisim_planner_plugins() {
   static const conisim::PlannerPlugin list[] = {
       conisim::planner_plugin<Never, conisim::ReferenceParams>("never", "built against another conisim")};
   static const conisim::PlannerPluginManifest m{

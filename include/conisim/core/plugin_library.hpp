@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "conisim/core/fields.hpp"
@@ -52,7 +53,8 @@ struct PluginLibrary {
 /// InputError naming the file and the loader's reason.
 const PluginLibrary& load_plugin_library(const std::string& path);
 
-/// The manifest `lib` exports as `extern "C" const M* symbol()`, checked: throws InputError
+/// The manifest `lib` exports as `extern "C" const void* symbol()` (a manifest M whose first
+/// member is its PluginHeader), checked: throws InputError
 /// naming both versions when the library was built against another conisim or plugin ABI, and
 /// when it exports no such symbol. `what` ("planner", "controller") is for the messages.
 const PluginHeader* plugin_manifest(const PluginLibrary& lib, const char* symbol, const char* what);
@@ -109,6 +111,7 @@ template <class M> struct PluginParams {
                         M::kWhat + ".plugin.sha256='\"\"') to accept this one");
     const M* m = nullptr;
     try {
+      static_assert(std::is_standard_layout_v<M>, "a manifest starts with its header, and nothing else does");
       m = reinterpret_cast<const M*>(plugin_manifest(*lib, M::kSymbol, M::kWhat));
     } catch (const InputError& e) {
       throw ValidationError("library", e.what());
@@ -132,9 +135,10 @@ template <class M> struct PluginParams {
 
 }  // namespace conisim
 
-/// Defines `extern "C" const M* symbol()` returning the library's manifest of `...` (entries).
+/// Defines `extern "C" const void* symbol()` returning the library's manifest of `...` (entries). The
+/// pointer is untyped so that the loader calls it through the type it was defined with.
 #define CONISIM_DEFINE_PLUGIN_MANIFEST(M, symbol, ...)                                        \
-  extern "C" __attribute__((visibility("default"))) const M* symbol() {                       \
+  extern "C" __attribute__((visibility("default"))) const void* symbol() {                    \
     static const typename M::Entry list[] = {__VA_ARGS__};                                    \
     static const M manifest{CONISIM_PLUGIN_HEADER, std::span<const typename M::Entry>(list)}; \
     return &manifest;                                                                         \
