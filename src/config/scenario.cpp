@@ -49,16 +49,8 @@ void Scenario::validate() const {
   if (lidar.enabled) check_divides(hz, lidar.frame_rate_hz, "lidar.frame_rate_hz");
   if (uav_controller.type == ControllerType::open_loop)
     within("uav_controller.open_loop", [&] { uav_controller.open_loop.validate(4); });
-  if (uav_controller.type == ControllerType::plugin) {
-    if (uav_controller.plugin.library.empty())
-      throw ValidationError(
-          "uav_controller.plugin.library",
-          "uav_controller.type plugin needs the shared library to load (uav_controller.plugin.library)");
-    if (uav_controller.plugin.name.empty())
-      throw ValidationError(
-          "uav_controller.plugin.name",
-          "uav_controller.type plugin needs the controller's name in it (uav_controller.plugin.name)");
-  }
+  if (uav_controller.type == ControllerType::plugin)
+    within("uav_controller.plugin", [&] { uav_controller.plugin.require_set(); });
   within("uav_controller.plugin", [&] { uav_controller.plugin.validate(); });
   if (uav_controller.type == ControllerType::mpc) {
     within("uav_controller.mpc", [&] { uav_controller.mpc.validate(); });

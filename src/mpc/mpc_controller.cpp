@@ -111,16 +111,10 @@ class GuardedController final : public UavController {
 
 std::unique_ptr<UavController> make_plugin_controller(const ControllerConfig& config, double gravity_mps2) {
   ControllerPluginParams p = config.plugin;
-  try {
-    p.resolve();
-  } catch (const ValidationError& e) {
-    throw InputError("uav_controller.plugin." + e.key + ": " + e.what());
-  }
-  if (!p.entry)
-    throw InputError("uav_controller.type plugin needs uav_controller.plugin.library and uav_controller.plugin.name");
+  const ControllerPlugin& entry = p.resolved_entry();
   std::unique_ptr<UavController> inner;
   try {
-    inner = p.entry->make(p.params, gravity_mps2);
+    inner = entry.make(p.params, gravity_mps2);
   } catch (const std::exception& e) {
     throw InputError("plugin controller " + p.name + " (" + p.library + "): its constructor threw: " + e.what());
   }

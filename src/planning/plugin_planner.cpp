@@ -56,15 +56,10 @@ class GuardedPlanner final : public LocalPlanner {
 
 std::unique_ptr<LocalPlanner> make_plugin_planner(const PlannerConfig& c) {
   PlannerPluginParams p = c.params<PlannerPluginParams>("plugin");
-  try {
-    p.resolve();
-  } catch (const ValidationError& e) {
-    throw InputError("planner.plugin." + e.key + ": " + e.what());
-  }
-  if (!p.entry) throw InputError("planner.type plugin needs planner.plugin.library and planner.plugin.name");
+  const PlannerPlugin& entry = p.resolved_entry();
   std::unique_ptr<LocalPlanner> inner;
   try {
-    inner = p.entry->make(p.params, c.params<ReferenceParams>("reference"));
+    inner = entry.make(p.params, c.params<ReferenceParams>("reference"));
   } catch (const std::exception& e) {
     throw InputError("plugin planner " + p.name + " (" + p.library + "): its constructor threw: " + e.what());
   }
@@ -73,11 +68,11 @@ std::unique_ptr<LocalPlanner> make_plugin_planner(const PlannerConfig& c) {
 }
 
 void validate_plugin(const PlannerConfig& c) {
-  if (c.params<PlannerPluginParams>("plugin").library.empty())
-    throw ValidationError("plugin.library",
-                          "planner.type plugin needs the shared library to load (planner.plugin.library)");
-  if (c.params<PlannerPluginParams>("plugin").name.empty())
-    throw ValidationError("plugin.name", "planner.type plugin needs the planner's name in it (planner.plugin.name)");
+  try {
+    c.params<PlannerPluginParams>("plugin").require_set();
+  } catch (const ValidationError& e) {
+    throw ValidationError("plugin." + e.key, e.what());
+  }
 }
 
 }  // namespace

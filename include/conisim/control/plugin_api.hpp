@@ -26,6 +26,7 @@ struct ControllerPlugin {
 struct ControllerPluginKind {
   static constexpr const char* kSymbol = "conisim_controller_plugins";
   static constexpr const char* kWhat = "uav_controller";
+  static constexpr const char* kNoun = "controller";
 };
 using ControllerPluginManifest = PluginManifest<ControllerPlugin, ControllerPluginKind>;
 

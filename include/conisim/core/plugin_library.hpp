@@ -38,6 +38,7 @@ template <class E, class Kind> struct PluginManifest {
   using Entry = E;
   static constexpr const char* kSymbol = Kind::kSymbol;
   static constexpr const char* kWhat = Kind::kWhat;
+  static constexpr const char* kNoun = Kind::kNoun;
   std::span<const E> entries() const { return list; }
 };
 
@@ -86,6 +87,27 @@ template <class M> struct PluginParams {
     } catch (const ValidationError& e) {
       throw ValidationError("params." + e.key, e.what());
     }
+  }
+  /// When the section's kind is `plugin` (planner.type, uav_controller.type): a library and a
+  /// name must be set. ValidationError, keys relative to this section.
+  void require_set() const {
+    const std::string kind = M::kWhat;
+    if (library.empty())
+      throw ValidationError("library",
+                            kind + ".type plugin needs the shared library to load (" + kind + ".plugin.library)");
+    if (name.empty())
+      throw ValidationError("name",
+                            kind + ".type plugin needs the " + M::kNoun + "'s name in it (" + kind + ".plugin.name)");
+  }
+  /// The entry, resolved, for a factory: what is wrong is an InputError naming the key.
+  const typename M::Entry& resolved_entry() {
+    try {
+      require_set();
+      resolve();
+    } catch (const ValidationError& e) {
+      throw InputError(std::string(M::kWhat) + ".plugin." + e.key + ": " + e.what());
+    }
+    return *entry;
   }
   /// Loads the library and finds the entry (once per library, name and hash), so that `params`
   /// is the entry's own struct before its keys are read. Throws ValidationError (key relative to

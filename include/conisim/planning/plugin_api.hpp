@@ -36,6 +36,7 @@ struct PlannerPlugin {
 struct PlannerPluginKind {
   static constexpr const char* kSymbol = "conisim_planner_plugins";
   static constexpr const char* kWhat = "planner";
+  static constexpr const char* kNoun = "planner";
 };
 using PlannerPluginManifest = PluginManifest<PlannerPlugin, PlannerPluginKind>;
 
